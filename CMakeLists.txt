@@ -1,0 +1,80 @@
+# One CMake project serves the plain C++ build (library, tests, install) and
+# the Python wheel that scikit-build-core builds from pyproject.toml.
+cmake_minimum_required(VERSION 3.18)
+project(taylorik VERSION 0.1.0 LANGUAGES CXX)
+
+option(TAYLORIK_BUILD_PYTHON "Build the taylorik._core Python module" ${SKBUILD})
+option(TAYLORIK_BUILD_TESTS "Build the GoogleTest suite (run it with ctest)" OFF)
+option(TAYLORIK_BUILD_BENCHMARKS "Build the Google Benchmark programs" OFF)
+option(TAYLORIK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+if(TAYLORIK_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(orocos_kdl REQUIRED)   # no imported target: link ${orocos_kdl_LIBRARIES}
+find_package(urdfdom REQUIRED)      # ships no version file: ask for none
+
+add_library(taylorik
+  cpp/src/formula.cpp
+  cpp/src/kinematics.cpp
+  cpp/src/planner.cpp
+  cpp/src/robot.cpp
+  cpp/src/urdf_chain.cpp)
+add_library(taylorik::taylorik ALIAS taylorik)
+set_target_properties(taylorik PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(taylorik PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cpp/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  ${orocos_kdl_INCLUDE_DIRS})
+target_link_libraries(taylorik
+  PUBLIC Eigen3::Eigen ${orocos_kdl_LIBRARIES}
+  PRIVATE urdfdom::urdfdom_model)
+target_compile_options(taylorik PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra>)
+
+if(TAYLORIK_BUILD_PYTHON)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 3 CONFIG REQUIRED)
+  pybind11_add_module(_core MODULE cpp/bindings/module.cpp)
+  target_link_libraries(_core PRIVATE taylorik::taylorik)
+  install(TARGETS _core LIBRARY DESTINATION taylorik COMPONENT python)
+  install(DIRECTORY urdf/ DESTINATION taylorik/urdf COMPONENT python FILES_MATCHING PATTERN "*.urdf")
+endif()
+
+if(TAYLORIK_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests/cpp)
+endif()
+
+if(TAYLORIK_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
+
+# Installed C++ package: find_package(taylorik) then link taylorik::taylorik.
+install(TARGETS taylorik EXPORT taylorikTargets COMPONENT cpp
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY cpp/include/taylorik DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT cpp)
+install(DIRECTORY urdf/ DESTINATION ${CMAKE_INSTALL_DATADIR}/taylorik/urdf COMPONENT cpp)
+install(EXPORT taylorikTargets NAMESPACE taylorik:: COMPONENT cpp
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/taylorik)
+configure_package_config_file(cmake/taylorikConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/taylorikConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/taylorik)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/taylorikConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/taylorikConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/taylorikConfigVersion.cmake COMPONENT cpp
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/taylorik)

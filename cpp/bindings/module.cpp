@@ -1,0 +1,119 @@
+// taylorik._core: thin pybind11 bindings of the C++ core. Inputs are checked
+// (and converted) by the Python layer and again by the core; C++ exceptions
+// become the classes of taylorik.errors.
+#include <pybind11/eigen.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include "taylorik/taylorik.hpp"
+
+namespace py = pybind11;
+using namespace taylorik;
+
+namespace {
+
+py::dict to_dict(PlanResult&& r) {
+  py::dict d;
+  d["q"] = py::cast(std::move(r.q));
+  d["actual"] = py::cast(std::move(r.actual));
+  d["error"] = py::cast(std::move(r.error));
+  d["min_singular_value"] = r.min_singular_value;
+  d["min_singular_step"] = r.min_singular_step;
+  return d;
+}
+
+// Raise errors.<name>(message) with extra attributes set on the instance.
+void raise(const char* name, const char* what, const py::dict& attrs = py::dict()) {
+  py::object cls = py::module_::import("taylorik.errors").attr(name);
+  py::object exc = cls(what);
+  for (auto item : attrs) py::setattr(exc, item.first, item.second);
+  PyErr_SetObject(cls.ptr(), exc.ptr());
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "taylorik native core (use the taylorik package, not this module)";
+
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const UrdfFileNotFound& e) {
+      raise("URDFNotFoundError", e.what());
+    } catch (const UrdfError& e) {
+      raise("URDFError", e.what());
+    } catch (const InvalidArgument& e) {
+      raise("InvalidInputError", e.what());
+    } catch (const SingularityError& e) {
+      py::dict a;
+      a["step"] = e.step;
+      a["time"] = e.time;
+      a["q"] = py::cast(e.q);
+      a["value"] = e.value;
+      raise("SingularityError", e.what(), a);
+    } catch (DivergenceError& e) {
+      py::dict a;
+      a["step"] = e.step;
+      a["partial_arrays"] = to_dict(std::move(e.partial));
+      raise("DivergenceError", e.what(), a);
+    } catch (const Error& e) {
+      raise("TaylorIKError", e.what());
+    }
+  });
+
+  py::class_<Robot>(m, "Robot")
+      .def_static("from_urdf_file", &Robot::from_urdf_file, py::arg("path"), py::arg("base"),
+                  py::arg("tip"))
+      .def_static("from_urdf_string", &Robot::from_urdf_string, py::arg("xml"), py::arg("base"),
+                  py::arg("tip"))
+      .def_property_readonly("dof", &Robot::dof)
+      .def_property_readonly("joint_names", &Robot::joint_names)
+      .def_property_readonly("lower", &Robot::lower)
+      .def_property_readonly("upper", &Robot::upper)
+      .def_property_readonly("base", &Robot::base)
+      .def_property_readonly("tip", &Robot::tip)
+      .def_property_readonly("source", &Robot::source)
+      .def("pose", &Robot::pose, py::arg("q"))
+      .def("jacobian", &Robot::jacobian, py::arg("q"));
+
+  py::class_<Formula>(m, "Formula")
+      .def(py::init<std::string, std::vector<double>, double>(), py::arg("name"), py::arg("c"),
+           py::arg("b"))
+      .def_static("by_name", &Formula::by_name, py::arg("name"))
+      .def_property_readonly("name", &Formula::name)
+      .def_property_readonly("c", &Formula::c)
+      .def_property_readonly("b", &Formula::b)
+      .def_property_readonly("steps", &Formula::steps)
+      .def_property_readonly("order", &Formula::order)
+      .def_property_readonly("convergent_h", &Formula::convergent_h)
+      .def("spectral_radius", &Formula::spectral_radius, py::arg("h"));
+
+  m.def(
+      "plan",
+      [](const Robot& robot, const Eigen::Ref<const RowMatrix>& desired,
+         const Eigen::Ref<const RowMatrix>& velocity, const Eigen::Ref<const Eigen::VectorXd>& q0,
+         const Formula& formula, double sigma, double h, std::vector<int> axes, double damping,
+         double singular_threshold, bool check_h, double max_error_growth,
+         double max_joint_step) {
+        PlanOptions o;
+        o.formula = formula;
+        o.sigma = sigma;
+        o.h = h;
+        o.axes = std::move(axes);
+        o.damping = damping;
+        o.singular_threshold = singular_threshold;
+        o.check_h = check_h;
+        o.max_error_growth = max_error_growth;
+        o.max_joint_step = max_joint_step;
+        PlanResult r;
+        {
+          py::gil_scoped_release release;
+          r = plan(robot, desired, velocity, q0, o);
+        }
+        return to_dict(std::move(r));
+      },
+      py::arg("robot"), py::arg("desired"), py::arg("velocity"), py::arg("q0"),
+      py::arg("formula"), py::arg("sigma"), py::arg("h"), py::arg("axes"), py::arg("damping"),
+      py::arg("singular_threshold"), py::arg("check_h"), py::arg("max_error_growth"),
+      py::arg("max_joint_step"));
+}

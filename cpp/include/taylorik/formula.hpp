@@ -1,0 +1,51 @@
+// A discrete scheme as data: q_{k+1} = Σ_j c_j q_{k-j} + J⁺(q_k)(b σ ṗ_k − h e_k).
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace taylorik {
+
+/// An s-step difference formula used to discretise the pseudo-inverse scheme
+/// (paper Eq. 4). Euler (Eq. 6) has c = (1), b = 1; Taylor (Eq. 8) has
+/// c = (5/24, 1/2, 1/4, 1/6, −1/8), b = 2.
+class Formula {
+ public:
+  /// \param[in] name short name ("euler", "taylor", or a user's own)
+  /// \param[in] c    coefficients c_0 … c_{s−1} of q_k … q_{k−s+1}
+  /// \param[in] b    weight of σ ṗ_k
+  /// \throws InvalidArgument if c is empty or the formula is not consistent (Σ c_j ≠ 1)
+  Formula(std::string name, std::vector<double> c, double b);
+
+  static Formula euler();   ///< paper Eq. 6
+  static Formula taylor();  ///< paper Eq. 8
+  /// The built-in formula of that name ("euler" or "taylor").
+  static Formula by_name(const std::string& name);
+
+  const std::string& name() const { return name_; }
+  const std::vector<double>& c() const { return c_; }
+  double b() const { return b_; }
+  /// Number of past values the recurrence uses (s); the first s−1 steps are Euler (Eq. 9).
+  int steps() const { return static_cast<int>(c_.size()); }
+
+  /// Order p of the tracking error O(σ^p): the number of Taylor conditions
+  /// Σ c_j = 1, b − Σ j c_j = 1, Σ c_j (−j)^r = 1 (r = 2, 3, …) met in a row.
+  int order() const;
+
+  /// The open interval (0, h_max) of step lengths h for which every root of the
+  /// error polynomial z^s − Σ_j (c_j − h[j=0]) z^{s−1−j} lies inside the unit
+  /// circle. Euler: (0, 2); Taylor: (0, 2/3).
+  std::pair<double, double> convergent_h() const;
+
+  /// Largest root modulus of the error polynomial at step length h.
+  double spectral_radius(double h) const;
+
+ private:
+  std::string name_;
+  std::vector<double> c_;
+  double b_;
+  double h_max_;
+};
+
+}  // namespace taylorik

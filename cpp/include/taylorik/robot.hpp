@@ -1,0 +1,70 @@
+// A serial kinematic chain read from a URDF: the arm the planner drives.
+#pragma once
+
+#include <Eigen/Core>
+#include <kdl/chain.hpp>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace taylorik {
+
+/// A 6×dof Jacobian: rows vx vy vz wx wy wz in the base frame, reference point
+/// at the tip origin (KDL's convention).
+using Jacobian = Eigen::Matrix<double, 6, Eigen::Dynamic>;
+
+/// A serial chain from a base link to a tip link of a URDF model.
+///
+/// Immutable once built: copies share the same chain, and every method is const
+/// and keeps no scratch state, so one Robot may be used from many threads.
+class Robot {
+ public:
+  /// Read a URDF file and take the chain from `base` to `tip`.
+  /// \param[in] path URDF file
+  /// \param[in] base name of the chain's base link
+  /// \param[in] tip  name of the chain's tip link (a descendant of base)
+  /// \throws UrdfFileNotFound, UrdfError
+  static Robot from_urdf_file(const std::string& path, const std::string& base,
+                              const std::string& tip);
+
+  /// The same, from URDF XML held in a string.
+  static Robot from_urdf_string(const std::string& xml, const std::string& base,
+                                const std::string& tip);
+
+  /// Number of movable joints on the chain (the n of the paper).
+  int dof() const;
+  /// Movable joints' names, base to tip.
+  const std::vector<std::string>& joint_names() const;
+  /// Lower joint limits (rad or m); -infinity for continuous joints.
+  const Eigen::VectorXd& lower() const;
+  /// Upper joint limits (rad or m); +infinity for continuous joints.
+  const Eigen::VectorXd& upper() const;
+  const std::string& base() const;
+  const std::string& tip() const;
+  /// The URDF file it was read from; empty when read from a string.
+  const std::string& source() const;
+  /// The KDL chain from base to tip (fixed joints included as segments).
+  const KDL::Chain& chain() const;
+
+  /// Tip frame in the base frame, as a homogeneous 4×4 matrix (metres).
+  /// \param[in] q joint configuration (size dof, rad or m)
+  Eigen::Matrix4d pose(const Eigen::Ref<const Eigen::VectorXd>& q) const;
+
+  /// Geometric Jacobian of the tip (6×dof), see taylorik::Jacobian.
+  /// \param[in] q joint configuration (size dof, rad or m)
+  Jacobian jacobian(const Eigen::Ref<const Eigen::VectorXd>& q) const;
+
+  /// Throws InvalidArgument unless q has dof finite entries.
+  /// \param[in] q    joint configuration to check
+  /// \param[in] name parameter name used in the message
+  void check_configuration(const Eigen::Ref<const Eigen::VectorXd>& q,
+                           const std::string& name = "q") const;
+
+ private:
+  struct Data;
+  explicit Robot(std::shared_ptr<const Data> data);
+  std::shared_ptr<const Data> data_;
+};
+
+}  // namespace taylorik

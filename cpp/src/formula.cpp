@@ -1,0 +1,78 @@
+#include "taylorik/formula.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+
+#include "taylorik/errors.hpp"
+
+namespace taylorik {
+
+Formula::Formula(std::string name, std::vector<double> c, double b)
+    : name_(std::move(name)), c_(std::move(c)), b_(b), h_max_(0.0) {
+  if (c_.empty()) throw InvalidArgument("formula '" + name_ + "': c must have at least one entry");
+  double sum = 0.0;
+  for (double cj : c_) {
+    if (!std::isfinite(cj)) throw InvalidArgument("formula '" + name_ + "': c must be finite");
+    sum += cj;
+  }
+  if (!std::isfinite(b_)) throw InvalidArgument("formula '" + name_ + "': b must be finite");
+  if (std::abs(sum - 1.0) > 1e-12) {
+    throw InvalidArgument("formula '" + name_ + "': the coefficients c must sum to 1 (they sum to " +
+                          std::to_string(sum) + "), else q = const is not a fixed point");
+  }
+  // The stable set of h starts at 0 for a zero-stable formula; step up until
+  // the spectral radius reaches 1, then bisect the edge to full precision.
+  const double dh = 1e-3, h_scan_end = 10.0;
+  double lo = 0.0, hi = dh;
+  while (hi < h_scan_end && spectral_radius(hi) < 1.0) {
+    lo = hi;
+    hi += dh;
+  }
+  if (lo > 0.0) {
+    for (int i = 0; i < 60; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (spectral_radius(mid) < 1.0 ? lo : hi) = mid;
+    }
+  }
+  h_max_ = lo;
+}
+
+Formula Formula::euler() { return Formula("euler", {1.0}, 1.0); }
+
+Formula Formula::taylor() {
+  return Formula("taylor", {5.0 / 24, 1.0 / 2, 1.0 / 4, 1.0 / 6, -1.0 / 8}, 2.0);
+}
+
+Formula Formula::by_name(const std::string& name) {
+  if (name == "euler") return euler();
+  if (name == "taylor") return taylor();
+  throw InvalidArgument("formula '" + name + "' is unknown; the built-in ones are 'euler', 'taylor'");
+}
+
+int Formula::order() const {
+  // Expanding q(t+σ) = Σ c_j q(t−jσ) + bσ q'(t) in σ gives, for the σ^r term,
+  // 1 = Σ c_j (−j)^r + b[r = 1]; meeting r = 0 … p−1 leaves an O(σ^p) local
+  // error, which the error feedback h keeps as the tracking error's order.
+  const double tol = 1e-12;
+  for (int r = 0;; ++r) {
+    double rhs = (r == 1) ? b_ : 0.0;
+    for (std::size_t j = 0; j < c_.size(); ++j) rhs += c_[j] * std::pow(-double(j), r);
+    if (std::abs(rhs - 1.0) > tol || r > 2 * static_cast<int>(c_.size()) + 2) return r;
+  }
+}
+
+std::pair<double, double> Formula::convergent_h() const { return {0.0, h_max_}; }
+
+double Formula::spectral_radius(double h) const {
+  // Roots of z^s − Σ a_j z^{s−1−j}, a_0 = c_0 − h, a_j = c_j: eigenvalues of
+  // the companion matrix.
+  const int s = steps();
+  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(s, s);
+  for (int j = 0; j < s; ++j) C(0, j) = c_[j];
+  C(0, 0) -= h;
+  for (int i = 1; i < s; ++i) C(i, i - 1) = 1.0;
+  Eigen::EigenSolver<Eigen::MatrixXd> es(C, false);
+  return es.eigenvalues().cwiseAbs().maxCoeff();
+}
+
+}  // namespace taylorik

@@ -1,0 +1,92 @@
+#include "taylorik/robot.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "taylorik/errors.hpp"
+#include "taylorik/kinematics.hpp"
+#include "urdf_chain.hpp"
+
+namespace taylorik {
+
+struct Robot::Data {
+  KDL::Chain chain;
+  std::vector<std::string> joint_names;
+  Eigen::VectorXd lower, upper;
+  std::string base, tip, source;
+};
+
+Robot::Robot(std::shared_ptr<const Data> data) : data_(std::move(data)) {}
+
+Robot Robot::from_urdf_string(const std::string& xml, const std::string& base,
+                              const std::string& tip) {
+  detail::UrdfChain c = detail::read_urdf_chain(xml, base, tip);
+  auto d = std::make_shared<Data>();
+  d->chain = std::move(c.chain);
+  d->joint_names = std::move(c.joint_names);
+  d->lower = Eigen::Map<const Eigen::VectorXd>(c.lower.data(), c.lower.size());
+  d->upper = Eigen::Map<const Eigen::VectorXd>(c.upper.data(), c.upper.size());
+  d->base = base;
+  d->tip = tip;
+  return Robot(std::move(d));
+}
+
+Robot Robot::from_urdf_file(const std::string& path, const std::string& base,
+                            const std::string& tip) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw UrdfFileNotFound("URDF file '" + path + "' does not exist or cannot be read");
+  std::ostringstream xml;
+  xml << in.rdbuf();
+  auto d = [&] {
+    try {
+      return std::make_shared<Data>(*from_urdf_string(xml.str(), base, tip).data_);
+    } catch (const UrdfError& e) {
+      throw UrdfError("URDF file '" + path + "': " + e.what());
+    }
+  }();
+  d->source = path;
+  return Robot(std::move(d));
+}
+
+int Robot::dof() const { return static_cast<int>(data_->joint_names.size()); }
+const std::vector<std::string>& Robot::joint_names() const { return data_->joint_names; }
+const Eigen::VectorXd& Robot::lower() const { return data_->lower; }
+const Eigen::VectorXd& Robot::upper() const { return data_->upper; }
+const std::string& Robot::base() const { return data_->base; }
+const std::string& Robot::tip() const { return data_->tip; }
+const std::string& Robot::source() const { return data_->source; }
+const KDL::Chain& Robot::chain() const { return data_->chain; }
+
+void Robot::check_configuration(const Eigen::Ref<const Eigen::VectorXd>& q,
+                                const std::string& name) const {
+  if (q.size() != dof()) {
+    throw InvalidArgument(name + " has " + std::to_string(q.size()) +
+                          " entries; this robot has dof = " + std::to_string(dof()));
+  }
+  for (Eigen::Index i = 0; i < q.size(); ++i) {
+    if (!std::isfinite(q(i))) {
+      throw InvalidArgument(name + "[" + std::to_string(i) + "] is " + std::to_string(q(i)) +
+                            ": joint values must be finite");
+    }
+  }
+}
+
+Eigen::Matrix4d Robot::pose(const Eigen::Ref<const Eigen::VectorXd>& q) const {
+  check_configuration(q);
+  Kinematics k(*this);
+  k.update(q);
+  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+  T.topLeftCorner<3, 3>() = k.rotation();
+  T.topRightCorner<3, 1>() = k.position();
+  return T;
+}
+
+Jacobian Robot::jacobian(const Eigen::Ref<const Eigen::VectorXd>& q) const {
+  check_configuration(q);
+  Kinematics k(*this);
+  k.update(q);
+  return k.jacobian();
+}
+
+}  // namespace taylorik

@@ -1,0 +1,31 @@
+"""taylorik: high-precision motion planning for redundant robot arms.
+
+The pseudo-inverse scheme discretised by Euler (error O(σ²)) and by the
+5-step Taylor-type formula (error O(σ⁴)), on a C++ core (Eigen, KDL, urdfdom).
+"""
+
+from . import paths
+from .errors import (DivergenceError, InvalidInputError, SingularityError, TaylorIKError,
+                     URDFError, URDFNotFoundError)
+from .planner import Formula, formula, plan
+from .result import Result
+from .robot import BUNDLED_ROBOTS, Robot, load_robot
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "BUNDLED_ROBOTS",
+    "DivergenceError",
+    "Formula",
+    "InvalidInputError",
+    "Result",
+    "Robot",
+    "SingularityError",
+    "TaylorIKError",
+    "URDFError",
+    "URDFNotFoundError",
+    "formula",
+    "load_robot",
+    "paths",
+    "plan",
+]

@@ -1,0 +1,128 @@
+"""Robot: a serial chain from a URDF, with its kinematics (metres, radians)."""
+
+from __future__ import annotations
+
+import os
+from importlib import resources
+
+import numpy as np
+
+from . import _core
+from .errors import InvalidInputError
+
+__all__ = ["Robot", "load_robot", "BUNDLED_ROBOTS"]
+
+#: Bundled arms: name -> (URDF file in taylorik/urdf, base link, tip link).
+BUNDLED_ROBOTS = {
+    "planar5": ("planar5.urdf", "base_link", "tool0"),
+    "puma560": ("puma560.urdf", "base_link", "tool0"),
+    "ur5": ("ur5.urdf", "base_link", "tool0"),
+}
+
+
+def as_vector(value, size: int, name: str) -> np.ndarray:
+    """``value`` as a finite float64 vector of length ``size``; InvalidInputError naming ``name`` if not."""
+    try:
+        v = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise InvalidInputError(f"{name} must be a sequence of {size} numbers: {exc}") from None
+    if v.ndim != 1 or v.shape[0] != size:
+        raise InvalidInputError(
+            f"{name} has shape {v.shape}; expected ({size},): one value per joint (dof = {size})"
+            if size else f"{name} has shape {v.shape}; expected ({size},)")
+    if not np.all(np.isfinite(v)):
+        bad = int(np.flatnonzero(~np.isfinite(v))[0])
+        raise InvalidInputError(f"{name}[{bad}] is {v[bad]}: values must be finite")
+    return v
+
+
+class Robot:
+    """A serial kinematic chain from ``base`` to ``tip`` of a URDF model.
+
+    Immutable and safe to share between threads. Joint values are in radians
+    (revolute) or metres (prismatic); positions in metres, in the base frame.
+    """
+
+    __slots__ = ("_core",)
+
+    def __init__(self, core: _core.Robot):
+        self._core = core
+
+    @classmethod
+    def from_urdf(cls, urdf: str | os.PathLike, base: str, tip: str) -> "Robot":
+        """Load the chain ``base`` → ``tip`` from a URDF file path or a URDF XML string."""
+        for value, name in ((base, "base"), (tip, "tip")):
+            if not isinstance(value, str):
+                raise InvalidInputError(f"{name} must be a link name (str), not {type(value).__name__}")
+        if isinstance(urdf, str) and urdf.lstrip().startswith("<"):
+            return cls(_core.Robot.from_urdf_string(urdf, base, tip))
+        if not isinstance(urdf, (str, os.PathLike)):
+            raise InvalidInputError(
+                f"urdf must be a file path or URDF XML text, not {type(urdf).__name__}")
+        return cls(_core.Robot.from_urdf_file(os.fspath(urdf), base, tip))
+
+    @property
+    def dof(self) -> int:
+        """Number of movable joints (n)."""
+        return self._core.dof
+
+    @property
+    def joint_names(self) -> tuple[str, ...]:
+        """Movable joints' names, base to tip."""
+        return tuple(self._core.joint_names)
+
+    @property
+    def lower(self) -> np.ndarray:
+        """Lower joint limits (rad or m), -inf for continuous joints."""
+        return self._core.lower
+
+    @property
+    def upper(self) -> np.ndarray:
+        """Upper joint limits (rad or m), +inf for continuous joints."""
+        return self._core.upper
+
+    @property
+    def base(self) -> str:
+        return self._core.base
+
+    @property
+    def tip(self) -> str:
+        return self._core.tip
+
+    @property
+    def source(self) -> str | None:
+        """The URDF file path, or None when loaded from an XML string."""
+        return self._core.source or None
+
+    def pose(self, q) -> np.ndarray:
+        """Tip frame in the base frame, a (4, 4) homogeneous matrix (m)."""
+        return self._core.pose(as_vector(q, self.dof, "q"))
+
+    def position(self, q) -> np.ndarray:
+        """Tip position in the base frame, (3,) (m)."""
+        return self.pose(q)[:3, 3].copy()
+
+    def jacobian(self, q) -> np.ndarray:
+        """(6, dof) geometric Jacobian: rows vx vy vz wx wy wz in the base frame,
+        reference point at the tip origin (KDL's convention)."""
+        return self._core.jacobian(as_vector(q, self.dof, "q"))
+
+    def is_planar(self, q) -> bool:
+        """True when the tip can move only in the base x-y plane at q (rows vz,
+        wx, wy of the Jacobian vanish), as for a planar arm."""
+        J = self.jacobian(q)
+        return bool(np.all(np.abs(J[[2, 3, 4]]) < 1e-12))
+
+    def __repr__(self) -> str:
+        src = f", source={self.source!r}" if self.source else ""
+        return f"Robot(base={self.base!r}, tip={self.tip!r}, dof={self.dof}{src})"
+
+
+def load_robot(name: str) -> Robot:
+    """One of the bundled arms: ``"planar5"``, ``"puma560"`` or ``"ur5"``."""
+    if name not in BUNDLED_ROBOTS:
+        raise InvalidInputError(
+            f"robot {name!r} is not bundled; choose one of {', '.join(BUNDLED_ROBOTS)}")
+    file, base, tip = BUNDLED_ROBOTS[name]
+    path = resources.files("taylorik") / "urdf" / file
+    return Robot.from_urdf(str(path), base, tip)
