@@ -74,7 +74,8 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("tip", &Robot::tip)
       .def_property_readonly("source", &Robot::source)
       .def("pose", &Robot::pose, py::arg("q"))
-      .def("jacobian", &Robot::jacobian, py::arg("q"));
+      .def("jacobian", &Robot::jacobian, py::arg("q"))
+      .def("link_positions", &Robot::link_positions, py::arg("q"));
 
   py::class_<Formula>(m, "Formula")
       .def(py::init<std::string, std::vector<double>, double>(), py::arg("name"), py::arg("c"),

@@ -1,5 +1,8 @@
 #include "taylorik/robot.hpp"
 
+#include <kdl/chainfksolverpos_recursive.hpp>
+#include <kdl/jntarray.hpp>
+
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -87,6 +90,23 @@ Jacobian Robot::jacobian(const Eigen::Ref<const Eigen::VectorXd>& q) const {
   Kinematics k(*this);
   k.update(q);
   return k.jacobian();
+}
+
+Eigen::Matrix<double, Eigen::Dynamic, 3> Robot::link_positions(
+    const Eigen::Ref<const Eigen::VectorXd>& q) const {
+  check_configuration(q);
+  const KDL::Chain& chain = data_->chain;
+  KDL::ChainFkSolverPos_recursive fk(chain);
+  KDL::JntArray jq(chain.getNrOfJoints());
+  jq.data = q;
+  Eigen::Matrix<double, Eigen::Dynamic, 3> out(chain.getNrOfSegments() + 1, 3);
+  out.row(0).setZero();
+  KDL::Frame frame;
+  for (unsigned int s = 1; s <= chain.getNrOfSegments(); ++s) {
+    fk.JntToCart(jq, frame, static_cast<int>(s));
+    for (int i = 0; i < 3; ++i) out(s, i) = frame.p(i);
+  }
+  return out;
 }
 
 }  // namespace taylorik

@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+import os
+from dataclasses import dataclass, field, fields
 
 import numpy as np
 
@@ -47,6 +48,40 @@ class Result:
     def axis_names(self) -> str:
         """The task axes as letters, e.g. ``"xy"``."""
         return "".join(AXIS_NAMES[a] for a in self.axes)
+
+    def save(self, path: str | os.PathLike) -> None:
+        """Write every array and setting to a ``.npz`` file (see :meth:`load`)."""
+        data = {f.name: getattr(self, f.name) for f in fields(self) if f.init}
+        data["axes"] = np.asarray(self.axes, dtype=np.int64)
+        data["joint_names"] = np.asarray(self.joint_names, dtype=str)
+        with open(path, "wb") as fh:  # a file object keeps numpy from appending ".npz"
+            np.savez_compressed(fh, **data)
+
+    @classmethod
+    def load(cls, path: str | os.PathLike) -> "Result":
+        """Read a Result written by :meth:`save`."""
+        with np.load(path, allow_pickle=False) as z:
+            d = {k: z[k] for k in z.files}
+        return cls(
+            t=d["t"], q=d["q"], desired=d["desired"], velocity=d["velocity"], actual=d["actual"],
+            error=d["error"], axes=tuple(int(a) for a in d["axes"]), scheme=str(d["scheme"]),
+            sigma=float(d["sigma"]), h=float(d["h"]),
+            joint_names=tuple(str(n) for n in d["joint_names"]),
+            min_singular_value=float(d["min_singular_value"]),
+            min_singular_time=float(d["min_singular_time"]))
+
+    def csv_header(self) -> list[str]:
+        """Column names of :meth:`to_csv`."""
+        names = self.joint_names or tuple(f"joint{i + 1}" for i in range(self.q.shape[1]))
+        ax = self.axis_names
+        return (["t"] + [f"q_{n}" for n in names] + [f"desired_{a}" for a in ax]
+                + [f"actual_{a}" for a in ax] + [f"error_{a}" for a in ax] + ["error_norm"])
+
+    def to_csv(self, path: str | os.PathLike) -> None:
+        """Write t (s), q (rad or m), desired, actual, error (m) and the error norm (m), a row per step."""
+        table = np.column_stack([self.t, self.q, self.desired, self.actual, self.error, self.error_norm])
+        np.savetxt(path, table, delimiter=",", header=",".join(self.csv_header()), comments="",
+                   fmt="%.17g")
 
     def __repr__(self) -> str:
         return (f"Result(scheme={self.scheme!r}, sigma={self.sigma:g}, h={self.h:g}, "

@@ -107,6 +107,11 @@ class Robot:
         reference point at the tip origin (KDL's convention)."""
         return self._core.jacobian(as_vector(q, self.dof, "q"))
 
+    def link_positions(self, q) -> np.ndarray:
+        """Origins of the base and of every link frame along the chain, (segments+1, 3) m:
+        the arm as a stick figure."""
+        return self._core.link_positions(as_vector(q, self.dof, "q"))
+
     def is_planar(self, q) -> bool:
         """True when the tip can move only in the base x-y plane at q (rows vz,
         wx, wy of the Jacobian vanish), as for a planar arm."""

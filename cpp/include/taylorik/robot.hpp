@@ -55,6 +55,11 @@ class Robot {
   /// \param[in] q joint configuration (size dof, rad or m)
   Jacobian jacobian(const Eigen::Ref<const Eigen::VectorXd>& q) const;
 
+  /// Origins of the base frame and of every segment's tip frame along the chain
+  /// ((segments+1)×3, metres, base frame): the arm as a stick figure.
+  /// \param[in] q joint configuration (size dof, rad or m)
+  Eigen::Matrix<double, Eigen::Dynamic, 3> link_positions(const Eigen::Ref<const Eigen::VectorXd>& q) const;
+
   /// Throws InvalidArgument unless q has dof finite entries.
   /// \param[in] q    joint configuration to check
   /// \param[in] name parameter name used in the message

@@ -1,0 +1,83 @@
+"""Convergence study: the maximum error over a grid of σ and its log-log slope."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import InvalidInputError
+from .planner import formula, plan
+
+__all__ = ["Convergence", "convergence", "DEFAULT_SIGMAS"]
+
+#: σ grid (s): halvings from 0.02 s, small enough to be in the asymptotic range
+#: and large enough that Taylor's error stays above the rounding floor.
+DEFAULT_SIGMAS = (0.02, 0.01, 0.005, 0.0025, 0.00125, 0.000625)
+
+
+@dataclass(frozen=True)
+class Convergence:
+    """``sigmas`` (s), ``max_errors`` (m), ``used`` (points in the fit), the fitted
+    ``slope`` and ``intercept`` of log10(error) against log10(σ), and the
+    scheme's theoretical ``order``."""
+
+    label: str
+    scheme: str
+    h: float
+    sigmas: np.ndarray
+    max_errors: np.ndarray
+    used: np.ndarray
+    slope: float
+    intercept: float
+    order: int
+    floor: float
+
+    @property
+    def excluded(self) -> np.ndarray:
+        """σ values left out of the fit because their error reached the rounding floor."""
+        return self.sigmas[~self.used]
+
+
+def rounding_floor(scale: float) -> float:
+    """Smallest error (m) a double-precision run resolves when positions are ≈ ``scale`` m.
+
+    Rounding q_k each step moves the tip by ≈ ε·scale, and the error cannot
+    settle below a few of those: runs at σ → 0 level off at 4-5 ε·scale
+    (planar arm 5e-15 m, PUMA560 6e-16 m), so 10 ε·scale is the floor."""
+    return 10 * np.finfo(float).eps * max(scale, 1.0)
+
+
+def convergence(robot, path, q0, sigmas=DEFAULT_SIGMAS, h: float = 0.15, scheme="taylor",
+                label: str = "", progress=None, **options) -> Convergence:
+    """Run ``plan`` at every σ in ``sigmas`` (s) and fit the slope of the maximum
+    error against σ on log-log axes. Points below the rounding floor, or no
+    falling by less than the square root of the expected factor (σ_i/σ_{i-1})^order
+    (the error has stopped following σ^order), are left out
+    of the fit. ``options`` go to plan(); ``progress(text)`` is called per run."""
+    sigmas = np.array(sorted((float(s) for s in sigmas), reverse=True))
+    if sigmas.size < 2 or not np.all(np.isfinite(sigmas)) or np.any(sigmas <= 0):
+        raise InvalidInputError(f"sigmas = {sigmas!r}: give at least two finite values > 0 (s)")
+    f = formula(scheme)
+    errors = np.empty_like(sigmas)
+    scale = 0.0
+    for i, s in enumerate(sigmas):
+        res = plan(robot, path, q0, sigma=s, h=h, scheme=f, **options)
+        errors[i] = res.max_error
+        scale = max(scale, float(np.abs(res.desired).max()))
+        if progress:
+            progress(f"{label or f.name}: sigma = {s:g} s, max error {errors[i]:.4e} m")
+    floor = rounding_floor(scale)
+    used = errors > floor
+    for i in range(1, len(errors)):
+        # Past the floor the error stops following σ^order: flag the first point
+        # that falls by less than the square root of the factor theory expects.
+        if errors[i] > errors[i - 1] * (sigmas[i] / sigmas[i - 1]) ** (f.order / 2):
+            used[i:] = False
+            break
+    if used.sum() >= 2:
+        slope, intercept = np.polyfit(np.log10(sigmas[used]), np.log10(errors[used]), 1)
+    else:
+        slope = intercept = float("nan")
+    return Convergence(label or f.name, f.name, float(h), sigmas, errors, used, float(slope),
+                       float(intercept), f.order, floor)

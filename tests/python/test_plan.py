@@ -1,0 +1,83 @@
+import numpy as np
+import pytest
+
+import taylorik as tk
+
+Q0_PLANAR = np.full(5, np.pi / 18)
+
+
+def run_planar(planar5, sigma, scheme, h=0.15):
+    return tk.plan(planar5, tk.paths.tricuspid(a=0.5), Q0_PLANAR, sigma=sigma, h=h, scheme=scheme)
+
+
+def test_result_shapes_and_dtypes(planar5):
+    res = run_planar(planar5, 0.01, "taylor")
+    n = 1001
+    assert res.t.shape == (n,) and res.q.shape == (n, 5)
+    for a in (res.desired, res.velocity, res.actual, res.error):
+        assert a.shape == (n, 2) and a.dtype == np.float64
+    assert res.error_norm.shape == (n,)
+    assert all(a.dtype == np.float64 for a in (res.t, res.q, res.error_norm))
+    assert isinstance(res.max_error, float)
+    assert res.axes == (0, 1) and res.axis_names == "xy"
+    np.testing.assert_array_equal(res.error, res.actual - res.desired)
+    assert res.max_error == pytest.approx(np.linalg.norm(res.error, axis=1).max(), rel=0)
+    assert res.t[-1] == pytest.approx(10.0)
+    # anchored: the path starts at the tip's start position
+    np.testing.assert_allclose(res.desired[0], planar5.position(Q0_PLANAR)[:2], atol=1e-15)
+    np.testing.assert_allclose(res.actual, [planar5.position(q)[:2] for q in res.q], atol=1e-12)
+
+
+def test_planar_magnitudes_of_the_paper(planar5):
+    assert run_planar(planar5, 0.01, "taylor").max_error < 1e-6     # paper Fig. 2: 4.85e-7 m
+    assert run_planar(planar5, 0.001, "taylor").max_error < 1e-9    # paper Fig. 3: order 1e-11
+    assert run_planar(planar5, 0.01, "euler").max_error > 1e-4      # paper Fig. 1: 8.33e-4 m
+
+
+@pytest.mark.parametrize("scheme, order", [("taylor", 4), ("euler", 2)])
+def test_error_falls_as_sigma_to_the_order(planar5, scheme, order):
+    ratio = run_planar(planar5, 0.005, scheme).max_error / run_planar(planar5, 0.0025, scheme).max_error
+    # 2^order when sigma halves; the next term of the expansion shifts the
+    # measured slope a little: accept order ± 0.3.
+    assert 2 ** (order - 0.3) < ratio < 2 ** (order + 0.3)
+
+
+def reference_eq8(robot, desired, velocity, q0, sigma, h, axes):
+    """Paper Eqs. 9 and 8 in plain numpy with numpy's SVD pseudo-inverse."""
+    c = [5 / 24, 1 / 2, 1 / 4, 1 / 6, -1 / 8]
+    q = [np.asarray(q0, float)]
+    for k in range(len(desired) - 1):
+        Jp = np.linalg.pinv(robot.jacobian(q[k])[list(axes)])
+        e = robot.position(q[k])[list(axes)] - desired[k]
+        if k < 4:
+            q.append(q[k] + Jp @ (sigma * velocity[k] - h * e))
+        else:
+            q.append(sum(c[j] * q[k - j] for j in range(5)) + Jp @ (2 * sigma * velocity[k] - h * e))
+    return np.array(q)
+
+
+@pytest.mark.parametrize("name, path, q0, h", [
+    ("planar5", tk.paths.tricuspid(0.5), Q0_PLANAR, 0.15),
+    ("puma560", tk.paths.astroid(0.15), np.zeros(6), 0.2),
+])
+def test_matches_a_plain_numpy_eq8(name, path, q0, h):
+    robot = tk.load_robot(name)
+    res = tk.plan(robot, path, q0, sigma=0.01, h=h, duration=2.0)
+    ref = reference_eq8(robot, res.desired, res.velocity, q0, 0.01, h, res.axes)
+    # Two least-norm solvers on a well-conditioned system agree to rounding; 200 stable steps.
+    np.testing.assert_allclose(res.q, ref, atol=1e-11, rtol=0)
+
+
+def test_puma_table1_cell_within_a_small_factor(puma560):
+    res = tk.plan(puma560, tk.paths.astroid(a=0.15), np.zeros(6), sigma=0.01, h=0.1)
+    assert res.axes == (0, 1, 2)
+    assert 0.5 < res.max_error / 2.0870e-7 < 2  # paper Table 1, sigma = 0.01, h = 0.1
+
+
+def test_duration_axes_and_unanchored(planar5):
+    res = tk.plan(planar5, tk.paths.circle(0.5), Q0_PLANAR, sigma=0.01, h=0.1, duration=1.0,
+                  axes="xy", anchor=False)
+    assert res.t.shape == (101,)
+    np.testing.assert_allclose(res.desired[0], [0.5, 0.0])
+    # the tip starts off the path: the feedback h pulls the error down
+    assert res.error_norm[-1] < res.error_norm[0]

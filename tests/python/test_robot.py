@@ -1,0 +1,93 @@
+import numpy as np
+import pytest
+
+import taylorik as tk
+
+
+def fd_jacobian(robot, q, eps=1e-6):
+    """Central differences of pose(q): dp/dq_i and vee(dR/dq_i Rᵀ)."""
+    J = np.empty((6, robot.dof))
+    R = robot.pose(q)[:3, :3]
+    for i in range(robot.dof):
+        dq = np.zeros(robot.dof)
+        dq[i] = eps
+        Tp, Tm = robot.pose(q + dq), robot.pose(q - dq)
+        J[:3, i] = (Tp[:3, 3] - Tm[:3, 3]) / (2 * eps)
+        W = (Tp[:3, :3] - Tm[:3, :3]) / (2 * eps) @ R.T
+        J[3:, i] = W[2, 1], W[0, 2], W[1, 0]
+    return J
+
+
+def dh(a, d, alpha, theta):
+    ct, st, ca, sa = np.cos(theta), np.sin(theta), np.cos(alpha), np.sin(alpha)
+    return np.array([[ct, -st * ca, st * sa, a * ct],
+                     [st, ct * ca, -ct * sa, a * st],
+                     [0, sa, ca, d],
+                     [0, 0, 0, 1]])
+
+
+@pytest.mark.parametrize("name", ["planar5", "puma560", "ur5"])
+def test_bundled_jacobian_matches_central_differences(name, rng):
+    robot = tk.load_robot(name)
+    for _ in range(10):
+        q = rng.uniform(-np.pi, np.pi, robot.dof)
+        # ε = 1e-6: truncation ≈ ε² ≈ 1e-12, rounding ≈ 1e-16·reach/ε ≤ 1e-9.
+        np.testing.assert_allclose(robot.jacobian(q), fd_jacobian(robot, q), atol=1e-8, rtol=0)
+
+
+def test_features_urdf_loads_with_fixed_continuous_prismatic_and_absent_meshes(features_urdf, rng):
+    robot = tk.Robot.from_urdf(features_urdf, base="world", tip="tool0")
+    assert robot.joint_names == ("j1", "j2", "j3", "j4")
+    assert robot.source == str(features_urdf)
+    assert np.isneginf(robot.lower[1]) and np.isposinf(robot.upper[1])
+    for _ in range(10):
+        q = rng.uniform(-1, 1, robot.dof)
+        np.testing.assert_allclose(robot.jacobian(q), fd_jacobian(robot, q), atol=1e-8, rtol=0)
+
+
+def test_robot_from_xml_string(features_urdf):
+    robot = tk.Robot.from_urdf(features_urdf.read_text(), base="world", tip="tool0")
+    assert robot.source is None and robot.dof == 4
+
+
+@pytest.mark.parametrize("name, a, d, alpha", [
+    ("puma560", [0, 0.4318, 0.0203, 0, 0, 0], [0, 0, 0.15005, 0.4318, 0, 0],
+     [np.pi / 2, 0, -np.pi / 2, np.pi / 2, -np.pi / 2, 0]),
+    ("ur5", [0, -0.425, -0.39225, 0, 0, 0], [0.089159, 0, 0, 0.10915, 0.09465, 0.0823],
+     [np.pi / 2, 0, 0, np.pi / 2, -np.pi / 2, 0]),
+])
+def test_pose_is_the_standard_dh_product(name, a, d, alpha, rng):
+    robot = tk.load_robot(name)
+    for _ in range(10):
+        q = rng.uniform(-np.pi, np.pi, 6)
+        T = np.eye(4)
+        for i in range(6):
+            T = T @ dh(a[i], d[i], alpha[i], q[i])
+        np.testing.assert_allclose(robot.pose(q), T, atol=1e-12, rtol=0)  # rounding only
+        np.testing.assert_allclose(robot.position(q), T[:3, 3], atol=1e-12, rtol=0)
+
+
+def test_shapes_dtypes_and_metadata(planar5):
+    q = np.zeros(5)
+    assert planar5.pose(q).shape == (4, 4) and planar5.pose(q).dtype == np.float64
+    assert planar5.position(q).shape == (3,)
+    assert planar5.jacobian(q).shape == (6, 5)
+    np.testing.assert_allclose(planar5.position(q), [5, 0, 0], atol=1e-15)
+    assert planar5.base == "base_link" and planar5.tip == "tool0"
+    assert planar5.source.endswith("planar5.urdf")
+    assert planar5.is_planar(np.full(5, 0.3))
+    assert not tk.load_robot("puma560").is_planar(np.zeros(6))
+    assert planar5.pose([0, 0, 0, 0, 0]).shape == (4, 4)  # lists of ints are fine
+
+
+def test_formula_coefficients_meet_the_taylor_conditions():
+    for name, order in [("euler", 2), ("taylor", 4)]:
+        f = tk.formula(name)
+        j = np.arange(f.steps)
+        c = np.array(f.c)
+        conditions = [np.sum(c * (-j) ** r) + (f.b if r == 1 else 0) for r in range(order + 1)]
+        np.testing.assert_allclose(conditions[:order], 1.0, atol=1e-14)  # exact rationals, rounding
+        assert abs(conditions[order] - 1.0) > 0.5
+        assert f.order == order
+    assert tk.formula("taylor").convergent_h[1] == pytest.approx(2 / 3, abs=1e-12)
+    assert tk.formula("euler").convergent_h[1] == pytest.approx(2, abs=1e-12)
