@@ -7,10 +7,13 @@
 
 namespace taylorik {
 
-// KDL solvers keep a reference to the chain; the Robot held beside them owns it.
+// KDL::Joint caches its last pose in mutable members, so a chain evaluated
+// from two threads races. Each Kinematics therefore works on its own copy of
+// the Robot's chain, which its solvers (holding references) are built on.
 struct Kinematics::Solvers {
-  explicit Solvers(const KDL::Chain& chain)
-      : fk(chain), jac(chain), q(chain.getNrOfJoints()), J(chain.getNrOfJoints()) {}
+  explicit Solvers(const KDL::Chain& shared)
+      : chain(shared), fk(chain), jac(chain), q(chain.getNrOfJoints()), J(chain.getNrOfJoints()) {}
+  KDL::Chain chain;
   KDL::ChainFkSolverPos_recursive fk;
   KDL::ChainJntToJacSolver jac;
   KDL::JntArray q;

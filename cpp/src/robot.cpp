@@ -4,6 +4,7 @@
 #include <kdl/jntarray.hpp>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -37,8 +38,12 @@ Robot Robot::from_urdf_string(const std::string& xml, const std::string& base,
 
 Robot Robot::from_urdf_file(const std::string& path, const std::string& base,
                             const std::string& tip) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    throw UrdfFileNotFound("URDF file '" + path + "' does not exist or is not a regular file");
+  }
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw UrdfFileNotFound("URDF file '" + path + "' does not exist or cannot be read");
+  if (!in) throw UrdfFileNotFound("URDF file '" + path + "' cannot be read");
   std::ostringstream xml;
   xml << in.rdbuf();
   auto d = [&] {
@@ -95,7 +100,7 @@ Jacobian Robot::jacobian(const Eigen::Ref<const Eigen::VectorXd>& q) const {
 Eigen::Matrix<double, Eigen::Dynamic, 3> Robot::link_positions(
     const Eigen::Ref<const Eigen::VectorXd>& q) const {
   check_configuration(q);
-  const KDL::Chain& chain = data_->chain;
+  const KDL::Chain chain = data_->chain;  // a copy: KDL joints cache poses (see kinematics.cpp)
   KDL::ChainFkSolverPos_recursive fk(chain);
   KDL::JntArray jq(chain.getNrOfJoints());
   jq.data = q;

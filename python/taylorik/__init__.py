@@ -7,7 +7,7 @@ The pseudo-inverse scheme discretised by Euler (error O(σ²)) and by the
 from . import paths
 from .errors import (DivergenceError, InvalidInputError, SingularityError, TaylorIKError,
                      URDFError, URDFNotFoundError)
-from .planner import Formula, formula, plan
+from .planner import Formula, formula, plan, plan_samples
 from .result import Result
 from .robot import BUNDLED_ROBOTS, Robot, load_robot
 
@@ -28,4 +28,5 @@ __all__ = [
     "load_robot",
     "paths",
     "plan",
+    "plan_samples",
 ]

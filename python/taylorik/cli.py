@@ -100,6 +100,9 @@ def cmd_plan(args) -> int:
     res.save(out / "result.npz")
     plots.motion(res, robot).savefig(out / "motion.png", dpi=110)
     plots.error(res).savefig(out / "error.png", dpi=110)
+    for joint, (first, last, excess) in res.limit_violations.items():
+        print(f"warning: joint {joint} leaves its URDF limits from t = {first:g} s to t = {last:g} s "
+              f"(by up to {excess:.4g} rad or m)", file=sys.stderr)
     print(f"{res!r}")
     print(f"max error {res.max_error:.4e} m over {len(res.t) - 1} steps; wrote {out}/trajectory.csv, "
           f"result.npz, motion.png, error.png")

@@ -12,7 +12,7 @@ from .paths import Path
 from .result import Result
 from .robot import Robot, as_vector
 
-__all__ = ["plan", "Formula", "formula", "parse_axes"]
+__all__ = ["plan", "plan_samples", "Formula", "formula", "parse_axes"]
 
 Formula = _core.Formula
 
@@ -28,7 +28,10 @@ def formula(scheme) -> Formula:
 
 def parse_axes(axes) -> tuple[int, ...]:
     """Task axes from ``"xy"``, ``("x", "z")`` or ``(0, 1, 2)`` to a tuple of 0/1/2."""
-    items = list(axes) if not isinstance(axes, int) else [axes]
+    try:
+        items = [axes] if isinstance(axes, (int, np.integer)) else list(axes)
+    except TypeError:
+        raise InvalidInputError(f"axes = {axes!r}: give 1 to 3 distinct axes out of x, y, z") from None
     out = []
     for a in items:
         if isinstance(a, str) and a.lower() in ("x", "y", "z"):
@@ -42,13 +45,16 @@ def parse_axes(axes) -> tuple[int, ...]:
     return tuple(out)
 
 
-def _positive(value, name: str, unit: str) -> float:
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise InvalidInputError(f"{name} must be a number ({unit}), not {value!r}") from None
-    if not (np.isfinite(v) and v > 0):
-        raise InvalidInputError(f"{name} = {value} {unit}: must be finite and > 0")
+def _number(value, name: str, unit: str, *, positive: bool = False, minimum: float | None = None) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise InvalidInputError(f"{name} must be a real number ({unit}), not {value!r}")
+    v = float(value)
+    if not np.isfinite(v):
+        raise InvalidInputError(f"{name} = {value} {unit}: must be finite")
+    if positive and not v > 0:
+        raise InvalidInputError(f"{name} = {value} {unit}: must be > 0")
+    if minimum is not None and v < minimum:
+        raise InvalidInputError(f"{name} = {value} {unit}: must be >= {minimum}")
     return v
 
 
@@ -59,10 +65,86 @@ def _available_bytes() -> float:
         return float("inf")
 
 
+def _check_memory(rows: float, dof: int, m: int, what: str) -> None:
+    # q, actual and error in the core, desired and velocity (and t) on this side
+    need = rows * (dof + 4 * m + 2) * 8.0
+    have = _available_bytes()
+    if need > have:
+        raise InvalidInputError(
+            f"{what} gives {rows:.4g} samples, which would need about {need / 2**30:.4g} GiB, "
+            f"more than this machine's {have / 2**30:.4g} GiB: raise sigma or shorten the duration")
+
+
+def _samples(array, name: str, rows: int | None, m: int) -> np.ndarray:
+    try:
+        a = np.asarray(array, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise InvalidInputError(f"{name} must be an array of numbers: {exc}") from None
+    if a.ndim != 2 or a.shape[1] != m or (rows is not None and a.shape[0] != rows):
+        want = f"({rows if rows is not None else 'N+1'}, {m})"
+        raise InvalidInputError(f"{name} has shape {a.shape}; expected {want}: a row per sample, "
+                                f"a column per task axis")
+    if not np.all(np.isfinite(a)):
+        row = int(np.flatnonzero(~np.all(np.isfinite(a), axis=1))[0])
+        raise InvalidInputError(f"{name} row {row} (t = {row} sigma) has a non-finite entry")
+    return np.ascontiguousarray(a)
+
+
+def plan_samples(robot: Robot, desired, velocity, q0, sigma: float, h: float = 0.2,
+                 scheme="taylor", *, axes=("x", "y", "z"), damping: float = 0.0,
+                 singular_threshold: float = 1e-4, check_h: bool = True,
+                 max_error_growth: float = 1.0, max_joint_step: float = np.pi) -> Result:
+    """Run the recurrence on a sampled path: ``desired`` p_k (m) and ``velocity``
+    ṗ_k (m/s), both (N+1, m) with row k at time kσ and a column per task axis.
+    Other arguments as in :func:`plan`."""
+    if not isinstance(robot, Robot):
+        raise InvalidInputError(f"robot must be a taylorik.Robot, not {type(robot).__name__}")
+    f = formula(scheme)
+    axes = parse_axes(axes)
+    q0 = as_vector(q0, robot.dof, "q0")
+    sigma = _number(sigma, "sigma", "s", positive=True)
+    h = _number(h, "h", "")
+    lo, hi = f.convergent_h
+    if check_h and not lo < h < hi:
+        raise InvalidInputError(f"h = {h}: formula '{f.name}' converges only for {lo:g} < h < {hi:.6g} "
+                                f"(pass check_h=False to run it anyway)")
+    damping = _number(damping, "damping", "m", minimum=0.0)
+    singular_threshold = _number(singular_threshold, "singular_threshold", "m/rad", minimum=0.0)
+    max_error_growth = _number(max_error_growth, "max_error_growth", "m", positive=True)
+    max_joint_step = _number(max_joint_step, "max_joint_step", "rad or m", positive=True)
+    desired = _samples(desired, "desired", None, len(axes))
+    velocity = _samples(velocity, "velocity", desired.shape[0], len(axes))
+    if desired.shape[0] < f.steps + 1:
+        raise InvalidInputError(
+            f"desired has {desired.shape[0]} samples; formula '{f.name}' needs at least {f.steps + 1} "
+            f"(its {f.steps - 1} Euler start-up steps and one of its own): lengthen the duration "
+            f"or shorten sigma")
+    rows = desired.shape[0]
+    t = np.arange(rows, dtype=np.float64) * sigma
+
+    def wrap(arrays) -> Result:
+        n = arrays["q"].shape[0]
+        return Result(
+            t=t[:n], q=arrays["q"], desired=desired[:n], velocity=velocity[:n],
+            actual=arrays["actual"], error=arrays["error"], axes=axes, scheme=f.name,
+            sigma=sigma, h=h, joint_names=robot.joint_names,
+            min_singular_value=float(arrays["min_singular_value"]),
+            min_singular_time=float(arrays["min_singular_step"]) * sigma,
+            lower=robot.lower, upper=robot.upper)
+
+    try:
+        arrays = _core.plan(robot._core, desired, velocity, q0, f, sigma, h, list(axes), damping,
+                            singular_threshold, bool(check_h), max_error_growth, max_joint_step)
+    except DivergenceError as exc:
+        exc.partial = wrap(exc.partial_arrays)
+        del exc.partial_arrays
+        raise
+    return wrap(arrays)
+
+
 def plan(robot: Robot, path: Path, q0, sigma: float = 0.01, h: float = 0.2,
          scheme="taylor", *, axes=None, duration: float | None = None, anchor: bool = True,
-         damping: float = 0.0, singular_threshold: float = 1e-4, check_h: bool = True,
-         max_error_growth: float = 1.0, max_joint_step: float = np.pi) -> Result:
+         **options) -> Result:
     """Plan a joint trajectory that makes the tip of ``robot`` follow ``path``.
 
     Runs q_{k+1} = Σ c_j q_{k−j} + J⁺(q_k)(b σ ṗ_k − h e_k) (paper Eq. 8 for
@@ -73,64 +155,36 @@ def plan(robot: Robot, path: Path, q0, sigma: float = 0.01, h: float = 0.2,
     axes: task rows, e.g. "xy" (default "xy" for a planar arm, else "xyz").
     duration: time span (s), default the path's period. anchor: shift the path
     so it starts at the tip's position at q0 (else the path's own coordinates).
-    damping: λ (m) > 0 for damped least squares through singularities.
-    singular_threshold: smallest singular value (m/rad) at which an undamped run stops.
-    check_h: refuse an h outside the formula's convergence interval.
-    max_error_growth (m), max_joint_step (rad or m): divergence guards.
+    options (see :func:`plan_samples`): damping λ (m) > 0 for damped least
+    squares through singularities; singular_threshold (m/rad) at which an
+    undamped run stops; check_h=False to allow a non-convergent h;
+    max_error_growth (m) and max_joint_step (rad or m), the divergence guards.
     """
     if not isinstance(robot, Robot):
         raise InvalidInputError(f"robot must be a taylorik.Robot, not {type(robot).__name__}")
     if not isinstance(path, Path):
         raise InvalidInputError(f"path must be a taylorik.paths.Path, not {type(path).__name__}")
-    f = formula(scheme)
     q0 = as_vector(q0, robot.dof, "q0")
-    sigma = _positive(sigma, "sigma", "s")
-    duration = path.period if duration is None else _positive(duration, "duration", "s")
+    sigma = _number(sigma, "sigma", "s", positive=True)
+    duration = path.period if duration is None else _number(duration, "duration", "s", positive=True)
     axes = parse_axes(("x", "y") if robot.is_planar(q0) else ("x", "y", "z")) if axes is None \
         else parse_axes(axes)
-    m = len(axes)
-
-    steps = duration / sigma
-    if steps > 1e12:
+    f = formula(scheme)
+    steps = np.floor(duration / sigma + 1e-9)
+    _check_memory(steps + 1, robot.dof, len(axes), f"duration = {duration} s with sigma = {sigma} s")
+    if steps < f.steps:
         raise InvalidInputError(
-            f"duration / sigma = {steps:.3g} steps is too many: raise sigma or shorten the duration")
-    n_steps = int(np.floor(steps + 1e-9))
-    if n_steps < f.steps:
-        raise InvalidInputError(
-            f"duration = {duration} s with sigma = {sigma} s gives {n_steps} steps; formula "
+            f"duration = {duration} s with sigma = {sigma} s gives {int(steps)} steps; formula "
             f"'{f.name}' needs at least {f.steps} (its {f.steps - 1} Euler start-up steps and one "
             f"of its own): lengthen the duration or shorten sigma")
-    rows = n_steps + 1
-    need = rows * (robot.dof + 4 * m + 2) * 8.0
-    if need > _available_bytes():
-        raise InvalidInputError(
-            f"duration = {duration} s with sigma = {sigma} s needs {rows} rows, about "
-            f"{need / 2**30:.3g} GiB, more than this machine's {_available_bytes() / 2**30:.3g} GiB: "
-            f"raise sigma or shorten the duration")
 
-    t = np.arange(rows, dtype=np.float64) * sigma
-    position = path.position(t)
-    velocity = path.velocity(t)
+    t = np.arange(int(steps) + 1, dtype=np.float64) * sigma
+    position, velocity = path.position(t), path.velocity(t)
+    for name, a in (("position", position), ("velocity", velocity)):
+        if not (isinstance(a, np.ndarray) and a.shape == (t.size, 3)):
+            raise InvalidInputError(f"path {path.name!r}: its {name} gave shape "
+                                    f"{getattr(a, 'shape', type(a).__name__)}, expected ({t.size}, 3)")
     if anchor:
         position = position + (robot.position(q0) - path.shape(np.zeros(1))[0])
-    desired = np.ascontiguousarray(position[:, axes])
-    velocity = np.ascontiguousarray(velocity[:, axes])
-
-    def wrap(arrays, n_rows):
-        return Result(
-            t=t[:n_rows], q=arrays["q"], desired=desired[:n_rows], velocity=velocity[:n_rows],
-            actual=arrays["actual"], error=arrays["error"], axes=axes, scheme=f.name,
-            sigma=sigma, h=float(h), joint_names=robot.joint_names,
-            min_singular_value=float(arrays["min_singular_value"]),
-            min_singular_time=float(arrays["min_singular_step"]) * sigma)
-
-    try:
-        arrays = _core.plan(robot._core, desired, velocity, q0, f, sigma, float(h), list(axes),
-                            float(damping), float(singular_threshold), bool(check_h),
-                            float(max_error_growth), float(max_joint_step))
-    except DivergenceError as exc:
-        part = exc.partial_arrays
-        exc.partial = wrap(part, part["q"].shape[0])
-        del exc.partial_arrays
-        raise
-    return wrap(arrays, rows)
+    return plan_samples(robot, position[:, axes], velocity[:, axes], q0, sigma, h, f, axes=axes,
+                        **options)

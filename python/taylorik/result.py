@@ -20,7 +20,8 @@ class Result:
     - ``desired``, ``velocity``, ``actual``, ``error`` (N+1, m) in m, m/s, m, m,
       on the task ``axes``; ``error = actual − desired``;
     - ``error_norm`` (N+1,) m and ``max_error`` (its maximum) m;
-    - ``min_singular_value`` (m/rad) of the task Jacobian met, at ``min_singular_time`` (s).
+    - ``min_singular_value`` (m/rad) of the task Jacobian met, at ``min_singular_time`` (s);
+    - ``lower``, ``upper`` (dof,): the robot's joint limits, for :attr:`limit_violations`.
     """
 
     t: np.ndarray
@@ -36,6 +37,8 @@ class Result:
     joint_names: tuple[str, ...] = ()
     min_singular_value: float = float("inf")
     min_singular_time: float = 0.0
+    lower: np.ndarray | None = None
+    upper: np.ndarray | None = None
     error_norm: np.ndarray = field(init=False, repr=False)
     max_error: float = field(init=False)
 
@@ -43,6 +46,21 @@ class Result:
         norm = np.linalg.norm(self.error, axis=1)
         object.__setattr__(self, "error_norm", norm)
         object.__setattr__(self, "max_error", float(norm.max()) if norm.size else float("nan"))
+
+    @property
+    def limit_violations(self) -> dict[str, tuple[float, float, float]]:
+        """Joints whose trajectory leaves the URDF limits: name -> (first time (s),
+        last time (s), largest excess (rad or m)). Empty when all stay inside."""
+        if self.lower is None or self.upper is None:
+            return {}
+        excess = np.maximum(self.lower - self.q, self.q - self.upper)
+        out = {}
+        names = self.joint_names or tuple(f"joint{i + 1}" for i in range(self.q.shape[1]))
+        for j, name in enumerate(names):
+            bad = np.flatnonzero(excess[:, j] > 0)
+            if bad.size:
+                out[name] = (float(self.t[bad[0]]), float(self.t[bad[-1]]), float(excess[bad, j].max()))
+        return out
 
     @property
     def axis_names(self) -> str:
@@ -54,6 +72,9 @@ class Result:
         data = {f.name: getattr(self, f.name) for f in fields(self) if f.init}
         data["axes"] = np.asarray(self.axes, dtype=np.int64)
         data["joint_names"] = np.asarray(self.joint_names, dtype=str)
+        for name in ("lower", "upper"):
+            if data[name] is None:
+                del data[name]
         with open(path, "wb") as fh:  # a file object keeps numpy from appending ".npz"
             np.savez_compressed(fh, **data)
 
@@ -68,7 +89,8 @@ class Result:
             sigma=float(d["sigma"]), h=float(d["h"]),
             joint_names=tuple(str(n) for n in d["joint_names"]),
             min_singular_value=float(d["min_singular_value"]),
-            min_singular_time=float(d["min_singular_time"]))
+            min_singular_time=float(d["min_singular_time"]),
+            lower=d.get("lower"), upper=d.get("upper"))
 
     def csv_header(self) -> list[str]:
         """Column names of :meth:`to_csv`."""

@@ -22,6 +22,8 @@ BUNDLED_ROBOTS = {
 
 def as_vector(value, size: int, name: str) -> np.ndarray:
     """``value`` as a finite float64 vector of length ``size``; InvalidInputError naming ``name`` if not."""
+    if np.iscomplexobj(value):
+        raise InvalidInputError(f"{name} must be real numbers (rad or m), not complex")
     try:
         v = np.asarray(value, dtype=np.float64)
     except (TypeError, ValueError) as exc:

@@ -2,6 +2,7 @@
 
 #include <Eigen/QR>
 #include <cmath>
+#include <thread>
 
 #include "taylorik/planner.hpp"
 
@@ -139,4 +140,21 @@ TEST(Planner, StopsAtASingularityUnlessDamped) {
   EXPECT_TRUE(res.q.allFinite());
   EXPECT_LT(res.min_singular_value, 1e-12);
   EXPECT_EQ(res.min_singular_step, 0);
+}
+
+TEST(Planner, OneRobotSharedByThreadsGivesIdenticalRuns) {
+  // KDL joints cache poses in mutable members; each run must work on its own copy.
+  const Robot r = planar5();
+  const Eigen::VectorXd q0 = Eigen::VectorXd::Constant(5, M_PI / 18);
+  const Task task = tricuspid(r, q0, 0.001);
+  const auto ref = taylorik::plan(r, task.p, task.pdot, q0, options("taylor", 0.001, 0.15)).q;
+  std::vector<RowMatrix> out(4);
+  std::vector<std::thread> threads;
+  for (int i = 0; i < 4; ++i) {
+    threads.emplace_back([&, i] {
+      out[i] = taylorik::plan(r, task.p, task.pdot, q0, options("taylor", 0.001, 0.15)).q;
+    });
+  }
+  for (auto& t : threads) t.join();
+  for (const auto& q : out) EXPECT_EQ(q, ref);
 }

@@ -118,3 +118,7 @@ TEST(Urdf, BadInputsThrowNamedErrors) {
   EXPECT_THROW(Robot(Robot::from_urdf_file(kFeatures, "world", "tool0")).pose(Eigen::VectorXd::Zero(3)),
                taylorik::InvalidArgument);
 }
+
+TEST(Urdf, DirectoryIsNotAUrdfFile) {
+  EXPECT_THROW(Robot::from_urdf_file(TAYLORIK_TEST_DATA_DIR, "a", "b"), taylorik::UrdfFileNotFound);
+}

@@ -10,8 +10,8 @@ namespace taylorik {
 
 /// Evaluates a Robot's tip frame and Jacobian, allocating nothing per call.
 ///
-/// Holds KDL solvers and their buffers, so it is not thread-safe: use one per
-/// thread (the planner makes one per run). It keeps the Robot alive.
+/// Holds a copy of the chain, KDL solvers and their buffers, so it is not
+/// thread-safe: use one per thread (the planner makes one per run).
 class Kinematics {
  public:
   explicit Kinematics(const Robot& robot);

@@ -1,0 +1,274 @@
+"""Every bad input gets a TaylorIKError naming the parameter; runs stop cleanly."""
+
+import threading
+
+import numpy as np
+import pytest
+
+import taylorik as tk
+
+Q0 = np.full(5, np.pi / 18)
+
+
+def urdf(body: str) -> str:
+    return f'<?xml version="1.0"?><robot name="t">{body}</robot>'
+
+
+ONE_JOINT = ('<link name="a"/><link name="b"/><joint name="j" type="{type}"><parent link="a"/>'
+             '<child link="b"/><axis xyz="0 0 1"/>{extra}</joint>')
+
+
+# ---- URDF ------------------------------------------------------------------
+
+def test_missing_file_is_file_not_found_with_the_path(tmp_path):
+    missing = tmp_path / "nope.urdf"
+    with pytest.raises(FileNotFoundError, match="nope.urdf") as info:
+        tk.Robot.from_urdf(missing, "a", "b")
+    assert isinstance(info.value, tk.URDFNotFoundError) and isinstance(info.value, ValueError)
+    with pytest.raises(tk.URDFNotFoundError, match="not a regular file"):
+        tk.Robot.from_urdf(tmp_path, "a", "b")
+
+
+@pytest.mark.parametrize("text, match", [
+    ("<robot", "urdfdom rejected"),                                         # not XML
+    ("<html><body/></html>", "urdfdom rejected"),                         # XML, not a URDF
+    (urdf('<link name="a"/><link name="a"/>'), "urdfdom rejected"),       # duplicate link
+    (urdf(ONE_JOINT.format(type="revolute", extra="")), "limits"),         # urdfdom's own reason
+])
+def test_unreadable_urdf_passes_urdfdoms_message_on(text, match):
+    with pytest.raises(tk.URDFError, match=match):
+        tk.Robot.from_urdf(text, "a", "b")
+
+
+def test_not_xml_file(tmp_path):
+    f = tmp_path / "arm.urdf"
+    f.write_bytes(b"\x00\xff binary junk")
+    with pytest.raises(tk.URDFError, match="arm.urdf"):
+        tk.Robot.from_urdf(f, "a", "b")
+
+
+def test_unknown_links_list_what_exists(features_urdf):
+    with pytest.raises(tk.URDFError, match=r"base link 'bse' is not in the URDF; its links are: base_link, camera"):
+        tk.Robot.from_urdf(features_urdf, "bse", "tool0")
+    with pytest.raises(tk.URDFError, match="tip link 'tool9'"):
+        tk.Robot.from_urdf(features_urdf, "world", "tool9")
+
+
+@pytest.mark.parametrize("base, tip, match", [
+    ("tool0", "world", "not below base"),
+    ("l2", "l1", "not below base"),
+    ("base_link", "camera", "no movable joint"),
+    ("l4", "l4", "no movable joint"),
+    ("world", "finger", "mimic"),
+    ("world", "free_body", "floating joints are not supported"),
+])
+def test_unusable_chains(features_urdf, base, tip, match):
+    with pytest.raises(tk.URDFError, match=match):
+        tk.Robot.from_urdf(features_urdf, base, tip)
+
+
+def test_planar_joint_is_rejected():
+    text = urdf(ONE_JOINT.format(type="planar", extra=""))
+    with pytest.raises(tk.URDFError, match="planar joints are not supported"):
+        tk.Robot.from_urdf(text, "a", "b")
+
+
+def test_root_inertia_and_warnings_load_quietly(features_urdf, capfd):
+    robot = tk.Robot.from_urdf(features_urdf, "world", "tool0")
+    with pytest.raises(tk.URDFError):
+        tk.Robot.from_urdf("<robot", "a", "b")
+    out, err = capfd.readouterr()   # file-descriptor level: C++ output would show here
+    assert robot.dof == 4 and out == "" and err == ""
+
+
+def test_urdf_argument_types():
+    with pytest.raises(tk.InvalidInputError, match="urdf must be"):
+        tk.Robot.from_urdf(42, "a", "b")
+    with pytest.raises(tk.InvalidInputError, match="base must be a link name"):
+        tk.Robot.from_urdf("<robot/>", None, "b")
+    with pytest.raises(tk.InvalidInputError, match="'kuka' is not bundled"):
+        tk.load_robot("kuka")
+
+
+# ---- configurations -----------------------------------------------------------
+
+@pytest.mark.parametrize("q, match", [
+    (np.zeros(4), r"q has shape \(4,\); expected \(5,\).*dof = 5"),
+    (np.zeros((5, 1)), r"q has shape \(5, 1\)"),
+    ([0, 0, np.nan, 0, 0], r"q\[2\] is nan"),
+    ([0, 0, 0, np.inf, 0], r"q\[3\] is inf"),
+    (["a", 0, 0, 0, 0], "q must be a sequence of 5 numbers"),
+    (np.zeros(5, dtype=complex), "not complex"),
+    (None, r"q has shape \(\)"),
+])
+def test_bad_configurations(planar5, q, match):
+    with pytest.raises(tk.InvalidInputError, match=match):
+        planar5.pose(q)
+
+
+def test_lists_and_ints_are_fine(planar5):
+    np.testing.assert_allclose(planar5.position([0, 0, 0, 0, 0]), [5, 0, 0], atol=1e-15)
+
+
+# ---- plan arguments -------------------------------------------------------------
+
+def bad_plan(planar5, **kw):
+    args = dict(robot=planar5, path=tk.paths.tricuspid(0.5), q0=Q0, sigma=0.01, h=0.15)
+    args.update(kw)
+    return tk.plan(**args)
+
+
+@pytest.mark.parametrize("kw, match", [
+    (dict(sigma=0), "sigma = 0 s: must be > 0"),
+    (dict(sigma=-0.1), "sigma = -0.1 s: must be > 0"),
+    (dict(sigma=np.nan), "sigma = nan s: must be finite"),
+    (dict(sigma=np.inf), "sigma = inf s: must be finite"),
+    (dict(sigma="0.01"), "sigma must be a real number"),
+    (dict(sigma=1.0, duration=3.0), "gives 3 steps; formula 'taylor' needs at least 5"),
+    (dict(sigma=1e-15), r"would need about .* GiB, more than this machine's"),
+    (dict(h=0.7), r"h = 0.7: formula 'taylor' converges only for 0 < h < 0.666667"),
+    (dict(h=0.0), "converges only for 0 < h"),
+    (dict(h=2.5, scheme="euler"), "formula 'euler' converges only for 0 < h < 2"),
+    (dict(h=np.nan), "h = nan : must be finite"),
+    (dict(scheme="rk4"), "formula 'rk4' is unknown; the built-in ones are 'euler', 'taylor'"),
+    (dict(scheme=3), "scheme must be"),
+    (dict(q0=np.zeros(6)), r"q0 has shape \(6,\); expected \(5,\)"),
+    (dict(axes="xq"), "axes entry 'q' is not one of"),
+    (dict(axes="xx"), "distinct"),
+    (dict(axes=""), "distinct"),
+    (dict(duration=-1.0), "duration = -1.0 s: must be > 0"),
+    (dict(damping=-0.1), "damping = -0.1 m: must be >= 0"),
+    (dict(singular_threshold=np.nan), "singular_threshold = nan"),
+    (dict(robot="planar5"), "robot must be a taylorik.Robot"),
+    (dict(path=lambda t: t), "path must be a taylorik.paths.Path"),
+])
+def test_bad_plan_arguments(planar5, kw, match):
+    with pytest.raises(tk.InvalidInputError, match=match):
+        bad_plan(planar5, **kw)
+
+
+def test_h_outside_the_interval_runs_when_opted_out(planar5):
+    with pytest.raises(tk.DivergenceError):
+        bad_plan(planar5, h=0.9, check_h=False)
+
+
+def test_bad_path_values(planar5):
+    nan_path = tk.paths.Path("nan", lambda p: np.full((p.size, 3), np.nan), lambda p: np.zeros((p.size, 3)))
+    with pytest.raises(tk.InvalidInputError, match="desired row 0 .* non-finite"):
+        bad_plan(planar5, path=nan_path)
+    flat = tk.paths.Path("flat", lambda p: np.zeros((p.size, 2)), lambda p: np.zeros((p.size, 2)))
+    with pytest.raises(tk.InvalidInputError, match=r"path 'flat': its position gave shape \(1001, 2\)"):
+        bad_plan(planar5, path=flat)
+    with pytest.raises(tk.InvalidInputError, match="period = 0 s"):
+        tk.paths.circle(0.1, period=0)
+    with pytest.raises(tk.InvalidInputError, match="a = -1 m"):
+        tk.paths.astroid(-1)
+
+
+@pytest.mark.parametrize("desired, velocity, axes, match", [
+    (np.zeros((100, 2)), np.zeros((99, 2)), "xy", r"velocity has shape \(99, 2\); expected \(100, 2\)"),
+    (np.zeros((100, 3)), np.zeros((100, 3)), "xy", r"desired has shape \(100, 3\); expected \(N\+1, 2\)"),
+    (np.zeros(100), np.zeros(100), "x", r"desired has shape \(100,\)"),
+    (np.zeros((3, 2)), np.zeros((3, 2)), "xy", "needs at least 6"),
+    (np.full((10, 2), np.inf), np.zeros((10, 2)), "xy", "desired row 0"),
+    (np.zeros((10, 2)), [[0, 0]] * 9 + [[0, np.nan]], "xy", "velocity row 9"),
+    ([["a", "b"]] * 10, np.zeros((10, 2)), "xy", "desired must be an array of numbers"),
+])
+def test_bad_sample_arrays(planar5, desired, velocity, axes, match):
+    with pytest.raises(tk.InvalidInputError, match=match):
+        tk.plan_samples(planar5, desired, velocity, Q0, sigma=0.01, h=0.15, axes=axes)
+
+
+def test_core_checks_arrays_too(planar5):
+    # the native layer repeats the checks for C++ users and for direct calls
+    from taylorik import _core
+    f = tk.formula("taylor")
+    with pytest.raises(tk.InvalidInputError, match="desired has 3 columns but axes has 2"):
+        _core.plan(planar5._core, np.zeros((10, 3)), np.zeros((10, 3)), Q0, f, 0.01, 0.15, [0, 1],
+                   0.0, 1e-4, True, 1.0, np.pi)
+    with pytest.raises(tk.InvalidInputError, match="velocity row 2 has a non-finite"):
+        v = np.zeros((10, 2))
+        v[2, 1] = np.nan
+        _core.plan(planar5._core, np.zeros((10, 2)), v, Q0, f, 0.01, 0.15, [0, 1], 0.0, 1e-4, True,
+                   1.0, np.pi)
+
+
+# ---- during a run --------------------------------------------------------------
+
+def test_stretched_planar_arm_stops_with_a_singularity_error(planar5):
+    with pytest.raises(tk.SingularityError, match="singular at step 0") as info:
+        bad_plan(planar5, q0=np.zeros(5))
+    e = info.value
+    assert e.step == 0 and e.time == 0.0 and e.value < 1e-12
+    np.testing.assert_array_equal(e.q, np.zeros(5))
+    assert not isinstance(e, ValueError)
+
+
+def test_damping_carries_on_through_the_singularity(planar5):
+    res = bad_plan(planar5, q0=np.zeros(5), damping=0.05)
+    assert np.all(np.isfinite(res.q))
+    assert res.min_singular_value < 1e-12 and res.min_singular_time == 0.0
+    # leaving the stretched pose, it tracks: damping 0.05 biases J⁺ by ≈ λ²/s_min² once s_min grows
+    assert res.error_norm[-100:].max() < 1e-3
+
+
+def test_min_singular_value_is_recorded(puma560):
+    res = tk.plan(puma560, tk.paths.astroid(0.15), np.zeros(6), sigma=0.01, h=0.2)
+    svals = [np.linalg.svd(puma560.jacobian(q)[:3], compute_uv=False).min() for q in res.q[:-1]]
+    assert res.min_singular_value == pytest.approx(min(svals), rel=1e-9)
+    assert res.min_singular_time == pytest.approx(res.t[int(np.argmin(svals))])
+
+
+def test_divergence_keeps_the_partial_result(planar5):
+    with pytest.raises(tk.DivergenceError, match="diverged at step") as info:
+        bad_plan(planar5, h=1.2, check_h=False)
+    e = info.value
+    assert isinstance(e.partial, tk.Result) and e.partial.q.shape == (e.step + 1, 5)
+    assert e.partial.t[-1] == pytest.approx(e.step * 0.01)
+
+
+def test_joint_limits_are_reported(planar5):
+    # an anchored circle of radius 2.5 m that sweeps round the base: the arm folds past ±π
+    res = tk.plan(planar5, tk.paths.circle(2.5), [0, 0.5, -0.5, 0.5, -0.5], sigma=0.01, h=0.15)
+    assert res.limit_violations
+    for j, name in enumerate(planar5.joint_names):
+        outside = (res.q[:, j] < planar5.lower[j]) | (res.q[:, j] > planar5.upper[j])
+        assert (name in res.limit_violations) == outside.any()
+        if outside.any():
+            first, last, excess = res.limit_violations[name]
+            assert first == res.t[outside][0] and last == res.t[outside][-1]
+            assert excess == pytest.approx(np.max(np.abs(res.q[outside, j])) - np.pi)
+    inside = tk.plan(planar5, tk.paths.tricuspid(0.5), Q0, sigma=0.01, h=0.15)
+    assert inside.limit_violations == {}
+
+
+# ---- sharing -------------------------------------------------------------------
+
+def test_robot_is_immutable(planar5):
+    with pytest.raises(AttributeError):
+        planar5.dof = 3
+    with pytest.raises(ValueError):
+        planar5.lower[0] = 0.0   # a read-only view
+
+
+def test_one_robot_shared_by_threads_gives_identical_results(puma560):
+    ref = tk.plan(puma560, tk.paths.astroid(0.15), np.zeros(6), sigma=0.001, h=0.2).q
+    out = [None] * 4
+
+    def work(i):
+        out[i] = tk.plan(puma560, tk.paths.astroid(0.15), np.zeros(6), sigma=0.001, h=0.2).q
+
+    threads = [threading.Thread(target=work, args=(i,)) for i in range(4)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for q in out:
+        np.testing.assert_array_equal(q, ref)
+
+
+def test_robot_outlives_its_loader():
+    robot = tk.Robot.from_urdf(tk.load_robot("ur5").source, "base_link", "tool0")
+    import gc
+    gc.collect()
+    assert robot.jacobian(np.zeros(6)).shape == (6, 6)
