@@ -27,6 +27,7 @@ find_package(orocos_kdl REQUIRED)   # no imported target: link ${orocos_kdl_LIBR
 find_package(urdfdom REQUIRED)      # ships no version file: ask for none
 
 add_library(taylorik
+  cpp/src/flat_chain.cpp
   cpp/src/formula.cpp
   cpp/src/kinematics.cpp
   cpp/src/planner.cpp
@@ -49,7 +50,9 @@ if(TAYLORIK_BUILD_PYTHON)
   find_package(pybind11 3 CONFIG REQUIRED)
   pybind11_add_module(_core MODULE cpp/bindings/module.cpp)
   target_link_libraries(_core PRIVATE taylorik::taylorik)
-  install(TARGETS _core LIBRARY DESTINATION taylorik COMPONENT python)
+  pybind11_add_module(_bench MODULE benchmarks/bench_module.cpp)
+  target_link_libraries(_bench PRIVATE Eigen3::Eigen)
+  install(TARGETS _core _bench LIBRARY DESTINATION taylorik COMPONENT python)
   install(DIRECTORY urdf/ DESTINATION taylorik/urdf COMPONENT python FILES_MATCHING PATTERN "*.urdf")
 endif()
 

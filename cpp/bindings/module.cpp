@@ -30,6 +30,12 @@ void raise(const char* name, const char* what, const py::dict& attrs = py::dict(
   PyErr_SetObject(cls.ptr(), exc.ptr());
 }
 
+Backend backend_of(const std::string& name) {
+  if (name == "onepass") return Backend::onepass;
+  if (name == "kdl") return Backend::kdl;
+  throw InvalidArgument("backend = '" + name + "': accepted are 'onepass' and 'kdl'");
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_core, m) {
@@ -73,8 +79,12 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("base", &Robot::base)
       .def_property_readonly("tip", &Robot::tip)
       .def_property_readonly("source", &Robot::source)
-      .def("pose", &Robot::pose, py::arg("q"))
-      .def("jacobian", &Robot::jacobian, py::arg("q"))
+      .def("pose", [](const Robot& r, const Eigen::Ref<const Eigen::VectorXd>& q,
+                      const std::string& backend) { return r.pose(q, backend_of(backend)); },
+           py::arg("q"), py::arg("backend") = "onepass")
+      .def("jacobian", [](const Robot& r, const Eigen::Ref<const Eigen::VectorXd>& q,
+                          const std::string& backend) { return r.jacobian(q, backend_of(backend)); },
+           py::arg("q"), py::arg("backend") = "onepass")
       .def("link_positions", &Robot::link_positions, py::arg("q"));
 
   py::class_<Formula>(m, "Formula")
@@ -95,7 +105,7 @@ PYBIND11_MODULE(_core, m) {
          const Eigen::Ref<const RowMatrix>& velocity, const Eigen::Ref<const Eigen::VectorXd>& q0,
          const Formula& formula, double sigma, double h, std::vector<int> axes, double damping,
          double singular_threshold, bool check_h, double max_error_growth,
-         double max_joint_step) {
+         double max_joint_step, const std::string& backend) {
         PlanOptions o;
         o.formula = formula;
         o.sigma = sigma;
@@ -106,6 +116,7 @@ PYBIND11_MODULE(_core, m) {
         o.check_h = check_h;
         o.max_error_growth = max_error_growth;
         o.max_joint_step = max_joint_step;
+        o.backend = backend_of(backend);
         PlanResult r;
         {
           py::gil_scoped_release release;
@@ -116,5 +127,5 @@ PYBIND11_MODULE(_core, m) {
       py::arg("robot"), py::arg("desired"), py::arg("velocity"), py::arg("q0"),
       py::arg("formula"), py::arg("sigma"), py::arg("h"), py::arg("axes"), py::arg("damping"),
       py::arg("singular_threshold"), py::arg("check_h"), py::arg("max_error_growth"),
-      py::arg("max_joint_step"));
+      py::arg("max_joint_step"), py::arg("backend") = "onepass");
 }

@@ -21,9 +21,10 @@ struct Kinematics::Solvers {
   KDL::Frame frame;
 };
 
-Kinematics::Kinematics(const Robot& robot)
+Kinematics::Kinematics(const Robot& robot, Backend backend)
     : robot_(robot),
-      solvers_(std::make_unique<Solvers>(robot_.chain())),
+      backend_(backend),
+      solvers_(backend == Backend::kdl ? std::make_unique<Solvers>(robot_.chain()) : nullptr),
       position_(Eigen::Vector3d::Zero()),
       rotation_(Eigen::Matrix3d::Identity()),
       jacobian_(Jacobian::Zero(6, robot.dof())) {}
@@ -33,6 +34,10 @@ Kinematics::Kinematics(Kinematics&&) noexcept = default;
 Kinematics& Kinematics::operator=(Kinematics&&) noexcept = default;
 
 void Kinematics::update(const Eigen::Ref<const Eigen::VectorXd>& q) {
+  if (backend_ == Backend::onepass) {
+    robot_.flat_chain().evaluate(q.data(), position_, rotation_, jacobian_.data());
+    return;
+  }
   Solvers& s = *solvers_;
   s.q.data = q;
   s.fk.JntToCart(s.q, s.frame);

@@ -111,26 +111,50 @@ double min_eigenvalue(const Eigen::Matrix<double, M, M>& A) {
   }
 }
 
-// The recurrence for a task of M rows; fixed M keeps J Jᵀ and its LDLT on the stack.
+// A cheap lower bound on λ_min of an M×M symmetric positive definite A from
+// its Cholesky factor L: the other M−1 eigenvalues have a product at most
+// (tr/(M−1))^(M−1) (AM-GM), so λ_min ≥ det(A) / (tr(A)/(M−1))^(M−1), with
+// det(A) = Π L_ii². A failed factorisation (A not positive definite) gives 0.
 template <int M>
+double min_eigenvalue_bound(const Eigen::Matrix<double, M, M>& A,
+                            const Eigen::LLT<Eigen::Matrix<double, M, M>>& llt) {
+  if (llt.info() != Eigen::Success) return 0.0;
+  if constexpr (M == 1) {
+    return A(0, 0);
+  } else {
+    const double sqrt_det = llt.matrixLLT().diagonal().prod();
+    const double mean_other = A.trace() / (M - 1);
+    double denom = mean_other;
+    for (int i = 2; i < M; ++i) denom *= mean_other;
+    return sqrt_det * sqrt_det / denom;
+  }
+}
+
+// The recurrence for a task of M rows and N joints (Eigen::Dynamic for any);
+// fixed sizes keep J, J Jᵀ and its LDLT on the stack and the loops unrolled.
+template <int M, int N>
 void run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P,
          const Eigen::Ref<const RowMatrix>& Pdot, const PlanOptions& o, PlanResult& r) {
-  using TaskJacobian = Eigen::Matrix<double, M, Eigen::Dynamic>;
+  using TaskJacobian = Eigen::Matrix<double, M, N>;
   using TaskMatrix = Eigen::Matrix<double, M, M>;
   using TaskVector = Eigen::Matrix<double, M, 1>;
-  const Eigen::Index N = P.rows() - 1;
+  using JointVector = Eigen::Matrix<double, N, 1>;
+  using JointMap = Eigen::Map<const JointVector>;
+  const Eigen::Index steps = P.rows() - 1;
   const int n = robot.dof();
   const int s = o.formula.steps();
   const std::vector<double>& c = o.formula.c();
   const double lambda2 = o.damping * o.damping;
+  const double threshold2 = o.singular_threshold * o.singular_threshold;
 
-  Kinematics kin(robot);
+  Kinematics kin(robot, o.backend);
   TaskJacobian J(M, n);
   TaskMatrix A;
-  Eigen::LDLT<TaskMatrix> ldlt;
+  Eigen::LLT<TaskMatrix> llt;  // J Jᵀ is symmetric positive definite away from singularities
   TaskVector e, rhs;
-  Eigen::VectorXd qnext(n);
-  double error_limit = 0.0;
+  JointVector qnext(n);
+  double error_limit2 = 0.0;
+  double min_eigen = std::numeric_limits<double>::infinity();
 
   auto diverged = [&](Eigen::Index k, const std::string& why) {
     PlanResult partial;
@@ -145,6 +169,7 @@ void run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P,
   };
 
   for (Eigen::Index k = 0;; ++k) {
+    const JointMap qk(r.q.row(k).data(), n);
     kin.update(r.q.row(k).transpose());
     for (int i = 0; i < M; ++i) {
       r.actual(k, i) = kin.position()(o.axes[i]);
@@ -152,48 +177,68 @@ void run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P,
     }
     e = r.actual.row(k).transpose() - P.row(k).transpose();
     r.error.row(k) = e.transpose();
-    if (k == 0) error_limit = e.norm() + o.max_error_growth;
+    if (k == 0) error_limit2 = std::pow(e.norm() + o.max_error_growth, 2);
     if (!e.allFinite()) diverged(k, "the error is not finite");
-    if (e.norm() > error_limit) {
+    if (e.squaredNorm() > error_limit2) {
       diverged(k, "the error norm " + str(e.norm()) + " m exceeds ||e_0|| + max_error_growth = " +
-                      str(error_limit) + " m");
+                      str(std::sqrt(error_limit2)) + " m");
     }
-    if (k == N) break;
+    if (k == steps) break;
 
     A.noalias() = J * J.transpose();
-    const double smin = std::sqrt(std::max(0.0, min_eigenvalue<M>(A)));
-    if (smin < r.min_singular_value) {
-      r.min_singular_value = smin;
-      r.min_singular_step = k;
+    llt.compute(A);
+    // The exact λ_min is needed only where it could be a new minimum or fall
+    // below the threshold; elsewhere the bound rules both out.
+    if (min_eigenvalue_bound<M>(A, llt) < std::max(min_eigen, threshold2)) {
+      const double lmin = min_eigenvalue<M>(A);
+      if (lmin < min_eigen) {
+        min_eigen = lmin;
+        r.min_singular_value = std::sqrt(std::max(0.0, lmin));
+        r.min_singular_step = k;
+      }
+      const double smin = std::sqrt(std::max(0.0, lmin));
+      if (lambda2 == 0.0 && smin < o.singular_threshold) {
+        const Eigen::VectorXd q_at = qk;
+        throw SingularityError(
+            "the task Jacobian is singular at step " + std::to_string(k) + " (t = " +
+                str(double(k) * o.sigma) + " s, q = " + vec_str(q_at) + "): smallest singular value " +
+                str(smin) + " < singular_threshold = " + str(o.singular_threshold) +
+                "; pass damping > 0 to carry on with damped least squares",
+            k, double(k) * o.sigma, q_at, smin);
+      }
     }
-    if (lambda2 == 0.0 && smin < o.singular_threshold) {
-      const Eigen::VectorXd qk = r.q.row(k).transpose();
-      throw SingularityError(
-          "the task Jacobian is singular at step " + std::to_string(k) + " (t = " +
-              str(double(k) * o.sigma) + " s, q = " + vec_str(qk) + "): smallest singular value " +
-              str(smin) + " < singular_threshold = " + str(o.singular_threshold) +
-              "; pass damping > 0 to carry on with damped least squares",
-          k, double(k) * o.sigma, qk, smin);
+    if (lambda2 > 0.0) {
+      A.diagonal().array() += lambda2;
+      llt.compute(A);
     }
-    A.diagonal().array() += lambda2;
-    ldlt.compute(A);
 
     // Eq. 9 for the first s−1 steps, then Eq. 8 (or whichever formula).
     const bool startup = k < s - 1;
     rhs = (startup ? 1.0 : o.formula.b()) * o.sigma * Pdot.row(k).transpose() - o.h * e;
-    qnext.noalias() = J.transpose() * ldlt.solve(rhs);
+    qnext.noalias() = J.transpose() * llt.solve(rhs);
     if (startup) {
-      qnext += r.q.row(k).transpose();
+      qnext += qk;
     } else {
-      for (int j = 0; j < s; ++j) qnext += c[j] * r.q.row(k - j).transpose();
+      for (int j = 0; j < s; ++j) qnext += c[j] * JointMap(r.q.row(k - j).data(), n);
     }
     r.q.row(k + 1) = qnext.transpose();
     if (!qnext.allFinite()) diverged(k + 1, "q is not finite");
-    const double step = (r.q.row(k + 1) - r.q.row(k)).cwiseAbs().maxCoeff();
+    const double step = (qnext - qk).cwiseAbs().maxCoeff();
     if (step > o.max_joint_step) {
       diverged(k + 1, "a joint moved " + str(step) + " in one step, more than max_joint_step = " +
                           str(o.max_joint_step));
     }
+  }
+}
+
+template <int M>
+void run_task(const Robot& robot, const Eigen::Ref<const RowMatrix>& P,
+              const Eigen::Ref<const RowMatrix>& Pdot, const PlanOptions& o, PlanResult& r) {
+  switch (robot.dof()) {  // the common arm sizes get fixed-size code
+    case 5: return run<M, 5>(robot, P, Pdot, o, r);
+    case 6: return run<M, 6>(robot, P, Pdot, o, r);
+    case 7: return run<M, 7>(robot, P, Pdot, o, r);
+    default: return run<M, Eigen::Dynamic>(robot, P, Pdot, o, r);
   }
 }
 
@@ -215,9 +260,9 @@ PlanResult plan(const Robot& robot, const Eigen::Ref<const RowMatrix>& desired,
   r.error.resize(rows, m);
   r.q.row(0) = q0.transpose();
   switch (m) {
-    case 1: run<1>(robot, desired, velocity, options, r); break;
-    case 2: run<2>(robot, desired, velocity, options, r); break;
-    default: run<3>(robot, desired, velocity, options, r); break;
+    case 1: run_task<1>(robot, desired, velocity, options, r); break;
+    case 2: run_task<2>(robot, desired, velocity, options, r); break;
+    default: run_task<3>(robot, desired, velocity, options, r); break;
   }
   return r;
 }

@@ -15,7 +15,9 @@
 namespace taylorik {
 
 struct Robot::Data {
+  explicit Data(KDL::Chain c) : chain(std::move(c)), flat(chain) {}
   KDL::Chain chain;
+  FlatChain flat;
   std::vector<std::string> joint_names;
   Eigen::VectorXd lower, upper;
   std::string base, tip, source;
@@ -26,8 +28,7 @@ Robot::Robot(std::shared_ptr<const Data> data) : data_(std::move(data)) {}
 Robot Robot::from_urdf_string(const std::string& xml, const std::string& base,
                               const std::string& tip) {
   detail::UrdfChain c = detail::read_urdf_chain(xml, base, tip);
-  auto d = std::make_shared<Data>();
-  d->chain = std::move(c.chain);
+  auto d = std::make_shared<Data>(std::move(c.chain));
   d->joint_names = std::move(c.joint_names);
   d->lower = Eigen::Map<const Eigen::VectorXd>(c.lower.data(), c.lower.size());
   d->upper = Eigen::Map<const Eigen::VectorXd>(c.upper.data(), c.upper.size());
@@ -65,6 +66,7 @@ const std::string& Robot::base() const { return data_->base; }
 const std::string& Robot::tip() const { return data_->tip; }
 const std::string& Robot::source() const { return data_->source; }
 const KDL::Chain& Robot::chain() const { return data_->chain; }
+const FlatChain& Robot::flat_chain() const { return data_->flat; }
 
 void Robot::check_configuration(const Eigen::Ref<const Eigen::VectorXd>& q,
                                 const std::string& name) const {
@@ -80,9 +82,9 @@ void Robot::check_configuration(const Eigen::Ref<const Eigen::VectorXd>& q,
   }
 }
 
-Eigen::Matrix4d Robot::pose(const Eigen::Ref<const Eigen::VectorXd>& q) const {
+Eigen::Matrix4d Robot::pose(const Eigen::Ref<const Eigen::VectorXd>& q, Backend backend) const {
   check_configuration(q);
-  Kinematics k(*this);
+  Kinematics k(*this, backend);
   k.update(q);
   Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
   T.topLeftCorner<3, 3>() = k.rotation();
@@ -90,9 +92,9 @@ Eigen::Matrix4d Robot::pose(const Eigen::Ref<const Eigen::VectorXd>& q) const {
   return T;
 }
 
-Jacobian Robot::jacobian(const Eigen::Ref<const Eigen::VectorXd>& q) const {
+Jacobian Robot::jacobian(const Eigen::Ref<const Eigen::VectorXd>& q, Backend backend) const {
   check_configuration(q);
-  Kinematics k(*this);
+  Kinematics k(*this, backend);
   k.update(q);
   return k.jacobian();
 }

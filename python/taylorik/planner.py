@@ -93,9 +93,11 @@ def _samples(array, name: str, rows: int | None, m: int) -> np.ndarray:
 def plan_samples(robot: Robot, desired, velocity, q0, sigma: float, h: float = 0.2,
                  scheme="taylor", *, axes=("x", "y", "z"), damping: float = 0.0,
                  singular_threshold: float = 1e-4, check_h: bool = True,
-                 max_error_growth: float = 1.0, max_joint_step: float = np.pi) -> Result:
+                 max_error_growth: float = 1.0, max_joint_step: float = np.pi,
+                 backend: str = "onepass") -> Result:
     """Run the recurrence on a sampled path: ``desired`` p_k (m) and ``velocity``
     ṗ_k (m/s), both (N+1, m) with row k at time kσ and a column per task axis.
+    ``backend``: kinematics by "onepass" (default) or "kdl" (KDL's solvers).
     Other arguments as in :func:`plan`."""
     if not isinstance(robot, Robot):
         raise InvalidInputError(f"robot must be a taylorik.Robot, not {type(robot).__name__}")
@@ -134,7 +136,8 @@ def plan_samples(robot: Robot, desired, velocity, q0, sigma: float, h: float = 0
 
     try:
         arrays = _core.plan(robot._core, desired, velocity, q0, f, sigma, h, list(axes), damping,
-                            singular_threshold, bool(check_h), max_error_growth, max_joint_step)
+                            singular_threshold, bool(check_h), max_error_growth, max_joint_step,
+                            backend if isinstance(backend, str) else repr(backend))
     except DivergenceError as exc:
         exc.partial = wrap(exc.partial_arrays)
         del exc.partial_arrays
@@ -158,7 +161,8 @@ def plan(robot: Robot, path: Path, q0, sigma: float = 0.01, h: float = 0.2,
     options (see :func:`plan_samples`): damping λ (m) > 0 for damped least
     squares through singularities; singular_threshold (m/rad) at which an
     undamped run stops; check_h=False to allow a non-convergent h;
-    max_error_growth (m) and max_joint_step (rad or m), the divergence guards.
+    max_error_growth (m) and max_joint_step (rad or m), the divergence guards;
+    backend="kdl" for KDL's kinematics solvers instead of the one-pass ones.
     """
     if not isinstance(robot, Robot):
         raise InvalidInputError(f"robot must be a taylorik.Robot, not {type(robot).__name__}")
@@ -179,12 +183,14 @@ def plan(robot: Robot, path: Path, q0, sigma: float = 0.01, h: float = 0.2,
             f"of its own): lengthen the duration or shorten sigma")
 
     t = np.arange(int(steps) + 1, dtype=np.float64) * sigma
-    position, velocity = path.position(t), path.velocity(t)
+    with np.errstate(all="ignore"):  # an overflowing path shows up as non-finite samples below
+        position, velocity = path.position(t), path.velocity(t)
     for name, a in (("position", position), ("velocity", velocity)):
         if not (isinstance(a, np.ndarray) and a.shape == (t.size, 3)):
             raise InvalidInputError(f"path {path.name!r}: its {name} gave shape "
                                     f"{getattr(a, 'shape', type(a).__name__)}, expected ({t.size}, 3)")
     if anchor:
-        position = position + (robot.position(q0) - path.shape(np.zeros(1))[0])
+        with np.errstate(all="ignore"):
+            position = position + (robot.position(q0) - path.shape(np.zeros(1))[0])
     return plan_samples(robot, position[:, axes], velocity[:, axes], q0, sigma, h, f, axes=axes,
                         **options)

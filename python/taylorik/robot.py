@@ -96,18 +96,19 @@ class Robot:
         """The URDF file path, or None when loaded from an XML string."""
         return self._core.source or None
 
-    def pose(self, q) -> np.ndarray:
-        """Tip frame in the base frame, a (4, 4) homogeneous matrix (m)."""
-        return self._core.pose(as_vector(q, self.dof, "q"))
+    def pose(self, q, backend: str = "onepass") -> np.ndarray:
+        """Tip frame in the base frame, a (4, 4) homogeneous matrix (m).
+        ``backend``: "onepass" (taylorik's) or "kdl" (KDL's solvers, the reference)."""
+        return self._core.pose(as_vector(q, self.dof, "q"), backend)
 
     def position(self, q) -> np.ndarray:
         """Tip position in the base frame, (3,) (m)."""
         return self.pose(q)[:3, 3].copy()
 
-    def jacobian(self, q) -> np.ndarray:
+    def jacobian(self, q, backend: str = "onepass") -> np.ndarray:
         """(6, dof) geometric Jacobian: rows vx vy vz wx wy wz in the base frame,
-        reference point at the tip origin (KDL's convention)."""
-        return self._core.jacobian(as_vector(q, self.dof, "q"))
+        reference point at the tip origin (KDL's convention). ``backend`` as in :meth:`pose`."""
+        return self._core.jacobian(as_vector(q, self.dof, "q"), backend)
 
     def link_positions(self, q) -> np.ndarray:
         """Origins of the base and of every link frame along the chain, (segments+1, 3) m:

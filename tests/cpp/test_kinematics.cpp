@@ -114,3 +114,25 @@ TEST(Kinematics, PlanarArmTipIsTheSumOfLinks) {
     EXPECT_NEAR(T(2, 3), 0.0, 1e-12);
   }
 }
+
+class EveryUrdf : public ::testing::TestWithParam<std::tuple<const char*, const char*, const char*>> {};
+
+TEST_P(EveryUrdf, OnePassEqualsKdl) {
+  const auto [file, base, tip] = GetParam();
+  const Robot r = Robot::from_urdf_file(file, base, tip);
+  std::mt19937 gen(5);
+  for (int trial = 0; trial < 50; ++trial) {
+    const Eigen::VectorXd q = random_q(r, gen);
+    // Same products in another order: rounding only, far below 1e-12 for metre-sized arms.
+    EXPECT_LT((r.pose(q, taylorik::Backend::onepass) - r.pose(q, taylorik::Backend::kdl)).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_LT((r.jacobian(q, taylorik::Backend::onepass) - r.jacobian(q, taylorik::Backend::kdl)).cwiseAbs().maxCoeff(), 1e-12);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    All, EveryUrdf,
+    ::testing::Values(std::make_tuple(TAYLORIK_URDF_DIR "/planar5.urdf", "base_link", "tool0"),
+                      std::make_tuple(TAYLORIK_URDF_DIR "/puma560.urdf", "base_link", "tool0"),
+                      std::make_tuple(TAYLORIK_URDF_DIR "/ur5.urdf", "base_link", "tool0"),
+                      std::make_tuple(TAYLORIK_TEST_DATA_DIR "/features.urdf", "world", "tool0"),
+                      std::make_tuple(TAYLORIK_TEST_DATA_DIR "/features.urdf", "l2", "tool0")));

@@ -81,3 +81,14 @@ def test_duration_axes_and_unanchored(planar5):
     np.testing.assert_allclose(res.desired[0], [0.5, 0.0])
     # the tip starts off the path: the feedback h pulls the error down
     assert res.error_norm[-1] < res.error_norm[0]
+
+
+@pytest.mark.parametrize("name, path, q0", [
+    ("planar5", tk.paths.tricuspid(0.5), Q0_PLANAR), ("puma560", tk.paths.astroid(0.15), np.zeros(6))])
+def test_backends_give_the_same_run(name, path, q0):
+    robot = tk.load_robot(name)
+    a = tk.plan(robot, path, q0, sigma=0.001, h=0.2)
+    b = tk.plan(robot, path, q0, sigma=0.001, h=0.2, backend="kdl")
+    # kinematics agree to rounding and the recurrence is stable: rounding-level differences only
+    np.testing.assert_allclose(a.q, b.q, atol=1e-12, rtol=0)
+    assert a.max_error == pytest.approx(b.max_error, rel=1e-6, abs=1e-15)

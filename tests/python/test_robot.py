@@ -91,3 +91,17 @@ def test_formula_coefficients_meet_the_taylor_conditions():
         assert f.order == order
     assert tk.formula("taylor").convergent_h[1] == pytest.approx(2 / 3, abs=1e-12)
     assert tk.formula("euler").convergent_h[1] == pytest.approx(2, abs=1e-12)
+
+
+@pytest.mark.parametrize("urdf, base, tip", [
+    ("planar5", None, None), ("puma560", None, None), ("ur5", None, None),
+    ("features", "world", "tool0"), ("features", "l1", "tool0")])
+def test_one_pass_backend_equals_kdl(urdf, base, tip, features_urdf, rng):
+    robot = tk.load_robot(urdf) if base is None else tk.Robot.from_urdf(features_urdf, base, tip)
+    for _ in range(20):
+        q = rng.uniform(-np.pi, np.pi, robot.dof)
+        # the same products in another order: rounding only
+        np.testing.assert_allclose(robot.pose(q), robot.pose(q, backend="kdl"), atol=1e-12, rtol=0)
+        np.testing.assert_allclose(robot.jacobian(q), robot.jacobian(q, backend="kdl"), atol=1e-12, rtol=0)
+    with pytest.raises(tk.InvalidInputError, match="backend = 'pinocchio'"):
+        robot.pose(np.zeros(robot.dof), backend="pinocchio")

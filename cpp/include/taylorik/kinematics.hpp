@@ -10,11 +10,12 @@ namespace taylorik {
 
 /// Evaluates a Robot's tip frame and Jacobian, allocating nothing per call.
 ///
-/// Holds a copy of the chain, KDL solvers and their buffers, so it is not
-/// thread-safe: use one per thread (the planner makes one per run).
+/// With the kdl backend it holds a copy of the chain, KDL solvers and their
+/// buffers, so it is not thread-safe: use one per thread (the planner makes
+/// one per run).
 class Kinematics {
  public:
-  explicit Kinematics(const Robot& robot);
+  explicit Kinematics(const Robot& robot, Backend backend = Backend::onepass);
   ~Kinematics();
   Kinematics(Kinematics&&) noexcept;
   Kinematics& operator=(Kinematics&&) noexcept;
@@ -31,7 +32,8 @@ class Kinematics {
  private:
   struct Solvers;
   Robot robot_;
-  std::unique_ptr<Solvers> solvers_;
+  Backend backend_;
+  std::unique_ptr<Solvers> solvers_;  // kdl backend only
   Eigen::Vector3d position_;
   Eigen::Matrix3d rotation_;
   Jacobian jacobian_;

@@ -32,6 +32,8 @@ struct PlanOptions {
   /// or a joint moves more than max_joint_step (rad or m) in one step.
   double max_error_growth = 1.0;
   double max_joint_step = 3.141592653589793;
+  /// Kinematics backend: one-pass (fast) or KDL's solvers (reference).
+  Backend backend = Backend::onepass;
 };
 
 struct PlanResult {

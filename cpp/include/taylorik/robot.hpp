@@ -4,6 +4,8 @@
 #include <Eigen/Core>
 #include <kdl/chain.hpp>
 
+#include "taylorik/flat_chain.hpp"
+
 #include <memory>
 #include <string>
 #include <vector>
@@ -13,6 +15,10 @@ namespace taylorik {
 /// A 6×dof Jacobian: rows vx vy vz wx wy wz in the base frame, reference point
 /// at the tip origin (KDL's convention).
 using Jacobian = Eigen::Matrix<double, 6, Eigen::Dynamic>;
+
+/// How kinematics are computed: `onepass` (FlatChain, the default and the
+/// fast one) or `kdl` (KDL's own solvers, kept as the reference).
+enum class Backend { onepass, kdl };
 
 /// A serial chain from a base link to a tip link of a URDF model.
 ///
@@ -46,14 +52,20 @@ class Robot {
   const std::string& source() const;
   /// The KDL chain from base to tip (fixed joints included as segments).
   const KDL::Chain& chain() const;
+  /// The same chain compiled for one-pass kinematics.
+  const FlatChain& flat_chain() const;
 
   /// Tip frame in the base frame, as a homogeneous 4×4 matrix (metres).
   /// \param[in] q joint configuration (size dof, rad or m)
-  Eigen::Matrix4d pose(const Eigen::Ref<const Eigen::VectorXd>& q) const;
+  /// \param[in] backend how to compute it
+  Eigen::Matrix4d pose(const Eigen::Ref<const Eigen::VectorXd>& q,
+                       Backend backend = Backend::onepass) const;
 
   /// Geometric Jacobian of the tip (6×dof), see taylorik::Jacobian.
   /// \param[in] q joint configuration (size dof, rad or m)
-  Jacobian jacobian(const Eigen::Ref<const Eigen::VectorXd>& q) const;
+  /// \param[in] backend how to compute it
+  Jacobian jacobian(const Eigen::Ref<const Eigen::VectorXd>& q,
+                    Backend backend = Backend::onepass) const;
 
   /// Origins of the base frame and of every segment's tip frame along the chain
   /// ((segments+1)×3, metres, base frame): the arm as a stick figure.

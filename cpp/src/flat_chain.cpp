@@ -1,0 +1,137 @@
+#include "taylorik/flat_chain.hpp"
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <string>
+
+#include "taylorik/errors.hpp"
+
+namespace taylorik {
+namespace {
+
+Eigen::Isometry3d to_eigen(const KDL::Frame& f) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  for (int i = 0; i < 3; ++i) {
+    T.translation()(i) = f.p(i);
+    for (int j = 0; j < 3; ++j) T.linear()(i, j) = f.M(i, j);
+  }
+  return T;
+}
+
+Eigen::Vector3d to_eigen(const KDL::Vector& v) { return {v.x(), v.y(), v.z()}; }
+
+bool is_rotation(KDL::Joint::JointType t) {
+  return t == KDL::Joint::RotAxis || t == KDL::Joint::RotX || t == KDL::Joint::RotY ||
+         t == KDL::Joint::RotZ;
+}
+
+}  // namespace
+
+FlatChain::FlatChain(const KDL::Chain& chain) {
+  // acc: the constant transform gathered since the last joint.
+  Eigen::Isometry3d acc = Eigen::Isometry3d::Identity();
+  for (const KDL::Segment& s : chain.segments) {
+    const KDL::Joint& joint = s.getJoint();
+    const Eigen::Isometry3d F0 = to_eigen(s.pose(0.0));
+    if (joint.getType() == KDL::Joint::Fixed) {
+      acc = acc * F0;
+      continue;
+    }
+    if (joint.getType() > KDL::Joint::TransZ) {
+      throw InvalidArgument("joint '" + joint.getName() + "' has a type the one-pass kinematics do not know");
+    }
+    const Eigen::Vector3d a = to_eigen(joint.JointAxis()).normalized();
+    const Eigen::Matrix3d Q = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), a).toRotationMatrix();
+    // The joint's motion, in the frame before the segment, is Trans(o) Rot(a, q)
+    // Trans(−o) for a rotation about the axis through o, or Trans(q a) for a
+    // translation; with Rot(a, q) = Q Rz(q) Qᵀ both become a z motion between
+    // constant transforms.
+    const Eigen::Isometry3d prev = acc;
+    Eigen::Isometry3d before = acc, after = Eigen::Isometry3d::Identity();
+    if (is_rotation(joint.getType())) {
+      const Eigen::Vector3d o = to_eigen(joint.JointOrigin());
+      before.translate(o);
+      after.translate(-o);
+    }
+    before.rotate(Q);
+    after = Eigen::Isometry3d(Q.transpose()) * after * F0;
+    if (joints_.size() == kMaxJoints) {
+      throw InvalidArgument("the chain has more than " + std::to_string(kMaxJoints) +
+                            " movable joints, the most the one-pass kinematics take");
+    }
+    joints_.push_back({before.linear(), before.translation(), is_rotation(joint.getType()),
+                       before.linear().isIdentity(0.0)});
+    acc = after;
+    // KDL evaluates a joint at scale·q + offset; the model above assumes 1 and 0
+    // (as every URDF joint has): check it reproduces the segment at q = 1.
+    Eigen::Isometry3d motion = Eigen::Isometry3d::Identity();
+    if (is_rotation(joint.getType())) {
+      motion.rotate(Eigen::AngleAxisd(1.0, Eigen::Vector3d::UnitZ()));
+    } else {
+      motion.translate(Eigen::Vector3d::UnitZ());
+    }
+    const Eigen::Isometry3d model = before * motion * after;
+    if (!(model.matrix() - (prev * to_eigen(s.pose(1.0))).matrix()).isZero(1e-9)) {
+      throw InvalidArgument("joint '" + joint.getName() +
+                            "' has a scale or offset, which the one-pass kinematics do not support");
+    }
+  }
+  tip_R_ = acc.linear();
+  tip_p_ = acc.translation();
+}
+
+void FlatChain::evaluate(const double* q, Eigen::Vector3d& p, Eigen::Matrix3d& R, double* J) const {
+  const int n = dof();
+  // The sines and cosines first: independent of each other, they pipeline,
+  // while the frame product below is one serial chain.
+  double sines[kMaxJoints], cosines[kMaxJoints];
+  for (int j = 0; j < n; ++j) {
+    sines[j] = std::sin(q[j]);
+    cosines[j] = std::cos(q[j]);
+  }
+  // The frame as three column vectors in locals: they stay in registers,
+  // where a 3×3 matrix temporary makes the compiler store scalars and reload
+  // pairs (a store-forwarding stall per joint).
+  Eigen::Vector3d x = Eigen::Vector3d::UnitX(), y = Eigen::Vector3d::UnitY(),
+                  z = Eigen::Vector3d::UnitZ(), o = Eigen::Vector3d::Zero();
+  auto apply = [&](const Eigen::Matrix3d& C, const Eigen::Vector3d& t, bool identity) {
+    o += x * t(0) + y * t(1) + z * t(2);
+    if (identity) return;
+    const Eigen::Vector3d nx = x * C(0, 0) + y * C(1, 0) + z * C(2, 0);
+    const Eigen::Vector3d ny = x * C(0, 1) + y * C(1, 1) + z * C(2, 1);
+    z = x * C(0, 2) + y * C(1, 2) + z * C(2, 2);
+    x = nx;
+    y = ny;
+  };
+  for (int j = 0; j < n; ++j) {
+    const Joint& c = joints_[j];
+    apply(c.R, c.p, c.identity);
+    Eigen::Map<Eigen::Vector3d> linear(J + 6 * j), angular(J + 6 * j + 3);
+    if (c.revolute) {
+      // p_j (the joint's origin) is parked in the linear rows until the tip is known.
+      linear = o;
+      angular = z;
+      const double s = sines[j], cq = cosines[j];
+      const Eigen::Vector3d nx = cq * x + s * y;
+      y = cq * y - s * x;
+      x = nx;
+    } else {
+      linear = z;
+      angular.setZero();
+      o += q[j] * z;
+    }
+  }
+  apply(tip_R_, tip_p_, false);
+  p = o;
+  R.col(0) = x;
+  R.col(1) = y;
+  R.col(2) = z;
+  for (int j = 0; j < n; ++j) {
+    if (!joints_[j].revolute) continue;
+    Eigen::Map<Eigen::Vector3d> linear(J + 6 * j);
+    const Eigen::Map<const Eigen::Vector3d> angular(J + 6 * j + 3);
+    linear = angular.cross(p - linear);
+  }
+}
+
+}  // namespace taylorik

@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# Opt-in fuzz job: 10,000 mutated URDFs and random plan() inputs (hypothesis);
+# only TaylorIKError subclasses may come out. TAYLORIK_FUZZ_EXAMPLES sets the
+# number per test (default 2,500, four tests).
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+TAYLORIK_EXTRAS="test,fuzz" source scripts/setup.sh
+.venv/bin/python -m pytest tests/fuzz -q -p no:cacheprovider --hypothesis-show-statistics "$@"
