@@ -2,7 +2,12 @@
 #include <pybind11/eigen.h>
 #include <pybind11/pybind11.h>
 
+#include <kdl/chainfksolverpos_recursive.hpp>
+#include <kdl/chainiksolverpos_nr.hpp>
+#include <kdl/chainiksolvervel_pinv.hpp>
+
 #include "handwritten_puma.hpp"
+#include "taylorik/taylorik.hpp"
 
 namespace py = pybind11;
 using namespace taylorik::bench;
@@ -24,4 +29,38 @@ PYBIND11_MODULE(_bench, m) {
         return py::make_tuple(std::move(r.q), std::move(r.error));
       },
       py::arg("desired"), py::arg("velocity"), py::arg("q0"), py::arg("sigma"), py::arg("h"));
+
+  // Newton position IK at every sample with KDL's ChainIkSolverPos_NR, warm
+  // started from the previous sample's solution. NR solves for a full frame:
+  // the target keeps the warm start's orientation and takes the desired position.
+  m.def(
+      "newton_ik",
+      [](const py::object& robot_obj, const Eigen::Ref<const RowMatrix>& P, const Eigen::VectorXd& q0,
+         double eps, int max_iterations) {
+        const auto& robot = robot_obj.attr("_core").cast<const taylorik::Robot&>();
+        if (P.cols() != 3) throw py::value_error("desired must be (N+1)x3 tip positions");
+        KDL::Chain chain = robot.chain();
+        KDL::ChainFkSolverPos_recursive fk(chain);
+        KDL::ChainIkSolverVel_pinv vel(chain);
+        KDL::ChainIkSolverPos_NR ik(chain, fk, vel, max_iterations, eps);
+        const int n = robot.dof();
+        RowMatrix q(P.rows(), n);
+        Eigen::VectorXi status(P.rows());
+        {
+          py::gil_scoped_release release;
+          KDL::JntArray warm(n), out(n);
+          warm.data = q0;
+          for (Eigen::Index k = 0; k < P.rows(); ++k) {
+            KDL::Frame target;
+            fk.JntToCart(warm, target);
+            target.p = KDL::Vector(P(k, 0), P(k, 1), P(k, 2));
+            status(k) = ik.CartToJnt(warm, target, out);
+            q.row(k) = out.data.transpose();
+            warm = out;
+          }
+        }
+        return py::make_tuple(std::move(q), std::move(status));
+      },
+      py::arg("robot"), py::arg("desired"), py::arg("q0"), py::arg("eps") = 1e-12,
+      py::arg("max_iterations") = 100);
 }

@@ -26,4 +26,4 @@ if [ ! -x .venv/bin/python ]; then
 fi
 echo "== building and installing taylorik into .venv (about a minute)"
 .venv/bin/python -m pip install -q --disable-pip-version-check --upgrade pip
-.venv/bin/python -m pip install -q --disable-pip-version-check ".[${TAYLORIK_EXTRAS:-test}]"
+.venv/bin/python -m pip install -q --disable-pip-version-check ".[${TAYLORIK_EXTRAS:-test,bench,dask}]"

@@ -10,17 +10,20 @@ from .errors import (DivergenceError, InvalidInputError, SingularityError, Taylo
 from .planner import Formula, formula, plan, plan_samples
 from .result import Result
 from .robot import BUNDLED_ROBOTS, Robot, load_robot
+from .sweeps import Case, Summary, sweep
 
 __version__ = "0.1.0"
 
 __all__ = [
     "BUNDLED_ROBOTS",
+    "Case",
     "DivergenceError",
     "Formula",
     "InvalidInputError",
     "Result",
     "Robot",
     "SingularityError",
+    "Summary",
     "TaylorIKError",
     "URDFError",
     "URDFNotFoundError",
@@ -29,4 +32,5 @@ __all__ = [
     "paths",
     "plan",
     "plan_samples",
+    "sweep",
 ]

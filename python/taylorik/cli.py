@@ -39,6 +39,13 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--quick", action="store_true",
                    help="a shorter sigma grid for the convergence study (for tests)")
 
+    b = sub.add_parser("bench", help="speed and accuracy-against-cost benchmarks (prints tables)",
+                       description="Time the one-pass and KDL backends, a hand-written C++ loop and a "
+                                   "numpy implementation on the PUMA560 task, then compare accuracy "
+                                   "against CPU time with solve_ivp and Newton IK.")
+    b.add_argument("--out", default="bench", metavar="DIR", help="folder for the plot (default: bench)")
+    b.add_argument("--quick", action="store_true", help="fewer steps and settings")
+
     q = sub.add_parser("plan", help="plan one joint trajectory and write CSV, .npz and figures",
                        description="Plan a joint trajectory for a bundled or URDF arm along a built-in "
                                    "path, write trajectory.csv, result.npz, motion.png and error.png, "
@@ -115,6 +122,10 @@ def main(argv=None) -> int:
         if args.command == "reproduce":
             from .reproduce import reproduce
             reproduce(args.out, quick=args.quick)
+            return 0
+        if args.command == "bench":
+            from .bench import main as bench_main
+            bench_main(args.out, quick=args.quick)
             return 0
         return cmd_plan(args)
     except TaylorIKError as exc:

@@ -8,6 +8,7 @@ t = 0 and t = T (the period, s).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import partial
 from typing import Callable
 
 import numpy as np
@@ -22,7 +23,9 @@ Shape = Callable[[np.ndarray], np.ndarray]
 @dataclass(frozen=True)
 class Path:
     """A shape and its derivative, both mapping phases φ (rad, shape (K,)) to
-    points (K, 3) in metres; ``period`` is T in seconds."""
+    points (K, 3) in metres; ``period`` is T in seconds. The built-in shapes
+    are module-level functions bound with functools.partial, so their paths
+    pickle (for process pools and Dask)."""
 
     name: str
     shape: Shape
@@ -30,6 +33,8 @@ class Path:
     period: float = 10.0
 
     def __post_init__(self):
+        if isinstance(self.period, bool) or not isinstance(self.period, (int, float, np.integer, np.floating)):
+            raise InvalidInputError(f"period must be a real number (s), not {self.period!r}")
         if not (np.isfinite(self.period) and self.period > 0):
             raise InvalidInputError(f"period = {self.period} s: must be finite and > 0")
 
@@ -57,39 +62,50 @@ def _planar(x: np.ndarray, y: np.ndarray) -> np.ndarray:
 
 
 def _size(value: float, name: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise InvalidInputError(f"{name} must be a real number (m), not {value!r}")
     if not (np.isfinite(value) and value > 0):
         raise InvalidInputError(f"{name} = {value} m: must be finite and > 0")
     return float(value)
 
 
+def _tricuspid(p, a):
+    return _planar(a * (2 * np.cos(p) + np.cos(2 * p)), a * (2 * np.sin(p) - np.sin(2 * p)))
+
+
+def _dtricuspid(p, a):
+    return _planar(a * (-2 * np.sin(p) - 2 * np.sin(2 * p)), a * (2 * np.cos(p) - 2 * np.cos(2 * p)))
+
+
+def _astroid(p, a):
+    return _planar(a * np.cos(p) ** 3, a * np.sin(p) ** 3)
+
+
+def _dastroid(p, a):
+    return _planar(-3 * a * np.cos(p) ** 2 * np.sin(p), 3 * a * np.sin(p) ** 2 * np.cos(p))
+
+
+def _circle(p, r):
+    return _planar(r * np.cos(p), r * np.sin(p))
+
+
+def _dcircle(p, r):
+    return _planar(-r * np.sin(p), r * np.cos(p))
+
+
 def tricuspid(a: float = 0.5, period: float = 10.0) -> Path:
     """Deltoid x = a(2cos φ + cos 2φ), y = a(2sin φ − sin 2φ); a in m."""
     a = _size(a, "a")
-    return Path(
-        f"tricuspid(a={a:g})",
-        lambda p: _planar(a * (2 * np.cos(p) + np.cos(2 * p)), a * (2 * np.sin(p) - np.sin(2 * p))),
-        lambda p: _planar(a * (-2 * np.sin(p) - 2 * np.sin(2 * p)), a * (2 * np.cos(p) - 2 * np.cos(2 * p))),
-        period,
-    )
+    return Path(f"tricuspid(a={a:g})", partial(_tricuspid, a=a), partial(_dtricuspid, a=a), period)
 
 
 def astroid(a: float = 0.15, period: float = 10.0) -> Path:
     """Four-cusp hypocycloid x = a cos³φ, y = a sin³φ; a in m."""
     a = _size(a, "a")
-    return Path(
-        f"astroid(a={a:g})",
-        lambda p: _planar(a * np.cos(p) ** 3, a * np.sin(p) ** 3),
-        lambda p: _planar(-3 * a * np.cos(p) ** 2 * np.sin(p), 3 * a * np.sin(p) ** 2 * np.cos(p)),
-        period,
-    )
+    return Path(f"astroid(a={a:g})", partial(_astroid, a=a), partial(_dastroid, a=a), period)
 
 
 def circle(radius: float = 0.1, period: float = 10.0) -> Path:
     """Circle x = r cos φ, y = r sin φ; r in m."""
     r = _size(radius, "radius")
-    return Path(
-        f"circle(radius={r:g})",
-        lambda p: _planar(r * np.cos(p), r * np.sin(p)),
-        lambda p: _planar(-r * np.sin(p), r * np.cos(p)),
-        period,
-    )
+    return Path(f"circle(radius={r:g})", partial(_circle, r=r), partial(_dcircle, r=r), period)

@@ -45,10 +45,18 @@ class Robot:
     (revolute) or metres (prismatic); positions in metres, in the base frame.
     """
 
-    __slots__ = ("_core",)
+    __slots__ = ("_core", "_xml")
 
-    def __init__(self, core: _core.Robot):
-        self._core = core
+    def __init__(self, core: _core.Robot, xml: str):
+        object.__setattr__(self, "_core", core)
+        object.__setattr__(self, "_xml", xml)
+
+    def __setattr__(self, name, value):
+        raise AttributeError(f"Robot is immutable: cannot set {name!r}")
+
+    def __reduce__(self):
+        # Pickles as its URDF text, so it travels to process pools and Dask workers.
+        return (_rebuild, (self._xml, self.base, self.tip, self.source))
 
     @classmethod
     def from_urdf(cls, urdf: str | os.PathLike, base: str, tip: str) -> "Robot":
@@ -57,11 +65,13 @@ class Robot:
             if not isinstance(value, str):
                 raise InvalidInputError(f"{name} must be a link name (str), not {type(value).__name__}")
         if isinstance(urdf, str) and urdf.lstrip().startswith("<"):
-            return cls(_core.Robot.from_urdf_string(urdf, base, tip))
+            return cls(_core.Robot.from_urdf_string(urdf, base, tip), urdf)
         if not isinstance(urdf, (str, os.PathLike)):
             raise InvalidInputError(
                 f"urdf must be a file path or URDF XML text, not {type(urdf).__name__}")
-        return cls(_core.Robot.from_urdf_file(os.fspath(urdf), base, tip))
+        core = _core.Robot.from_urdf_file(os.fspath(urdf), base, tip)
+        with open(urdf, "rb") as fh:
+            return cls(core, fh.read().decode("utf-8", errors="replace"))
 
     @property
     def dof(self) -> int:
@@ -124,6 +134,12 @@ class Robot:
     def __repr__(self) -> str:
         src = f", source={self.source!r}" if self.source else ""
         return f"Robot(base={self.base!r}, tip={self.tip!r}, dof={self.dof}{src})"
+
+
+def _rebuild(xml: str, base: str, tip: str, source: str | None) -> Robot:
+    if source and os.path.isfile(source):
+        return Robot.from_urdf(source, base, tip)
+    return Robot(_core.Robot.from_urdf_string(xml, base, tip), xml)
 
 
 def load_robot(name: str) -> Robot:

@@ -1,0 +1,265 @@
+"""``taylorik bench``: speed and accuracy-against-cost, measured side by side in one run.
+
+Speed: the PUMA560 position task (astroid a = 0.15 m, Taylor, h = 0.2) with
+the one-pass backend, the KDL backend, a hand-written fixed-size C++ loop for
+that one arm (benchmarks/handwritten_puma.hpp) and a plain numpy
+implementation of the same recurrence (below). Accuracy against cost: Euler
+and Taylor at several σ, SciPy's solve_ivp (BDF, LSODA) on the continuous
+scheme (Eq. 4), and Newton position IK at every sample (KDL's
+ChainIkSolverPos_NR, warm started).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from . import _bench, _core, experiments
+from .planner import formula, plan
+
+__all__ = ["speed", "accuracy", "sweep_scaling", "main"]
+
+# PUMA560 standard DH (DESIGN.md), for the numpy implementation.
+DH_A = np.array([0, 0.4318, 0.0203, 0, 0, 0])
+DH_D = np.array([0, 0, 0.15005, 0.4318, 0, 0])
+DH_ALPHA = np.array([np.pi / 2, 0, -np.pi / 2, np.pi / 2, -np.pi / 2, 0])
+
+
+def numpy_puma560_kinematics(q):
+    """Tip position and 3×6 position Jacobian of the PUMA560 in numpy."""
+    R, o = np.eye(3), np.zeros(3)
+    z, origins = [], []
+    for i in range(6):
+        z.append(R[:, 2].copy())
+        origins.append(o.copy())
+        ct, st = np.cos(q[i]), np.sin(q[i])
+        ca, sa = np.cos(DH_ALPHA[i]), np.sin(DH_ALPHA[i])
+        A = np.array([[ct, -st * ca, st * sa], [st, ct * ca, -ct * sa], [0, sa, ca]])
+        o = o + R @ np.array([DH_A[i] * ct, DH_A[i] * st, DH_D[i]])
+        R = R @ A
+    J = np.column_stack([np.cross(z[i], o - origins[i]) for i in range(6)])
+    return o, J
+
+
+def numpy_taylor_plan(desired, velocity, q0, sigma, h):
+    """Eqs. 9 and 8 stepped in plain numpy (the usual way to prototype it)."""
+    c = np.array([5 / 24, 1 / 2, 1 / 4, 1 / 6, -1 / 8])
+    q = np.empty((len(desired), 6))
+    err = np.empty((len(desired), 3))
+    q[0] = q0
+    for k in range(len(desired)):
+        p, J = numpy_puma560_kinematics(q[k])
+        err[k] = p - desired[k]
+        if k == len(desired) - 1:
+            break
+        if k < 4:
+            q[k + 1] = q[k] + J.T @ np.linalg.solve(J @ J.T, sigma * velocity[k] - h * err[k])
+        else:
+            q[k + 1] = c @ q[k - 4:k + 1][::-1] + J.T @ np.linalg.solve(
+                J @ J.T, 2 * sigma * velocity[k] - h * err[k])
+    return q, err
+
+
+def _best(fn, repeats: int) -> tuple[float, object]:
+    best, out = float("inf"), None
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        out = fn()
+        best = min(best, time.perf_counter() - t0)
+    return best, out
+
+
+@dataclass
+class SpeedRow:
+    name: str
+    steps: int
+    seconds: float
+
+    @property
+    def ns_per_step(self) -> float:
+        return 1e9 * self.seconds / self.steps
+
+    @property
+    def steps_per_second(self) -> float:
+        return self.steps / self.seconds
+
+
+def speed(sigma: float = 1e-4, numpy_sigma: float = 0.01, repeats: int = 5, progress=print) -> dict:
+    """Time the four implementations on the PUMA560 task; best of ``repeats``, interleaved."""
+    setup = experiments.puma560(sigma=sigma, h=0.2)
+    ref = setup.run()
+    P, V, q0 = ref.desired, ref.velocity, setup.q0
+    f = formula("taylor")
+    steps = len(P) - 1
+
+    def core(backend):
+        return _core.plan(setup.robot._core, P, V, q0, f, sigma, 0.2, [0, 1, 2], 0.0, 1e-4, True,
+                          1.0, np.pi, backend)
+
+    runs = {"one-pass backend": lambda: core("onepass"), "KDL backend": lambda: core("kdl"),
+            "hand-written C++ loop": lambda: _bench.handwritten_puma560_plan(P, V, q0, sigma, 0.2)}
+    best = {name: float("inf") for name in runs}
+    outputs = {}
+    for _ in range(repeats):  # interleaved, so that load on the machine hits all alike
+        for name, fn in runs.items():
+            t, outputs[name] = _best(fn, 1)
+            best[name] = min(best[name], t)
+    progress(f"[bench] C++ loops timed ({repeats} rounds of {steps} steps)")
+    np_setup = setup.replace(sigma=numpy_sigma).run()
+    np_steps = len(np_setup.desired) - 1
+    t_np, (q_np, _) = _best(lambda: numpy_taylor_plan(np_setup.desired, np_setup.velocity, q0,
+                                                      numpy_sigma, 0.2), 1)
+    progress(f"[bench] numpy loop timed ({np_steps} steps)")
+    rows = [SpeedRow(name, steps, best[name]) for name in runs]
+    rows.append(SpeedRow("numpy implementation", np_steps, t_np))
+
+    # plan() from Python against its core loop, Table 1's sigma = 0.001 case
+    t1 = experiments.puma560(sigma=0.001, h=0.2)
+    r1 = t1.run()
+    t_plan, _ = _best(lambda: t1.run(), repeats)
+    t_loop, _ = _best(lambda: _core.plan(t1.robot._core, r1.desired, r1.velocity, t1.q0, f, 0.001,
+                                         0.2, [0, 1, 2], 0.0, 1e-4, True, 1.0, np.pi, "onepass"),
+                      repeats)
+    agree = {
+        "one-pass vs KDL backend, max |dq|": float(np.abs(outputs["one-pass backend"]["q"]
+                                                           - outputs["KDL backend"]["q"]).max()),
+        "one-pass vs hand-written, max |dq|": float(np.abs(outputs["one-pass backend"]["q"]
+                                                            - outputs["hand-written C++ loop"][0]).max()),
+        "one-pass vs numpy (sigma = %g), max |dq|" % numpy_sigma:
+            float(np.abs(np_setup.q - q_np).max()),
+    }
+    return {"rows": rows, "plan_seconds": t_plan, "loop_seconds": t_loop, "agreement": agree}
+
+
+def sweep_scaling(repeats: int = 3, cases: int = 16) -> dict:
+    """Wall time of a sweep of PUMA560 Table 1-like runs on 1 and 2 worker threads."""
+    from .sweeps import Case, sweep
+
+    base = experiments.puma560(sigma=0.001, h=0.2)
+    batch = [Case(base.robot, base.path, base.q0, "taylor", 0.001, 0.1 + 0.2 * i / cases)
+             for i in range(cases)]
+    times = {1: float("inf"), 2: float("inf")}
+    for _ in range(repeats):
+        for w in (1, 2):
+            t, _ = _best(lambda: sweep(batch, workers=w, summary=True, progress=False), 1)
+            times[w] = min(times[w], t)
+    return {"cases": cases, "steps": 10_000, "seconds": times, "speedup": times[1] / times[2]}
+
+
+def _continuous_rhs(robot, path, q0, mu):
+    """q̇ = J⁺(q)(ṗ − μ(f(q) − p)), Eq. 4, with the anchored path."""
+    offset = robot.position(q0) - path.shape(np.zeros(1))[0]
+
+    def rhs(t, q):
+        p = path.position(np.array([t]))[0] + offset
+        v = path.velocity(np.array([t]))[0]
+        J = robot.jacobian(q)[:3]
+        e = robot.position(q) - p
+        return J.T @ np.linalg.solve(J @ J.T, v - mu * e)
+
+    return rhs, offset
+
+
+def accuracy(progress=print, quick: bool = False) -> list[dict]:
+    """Maximum error and CPU time of each method on the PUMA560 task, sampled every 1 ms."""
+    from scipy.integrate import solve_ivp
+
+    base = experiments.puma560(h=0.2)
+    robot, path, q0 = base.robot, base.path, base.q0
+    rows = []
+    sigmas = (0.01, 0.001) if quick else (0.01, 0.001, 1e-4)
+    for scheme in ("euler", "taylor"):
+        for sigma in sigmas:
+            c0 = time.process_time()
+            res = base.replace(sigma=sigma, scheme=scheme).run()
+            rows.append(dict(method=f"{scheme} (Eq. {'6' if scheme == 'euler' else '8'})",
+                             setting=f"sigma = {sigma:g} s, h = 0.2", max_error=res.max_error,
+                             cpu=time.process_time() - c0))
+            progress(f"[accuracy] {rows[-1]['method']} {rows[-1]['setting']}: {res.max_error:.3e} m")
+    # Eq. 4 integrated with an adaptive stiff / switching solver; μ = h/σ at the
+    # paper's σ = 0.01 s, h = 0.2: 20 1/s. Error on a 1 ms grid.
+    t_eval = np.arange(0, 10.0 + 1e-12, 1e-3)
+    rhs, offset = _continuous_rhs(robot, path, q0, mu=20.0)
+    desired = path.position(t_eval) + offset
+    tolerances = (1e-4, 1e-7) if quick else (1e-4, 1e-6, 1e-8, 1e-10)
+    for method in ("BDF", "LSODA"):
+        for rtol in tolerances:
+            c0 = time.process_time()
+            sol = solve_ivp(rhs, (0, 10.0), q0, method=method, t_eval=t_eval, rtol=rtol, atol=rtol * 1e-3)
+            cpu = time.process_time() - c0
+            if sol.status == 0:
+                tips = np.array([robot.position(q) for q in sol.y.T])
+                err = float(np.linalg.norm(tips - desired, axis=1).max())
+            else:
+                err = float("nan")
+            rows.append(dict(method=f"solve_ivp {method} (Eq. 4)", setting=f"rtol = {rtol:g}, atol = {rtol * 1e-3:g}",
+                             max_error=err, cpu=cpu, evaluations=int(sol.nfev)))
+            progress(f"[accuracy] {rows[-1]['method']} {rows[-1]['setting']}: {err:.3e} m, {cpu:.2f} s")
+    # Newton position IK at every 1 ms sample
+    c0 = time.process_time()
+    q, status = _bench.newton_ik(robot, np.ascontiguousarray(desired), q0, 1e-12, 100)
+    cpu = time.process_time() - c0
+    tips = np.array([robot.position(qk) for qk in q])
+    rows.append(dict(method="Newton IK per sample (KDL NR)", setting="sigma = 0.001 s, eps = 1e-12",
+                     max_error=float(np.linalg.norm(tips - desired, axis=1).max()), cpu=cpu,
+                     failures=int(np.count_nonzero(status < 0))))
+    progress(f"[accuracy] Newton IK: {rows[-1]['max_error']:.3e} m, {cpu:.2f} s")
+    return rows
+
+
+def main(out: str | Path = "bench", quick: bool = False, progress=print) -> dict:
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    sp = speed(repeats=3 if quick else 5, sigma=1e-3 if quick else 1e-4, progress=progress)
+    rows = sp["rows"]
+    by = {r.name: r for r in rows}
+    lines = ["", "Speed: PUMA560 position task, Taylor (Eq. 8), h = 0.2, one core, best of the rounds",
+             f"{'implementation':<26} {'steps':>8} {'steps/s':>12} {'ns/step':>10}"]
+    for r in rows:
+        lines.append(f"{r.name:<26} {r.steps:>8} {r.steps_per_second:>12.4g} {r.ns_per_step:>10.1f}")
+    one = by["one-pass backend"]
+    lines += ["",
+              f"one-pass / hand-written time per step: {one.ns_per_step / by['hand-written C++ loop'].ns_per_step:.2f}",
+              f"KDL backend / one-pass:                {by['KDL backend'].ns_per_step / one.ns_per_step:.2f}",
+              f"numpy / one-pass:                      {by['numpy implementation'].ns_per_step / one.ns_per_step:.0f}",
+              f"plan() from Python / its core loop (sigma = 0.001 s, 10,000 steps): "
+              f"{sp['plan_seconds'] / sp['loop_seconds']:.2f} ({1e3 * sp['plan_seconds']:.2f} ms vs "
+              f"{1e3 * sp['loop_seconds']:.2f} ms)"]
+    for k, v in sp["agreement"].items():
+        lines.append(f"{k}: {v:.2e}")
+    sc = sweep_scaling(repeats=2 if quick else 3)
+    lines.append(f"sweep of {sc['cases']} runs x {sc['steps']} steps (threads): 1 worker "
+                 f"{sc['seconds'][1]:.3f} s, 2 workers {sc['seconds'][2]:.3f} s, speed-up {sc['speedup']:.2f}")
+    for line in lines:
+        progress(line)
+    acc = accuracy(progress=progress, quick=quick)
+    progress("")
+    progress("Accuracy against cost: PUMA560 task, maximum tip error and CPU time")
+    progress(f"{'method':<32} {'setting':<28} {'max error (m)':>14} {'CPU (s)':>9}")
+    for r in acc:
+        progress(f"{r['method']:<32} {r['setting']:<28} {r['max_error']:>14.3e} {r['cpu']:>9.3f}")
+    _plot_accuracy(acc, out / "accuracy_vs_cost.png")
+    progress(f"wrote {out}/accuracy_vs_cost.png")
+    return {"speed": sp, "sweep": sc, "accuracy": acc}
+
+
+def _plot_accuracy(rows, path: Path) -> None:
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(7, 5), layout="constrained")
+    ax = fig.add_subplot()
+    groups = {}
+    for r in rows:
+        groups.setdefault(r["method"], []).append(r)
+    for (name, rs), marker in zip(groups.items(), "osD^vP"):
+        cpu = [max(r["cpu"], 1e-4) for r in rs]
+        ax.loglog(cpu, [r["max_error"] for r in rs], marker=marker, label=name)
+    ax.set_xlabel("CPU time (s)")
+    ax.set_ylabel("maximum tip error (m)")
+    ax.set_title("PUMA560 astroid task: accuracy against cost")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize="small")
+    fig.savefig(path, dpi=110)

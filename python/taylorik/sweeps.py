@@ -1,0 +1,113 @@
+"""Many plans at once, on threads (the default: the C++ loop releases the GIL),
+a process pool, or any concurrent.futures.Executor such as a Dask client's."""
+
+from __future__ import annotations
+
+import os
+import sys
+import threading
+from concurrent.futures import Executor, ThreadPoolExecutor
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .errors import InvalidInputError
+from .paths import Path
+from .planner import plan
+from .result import Result
+from .robot import Robot
+
+__all__ = ["Case", "Summary", "sweep"]
+
+
+@dataclass(frozen=True)
+class Case:
+    """One plan of a sweep: the arguments of :func:`taylorik.plan` (σ in s, q0 in rad)."""
+
+    robot: Robot
+    path: Path
+    q0: np.ndarray
+    scheme: str = "taylor"
+    sigma: float = 0.01
+    h: float = 0.2
+    options: dict = field(default_factory=dict)
+
+    def run(self) -> Result:
+        return plan(self.robot, self.path, self.q0, self.sigma, self.h, self.scheme, **self.options)
+
+
+@dataclass(frozen=True)
+class Summary:
+    """What a summary-only sweep keeps of a run: its maximum error (m), final
+    joints (rad or m), smallest singular value (m/rad) and step count."""
+
+    max_error: float
+    final_q: np.ndarray
+    min_singular_value: float
+    steps: int
+
+
+def _run(case: Case, summary: bool):
+    res = case.run()
+    if not summary:
+        return res
+    return Summary(res.max_error, res.q[-1].copy(), res.min_singular_value, len(res.t) - 1)
+
+
+class _Progress:
+    def __init__(self, total: int, enabled: bool):
+        self.total, self.done, self.enabled = total, 0, enabled
+        self.lock = threading.Lock()
+
+    def tick(self, _future=None):
+        with self.lock:
+            self.done += 1
+            if self.enabled:
+                width = 30
+                filled = width * self.done // self.total
+                sys.stderr.write(f"\r[sweep] [{'#' * filled}{'.' * (width - filled)}] "
+                                 f"{self.done}/{self.total}")
+                if self.done == self.total:
+                    sys.stderr.write("\n")
+                sys.stderr.flush()
+
+
+def sweep(cases, executor: Executor | None = None, workers: int | None = None,
+          summary: bool = False, progress: bool | None = None) -> list:
+    """Run every :class:`Case` and return their Results (or Summaries with
+    ``summary=True``) in the order given.
+
+    executor: any concurrent.futures.Executor (a ProcessPoolExecutor, a Dask
+    ``client.get_executor()``, …); by default a thread pool of ``workers``
+    threads (default: the number of CPUs). The results are the same whichever
+    runs them. progress: show a progress bar on stderr (default: for 20 or
+    more cases). An error in a case is raised here, naming the case.
+    """
+    cases = list(cases)
+    for i, c in enumerate(cases):
+        if not isinstance(c, Case):
+            raise InvalidInputError(f"cases[{i}] is a {type(c).__name__}, not a taylorik.Case")
+    if workers is not None and (not isinstance(workers, int) or workers < 1):
+        raise InvalidInputError(f"workers = {workers!r}: must be an integer >= 1")
+    if not cases:
+        return []
+    bar = _Progress(len(cases), len(cases) >= 20 if progress is None else progress)
+    own = executor is None
+    pool = ThreadPoolExecutor(max_workers=workers or os.cpu_count() or 1) if own else executor
+    try:
+        futures = [pool.submit(_run, c, summary) for c in cases]
+        for f in futures:
+            f.add_done_callback(bar.tick)
+        out = []
+        for i, f in enumerate(futures):
+            try:
+                out.append(f.result())
+            except Exception as exc:
+                if hasattr(exc, "add_note"):  # Python >= 3.11
+                    exc.add_note(f"in sweep case {i}: {cases[i].path.name}, {cases[i].scheme}, "
+                                 f"sigma = {cases[i].sigma}, h = {cases[i].h}")
+                raise
+        return out
+    finally:
+        if own:
+            pool.shutdown()
