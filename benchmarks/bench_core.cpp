@@ -114,8 +114,8 @@ BENCHMARK(BM_Plan)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMilliseco
 void BM_HandwrittenPuma560(benchmark::State& state) {
   const Robot r = arm(1);
   const Task t = task(r, 1e-4);
-  bench::HandwrittenResult res;
   for (auto _ : state) {
+    bench::HandwrittenResult res;  // fresh each run, as plan() allocates its result
     bench::handwritten_puma560_plan(t.p, t.pdot, bench::Vector6d::Zero(), 1e-4, 0.2, res);
     benchmark::DoNotOptimize(res.q.data());
   }
@@ -124,4 +124,19 @@ void BM_HandwrittenPuma560(benchmark::State& state) {
 }
 BENCHMARK(BM_HandwrittenPuma560)->Unit(benchmark::kMillisecond);
 
+}  // namespace
+
+namespace {
+void BM_HandwrittenPuma560Kinematics(benchmark::State& state) {
+  bench::Vector6d q = bench::Vector6d::LinSpaced(6, 0.1, 0.6);
+  Eigen::Vector3d p;
+  Eigen::Matrix<double, 3, 6> J;
+  for (auto _ : state) {
+    bench::puma560_kinematics(q, p, J);
+    benchmark::DoNotOptimize(J.data());
+    q(0) += 1e-9;
+  }
+  state.SetLabel("puma560 hand-written position + position Jacobian");
+}
+BENCHMARK(BM_HandwrittenPuma560Kinematics);
 }  // namespace

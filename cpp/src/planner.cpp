@@ -5,6 +5,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 #include "taylorik/kinematics.hpp"
@@ -147,7 +148,14 @@ void run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P,
   const double lambda2 = o.damping * o.damping;
   const double threshold2 = o.singular_threshold * o.singular_threshold;
 
-  Kinematics kin(robot, o.backend);
+  // One-pass kinematics are called directly into fixed-size buffers; the KDL
+  // backend goes through its solver workspace.
+  const FlatChain* flat = o.backend == Backend::onepass ? &robot.flat_chain() : nullptr;
+  std::optional<Kinematics> kdl;
+  if (!flat) kdl.emplace(robot, Backend::kdl);
+  Eigen::Matrix<double, 6, N> full(6, n);
+  Eigen::Vector3d tip;
+  Eigen::Matrix3d tip_rotation;
   TaskJacobian J(M, n);
   TaskMatrix A;
   Eigen::LLT<TaskMatrix> llt;  // J Jᵀ is symmetric positive definite away from singularities
@@ -170,10 +178,16 @@ void run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P,
 
   for (Eigen::Index k = 0;; ++k) {
     const JointMap qk(r.q.row(k).data(), n);
-    kin.update(r.q.row(k).transpose());
+    if (flat) {
+      flat->evaluate(qk.data(), tip, tip_rotation, full.data());
+    } else {
+      kdl->update(qk);
+      tip = kdl->position();
+      full = kdl->jacobian();
+    }
     for (int i = 0; i < M; ++i) {
-      r.actual(k, i) = kin.position()(o.axes[i]);
-      J.row(i) = kin.jacobian().row(o.axes[i]);
+      r.actual(k, i) = tip(o.axes[i]);
+      J.row(i) = full.row(o.axes[i]);
     }
     e = r.actual.row(k).transpose() - P.row(k).transpose();
     r.error.row(k) = e.transpose();

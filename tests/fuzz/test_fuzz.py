@@ -142,8 +142,7 @@ def test_random_plan_arguments_raise_only_taylorik_errors(args):
        fill=ODD_FLOATS, sigma=ODD_FLOATS, h=st.floats(-1, 1), vshape=st.booleans())
 def test_random_sample_arrays_raise_only_taylorik_errors(rows, cols, axes, fill, sigma, h, vshape):
     robot = ROBOTS["puma560"]
-    desired = np.full((rows, cols), fill)
-    desired[:, :] += robot.position(np.zeros(6))[:cols]
+    desired = np.full((rows, cols), fill) + np.resize(robot.position(np.zeros(6)), cols)
     velocity = np.zeros((rows + (1 if vshape else 0), cols))
     try:
         res = tk.plan_samples(robot, desired, velocity, np.zeros(6), sigma, h, axes=axes)
