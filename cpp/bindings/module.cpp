@@ -105,7 +105,7 @@ PYBIND11_MODULE(_core, m) {
          const Eigen::Ref<const RowMatrix>& velocity, const Eigen::Ref<const Eigen::VectorXd>& q0,
          const Formula& formula, double sigma, double h, std::vector<int> axes, double damping,
          double singular_threshold, bool check_h, double max_error_growth,
-         double max_joint_step, const std::string& backend) {
+         double max_joint_step, const std::string& backend, const std::string& startup) {
         PlanOptions o;
         o.formula = formula;
         o.sigma = sigma;
@@ -117,6 +117,10 @@ PYBIND11_MODULE(_core, m) {
         o.max_error_growth = max_error_growth;
         o.max_joint_step = max_joint_step;
         o.backend = backend_of(backend);
+        if (startup != "euler" && startup != "rk4") {
+          throw InvalidArgument("startup = '" + startup + "': accepted are 'euler' (Eq. 9) and 'rk4'");
+        }
+        o.startup = startup == "rk4" ? Startup::rk4 : Startup::euler;
         PlanResult r;
         {
           py::gil_scoped_release release;
@@ -127,5 +131,5 @@ PYBIND11_MODULE(_core, m) {
       py::arg("robot"), py::arg("desired"), py::arg("velocity"), py::arg("q0"),
       py::arg("formula"), py::arg("sigma"), py::arg("h"), py::arg("axes"), py::arg("damping"),
       py::arg("singular_threshold"), py::arg("check_h"), py::arg("max_error_growth"),
-      py::arg("max_joint_step"), py::arg("backend") = "onepass");
+      py::arg("max_joint_step"), py::arg("backend") = "onepass", py::arg("startup") = "euler");
 }

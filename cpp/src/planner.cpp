@@ -176,19 +176,52 @@ void run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P,
                           k, std::move(partial));
   };
 
-  for (Eigen::Index k = 0;; ++k) {
-    const JointMap qk(r.q.row(k).data(), n);
+  // The tip on the task axes and the task Jacobian at q.
+  TaskVector f;
+  auto task_kinematics = [&](const double* q, TaskVector& fq, TaskJacobian& Jq) {
     if (flat) {
-      flat->evaluate(qk.data(), tip, tip_rotation, full.data());
+      flat->evaluate(q, tip, tip_rotation, full.data());
     } else {
-      kdl->update(qk);
+      kdl->update(JointMap(q, n));
       tip = kdl->position();
       full = kdl->jacobian();
     }
     for (int i = 0; i < M; ++i) {
-      r.actual(k, i) = tip(o.axes[i]);
-      J.row(i) = full.row(o.axes[i]);
+      fq(i) = tip(o.axes[i]);
+      Jq.row(i) = full.row(o.axes[i]);
     }
+  };
+  // rk4 start-up: Eq. 4, q̇ = J⁺(q)(ṗ − μ(f(q) − p)) with Eq. 9's gain μ = h/σ,
+  // by the classical Runge-Kutta method; between samples k and k+1 the path is
+  // the cubic Hermite interpolant of (p, ṗ), whose midpoint value and slope are
+  // exact to O(σ⁴) and O(σ³), so each start-up step errs by O(σ⁵).
+  TaskJacobian Js(M, n);
+  TaskVector fs;
+  Eigen::LLT<TaskMatrix> llts;
+  auto rate = [&](const JointVector& q, const TaskVector& p, const TaskVector& pdot) -> JointVector {
+    task_kinematics(q.data(), fs, Js);
+    TaskMatrix As = Js * Js.transpose();
+    As.diagonal().array() += lambda2;
+    llts.compute(As);
+    return Js.transpose() * llts.solve(pdot - (o.h / o.sigma) * (fs - p));
+  };
+  auto rk4_step = [&](Eigen::Index k, const JointVector& q) -> JointVector {
+    const TaskVector p0 = P.row(k).transpose(), p1 = P.row(k + 1).transpose();
+    const TaskVector v0 = Pdot.row(k).transpose(), v1 = Pdot.row(k + 1).transpose();
+    const double dt = o.sigma;
+    const TaskVector pm = 0.5 * (p0 + p1) + dt / 8 * (v0 - v1);
+    const TaskVector vm = 1.5 / dt * (p1 - p0) - 0.25 * (v0 + v1);
+    const JointVector k1 = rate(q, p0, v0);
+    const JointVector k2 = rate(q + dt / 2 * k1, pm, vm);
+    const JointVector k3 = rate(q + dt / 2 * k2, pm, vm);
+    const JointVector k4 = rate(q + dt * k3, p1, v1);
+    return q + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+  };
+
+  for (Eigen::Index k = 0;; ++k) {
+    const JointMap qk(r.q.row(k).data(), n);
+    task_kinematics(qk.data(), f, J);
+    r.actual.row(k) = f.transpose();
     e = r.actual.row(k).transpose() - P.row(k).transpose();
     r.error.row(k) = e.transpose();
     if (k == 0) error_limit2 = std::pow(e.norm() + o.max_error_growth, 2);
@@ -226,13 +259,17 @@ void run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P,
       llt.compute(A);
     }
 
-    // Eq. 9 for the first s−1 steps, then Eq. 8 (or whichever formula).
+    // Eq. 9 for the first s−1 steps (or rk4), then Eq. 8 (or whichever formula).
     const bool startup = k < s - 1;
-    rhs = (startup ? 1.0 : o.formula.b()) * o.sigma * Pdot.row(k).transpose() - o.h * e;
-    qnext.noalias() = J.transpose() * llt.solve(rhs);
-    if (startup) {
+    if (startup && o.startup == Startup::rk4) {
+      qnext = rk4_step(k, qk);
+    } else if (startup) {
+      rhs = o.sigma * Pdot.row(k).transpose() - o.h * e;
+      qnext.noalias() = J.transpose() * llt.solve(rhs);
       qnext += qk;
     } else {
+      rhs = o.formula.b() * o.sigma * Pdot.row(k).transpose() - o.h * e;
+      qnext.noalias() = J.transpose() * llt.solve(rhs);
       for (int j = 0; j < s; ++j) qnext += c[j] * JointMap(r.q.row(k - j).data(), n);
     }
     r.q.row(k + 1) = qnext.transpose();

@@ -77,6 +77,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="use the path's own coordinates instead of starting it at the tip")
     q.add_argument("--damping", type=float, default=0.0, metavar="M",
                    help="damped least squares factor lambda in metres; > 0 carries on through singularities")
+    q.add_argument("--startup", choices=["euler", "rk4"], default="euler",
+                   help="first steps by euler (the paper's Eq. 9) or rk4 (keeps O(sigma^4) when the path "
+                        "starts with a non-zero acceleration)")
     q.add_argument("--out", default="plan-output", metavar="DIR", help="output folder (default: plan-output)")
     return p
 
@@ -100,7 +103,7 @@ def cmd_plan(args) -> int:
     path = make(args.size, args.period) if args.size is not None else make(period=args.period)
     res = plan(robot, path, q0, sigma=args.sigma, h=args.h, scheme=args.scheme,
                axes=args.axes, duration=args.duration, anchor=not args.no_anchor,
-               damping=args.damping)
+               damping=args.damping, startup=args.startup)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     res.to_csv(out / "trajectory.csv")

@@ -94,10 +94,13 @@ def plan_samples(robot: Robot, desired, velocity, q0, sigma: float, h: float = 0
                  scheme="taylor", *, axes=("x", "y", "z"), damping: float = 0.0,
                  singular_threshold: float = 1e-4, check_h: bool = True,
                  max_error_growth: float = 1.0, max_joint_step: float = np.pi,
-                 backend: str = "onepass") -> Result:
+                 backend: str = "onepass", startup: str = "euler") -> Result:
     """Run the recurrence on a sampled path: ``desired`` p_k (m) and ``velocity``
     ṗ_k (m/s), both (N+1, m) with row k at time kσ and a column per task axis.
     ``backend``: kinematics by "onepass" (default) or "kdl" (KDL's solvers).
+    ``startup``: the first s−1 steps by "euler" (Eq. 9, default) or "rk4"
+    (Runge-Kutta on Eq. 4: keeps O(σ⁴) for paths that start with a non-zero
+    acceleration, where Eq. 9 leaves an O(σ²) error near t = 0).
     Other arguments as in :func:`plan`."""
     if not isinstance(robot, Robot):
         raise InvalidInputError(f"robot must be a taylorik.Robot, not {type(robot).__name__}")
@@ -122,6 +125,9 @@ def plan_samples(robot: Robot, desired, velocity, q0, sigma: float, h: float = 0
             f"(its {f.steps - 1} Euler start-up steps and one of its own): lengthen the duration "
             f"or shorten sigma")
     rows = desired.shape[0]
+    if not np.isfinite((rows - 1) * sigma):
+        raise InvalidInputError(f"sigma = {sigma} s over {rows} samples spans a time that overflows: "
+                                f"give a sigma in seconds")
     t = np.arange(rows, dtype=np.float64) * sigma
 
     def wrap(arrays) -> Result:
@@ -137,7 +143,8 @@ def plan_samples(robot: Robot, desired, velocity, q0, sigma: float, h: float = 0
     try:
         arrays = _core.plan(robot._core, desired, velocity, q0, f, sigma, h, list(axes), damping,
                             singular_threshold, bool(check_h), max_error_growth, max_joint_step,
-                            backend if isinstance(backend, str) else repr(backend))
+                            backend if isinstance(backend, str) else repr(backend),
+                            startup if isinstance(startup, str) else repr(startup))
     except DivergenceError as exc:
         exc.partial = wrap(exc.partial_arrays)
         del exc.partial_arrays
@@ -162,7 +169,8 @@ def plan(robot: Robot, path: Path, q0, sigma: float = 0.01, h: float = 0.2,
     squares through singularities; singular_threshold (m/rad) at which an
     undamped run stops; check_h=False to allow a non-convergent h;
     max_error_growth (m) and max_joint_step (rad or m), the divergence guards;
-    backend="kdl" for KDL's kinematics solvers instead of the one-pass ones.
+    backend="kdl" for KDL's kinematics solvers instead of the one-pass ones;
+    startup="rk4" for a Runge-Kutta start-up instead of Eq. 9 (see plan_samples).
     """
     if not isinstance(robot, Robot):
         raise InvalidInputError(f"robot must be a taylorik.Robot, not {type(robot).__name__}")

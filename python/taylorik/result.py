@@ -43,7 +43,8 @@ class Result:
     max_error: float = field(init=False)
 
     def __post_init__(self):
-        norm = np.linalg.norm(self.error, axis=1)
+        with np.errstate(over="ignore"):  # a diverged partial result may hold huge values
+            norm = np.linalg.norm(self.error, axis=1)
         object.__setattr__(self, "error_norm", norm)
         object.__setattr__(self, "max_error", float(norm.max()) if norm.size else float("nan"))
 

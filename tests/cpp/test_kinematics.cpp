@@ -68,34 +68,32 @@ TEST_P(BundledArm, JacobianMatchesCentralDifferencesOfPose) {
 
 INSTANTIATE_TEST_SUITE_P(All, BundledArm, ::testing::Values("planar5", "puma560", "ur5"));
 
-TEST(Kinematics, Puma560PoseIsTheStandardDHProduct) {
-  const Robot r = bundled("puma560");
-  const double a[] = {0, 0.4318, 0.0203, 0, 0, 0};
-  const double d[] = {0, 0, 0.15005, 0.4318, 0, 0};
-  const double alpha[] = {M_PI / 2, 0, -M_PI / 2, M_PI / 2, -M_PI / 2, 0};
+struct DH {
+  const char* arm;
+  double a[6], d[6], alpha[6];
+};
+
+class StandardDH : public ::testing::TestWithParam<DH> {};
+
+TEST_P(StandardDH, PoseIsTheDHProduct) {
+  const DH& p = GetParam();
+  const Robot r = bundled(p.arm);
   std::mt19937 gen(11);
   for (int trial = 0; trial < 20; ++trial) {
     const Eigen::VectorXd q = random_q(r, gen);
     Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
-    for (int i = 0; i < 6; ++i) T = T * dh(a[i], d[i], alpha[i], q(i));
+    for (int i = 0; i < 6; ++i) T = T * dh(p.a[i], p.d[i], p.alpha[i], q(i));
     // Same product in a different order of operations: equal to rounding.
-    EXPECT_LT((r.pose(q) - T).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_LT((r.pose(q) - T).cwiseAbs().maxCoeff(), 1e-12) << p.arm;
   }
 }
 
-TEST(Kinematics, Ur5PoseIsTheStandardDHProduct) {
-  const Robot r = bundled("ur5");
-  const double a[] = {0, -0.425, -0.39225, 0, 0, 0};
-  const double d[] = {0.089159, 0, 0, 0.10915, 0.09465, 0.0823};
-  const double alpha[] = {M_PI / 2, 0, 0, M_PI / 2, -M_PI / 2, 0};
-  std::mt19937 gen(13);
-  for (int trial = 0; trial < 20; ++trial) {
-    const Eigen::VectorXd q = random_q(r, gen);
-    Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
-    for (int i = 0; i < 6; ++i) T = T * dh(a[i], d[i], alpha[i], q(i));
-    EXPECT_LT((r.pose(q) - T).cwiseAbs().maxCoeff(), 1e-12);
-  }
-}
+INSTANTIATE_TEST_SUITE_P(
+    Bundled, StandardDH,
+    ::testing::Values(DH{"puma560", {0, 0.4318, 0.0203, 0, 0, 0}, {0, 0, 0.15005, 0.4318, 0, 0},
+                         {M_PI / 2, 0, -M_PI / 2, M_PI / 2, -M_PI / 2, 0}},
+                      DH{"ur5", {0, -0.425, -0.39225, 0, 0, 0}, {0.089159, 0, 0, 0.10915, 0.09465, 0.0823},
+                         {M_PI / 2, 0, 0, M_PI / 2, -M_PI / 2, 0}}));
 
 TEST(Kinematics, PlanarArmTipIsTheSumOfLinks) {
   const Robot r = bundled("planar5");

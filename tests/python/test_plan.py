@@ -92,3 +92,23 @@ def test_backends_give_the_same_run(name, path, q0):
     # kinematics agree to rounding and the recurrence is stable: rounding-level differences only
     np.testing.assert_allclose(a.q, b.q, atol=1e-12, rtol=0)
     assert a.max_error == pytest.approx(b.max_error, rel=1e-6, abs=1e-15)
+
+
+@pytest.mark.parametrize("startup, order", [("euler", 2), ("rk4", 4)])
+def test_startup_decides_the_order_when_the_path_starts_accelerating(puma560, startup, order):
+    # A circle leaves φ = 0 with non-zero speed along its tangent, so p̈(0) ≠ 0:
+    # Eq. 9's O(σ²) start-up error then dominates the maximum (near t = 0),
+    # while the Runge-Kutta start-up keeps Taylor's O(σ⁴).
+    def run(sigma):
+        return tk.plan(puma560, tk.paths.circle(0.1), np.zeros(6), sigma=sigma, h=0.2, startup=startup)
+    ratio = run(0.005).max_error / run(0.0025).max_error
+    assert 2 ** (order - 0.3) < ratio < 2 ** (order + 0.3)
+
+
+def test_rk4_startup_leaves_the_papers_cusped_paths_alone(planar5):
+    # tricuspid and astroid start at a cusp (zero velocity and acceleration): Eq. 9 is already O(σ⁴) there
+    a = run_planar(planar5, 0.01, "taylor")
+    b = tk.plan(planar5, tk.paths.tricuspid(a=0.5), Q0_PLANAR, sigma=0.01, h=0.15, startup="rk4")
+    assert b.max_error == pytest.approx(a.max_error, rel=1e-6)
+    with pytest.raises(tk.InvalidInputError, match="startup = 'rk2'"):
+        tk.plan(planar5, tk.paths.tricuspid(a=0.5), Q0_PLANAR, startup="rk2")

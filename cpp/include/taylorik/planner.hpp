@@ -15,6 +15,13 @@ namespace taylorik {
 /// Row-major so that row k (time kσ) is contiguous, like a C-ordered numpy array.
 using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
+/// How the first s−1 steps, before the formula has its s past values, are made.
+/// `euler`: the paper's Eq. 9. Its O(σ²) local error, left where the path
+/// starts with a non-zero acceleration, bounds the maximum error by O(σ²)
+/// near t = 0 (the paper's cusped paths start with zero acceleration).
+/// `rk4`: classical Runge-Kutta on Eq. 4 with Eq. 9's gain, O(σ⁵) per step.
+enum class Startup { euler, rk4 };
+
 struct PlanOptions {
   double sigma = 0.01;                 ///< sampling time σ (s), > 0
   double h = 0.1;                      ///< step length h (dimensionless), in formula.convergent_h()
@@ -34,6 +41,8 @@ struct PlanOptions {
   double max_joint_step = 3.141592653589793;
   /// Kinematics backend: one-pass (fast) or KDL's solvers (reference).
   Backend backend = Backend::onepass;
+  /// Start-up of the first s−1 steps (see Startup).
+  Startup startup = Startup::euler;
 };
 
 struct PlanResult {
