@@ -5,6 +5,8 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cstring>
+
 #include "taylorik/taylorik.hpp"
 
 namespace py = pybind11;
@@ -25,7 +27,10 @@ py::dict to_dict(PlanResult&& r) {
 // Raise errors.<name>(message) with extra attributes set on the instance.
 void raise(const char* name, const char* what, const py::dict& attrs = py::dict()) {
   py::object cls = py::module_::import("taylorik.errors").attr(name);
-  py::object exc = cls(what);
+  // A message may quote a path that is not valid UTF-8: replace, never fail.
+  py::object message = py::reinterpret_steal<py::object>(
+      PyUnicode_DecodeUTF8(what, static_cast<Py_ssize_t>(std::strlen(what)), "replace"));
+  py::object exc = cls(message);
   for (auto item : attrs) py::setattr(exc, item.first, item.second);
   PyErr_SetObject(cls.ptr(), exc.ptr());
 }

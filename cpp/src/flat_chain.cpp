@@ -38,7 +38,7 @@ FlatChain::FlatChain(const KDL::Chain& chain) {
       continue;
     }
     if (joint.getType() > KDL::Joint::TransZ) {
-      throw InvalidArgument("joint '" + joint.getName() + "' has a type the one-pass kinematics do not know");
+      throw UrdfError("joint '" + joint.getName() + "' has a type the one-pass kinematics do not know");
     }
     const Eigen::Vector3d a = to_eigen(joint.JointAxis()).normalized();
     const Eigen::Matrix3d Q = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), a).toRotationMatrix();
@@ -56,7 +56,7 @@ FlatChain::FlatChain(const KDL::Chain& chain) {
     before.rotate(Q);
     after = Eigen::Isometry3d(Q.transpose()) * after * F0;
     if (joints_.size() == kMaxJoints) {
-      throw InvalidArgument("the chain has more than " + std::to_string(kMaxJoints) +
+      throw UrdfError("the chain has more than " + std::to_string(kMaxJoints) +
                             " movable joints, the most the one-pass kinematics take");
     }
     joints_.push_back({before.linear(), before.translation(), is_rotation(joint.getType()),
@@ -72,8 +72,8 @@ FlatChain::FlatChain(const KDL::Chain& chain) {
     }
     const Eigen::Isometry3d model = before * motion * after;
     if (!(model.matrix() - (prev * to_eigen(s.pose(1.0))).matrix()).isZero(1e-9)) {
-      throw InvalidArgument("joint '" + joint.getName() +
-                            "' has a scale or offset, which the one-pass kinematics do not support");
+      throw UrdfError("joint '" + joint.getName() +
+                      "' has a scale or offset, which the one-pass kinematics do not support");
     }
   }
   tip_R_ = acc.linear();

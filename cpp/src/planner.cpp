@@ -4,6 +4,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
 #include <cmath>
 #include <optional>
 #include <sstream>
@@ -164,17 +165,6 @@ void run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P,
   double error_limit2 = 0.0;
   double min_eigen = std::numeric_limits<double>::infinity();
 
-  auto diverged = [&](Eigen::Index k, const std::string& why) {
-    PlanResult partial;
-    partial.q = r.q.topRows(k + 1);
-    partial.actual = r.actual.topRows(k + 1);
-    partial.error = r.error.topRows(k + 1);
-    partial.min_singular_value = r.min_singular_value;
-    partial.min_singular_step = r.min_singular_step;
-    throw DivergenceError("the run diverged at step " + std::to_string(k) + " (t = " +
-                              str(double(k) * o.sigma) + " s): " + why,
-                          k, std::move(partial));
-  };
 
   // The tip on the task axes and the task Jacobian at q.
   TaskVector f;
@@ -218,6 +208,46 @@ void run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P,
     return q + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
   };
 
+  // The exact smallest singular value of the task Jacobian at q, by SVD: the
+  // eigenvalue of J Jᵀ used in the loop carries an absolute error of about
+  // ε·σ_max², which is noise for σ_min below √ε·σ_max.
+  auto exact_singular_value = [&](const double* q) {
+    task_kinematics(q, fs, Js);
+    if (n < M) return 0.0;
+    Eigen::JacobiSVD<TaskJacobian> svd(Js);
+    return svd.singularValues().minCoeff();
+  };
+  auto refine_min_singular_value = [&]() {
+    if (std::isfinite(r.min_singular_value)) {
+      r.min_singular_value = exact_singular_value(r.q.row(r.min_singular_step).data());
+    }
+  };
+
+  // Stop at step k, keeping rows 0 … k; row k's tip and error are computed
+  // here when the step failed before they were (from q_k if it is finite).
+  auto diverged = [&](Eigen::Index k, bool tip_done, const std::string& why) {
+    if (!tip_done) {
+      if (r.q.row(k).allFinite()) {
+        task_kinematics(r.q.row(k).data(), f, Js);
+        r.actual.row(k) = f.transpose();
+        r.error.row(k) = r.actual.row(k) - P.row(k);
+      } else {
+        r.actual.row(k).setConstant(std::numeric_limits<double>::quiet_NaN());
+        r.error.row(k).setConstant(std::numeric_limits<double>::quiet_NaN());
+      }
+    }
+    refine_min_singular_value();
+    PlanResult partial;
+    partial.q = r.q.topRows(k + 1);
+    partial.actual = r.actual.topRows(k + 1);
+    partial.error = r.error.topRows(k + 1);
+    partial.min_singular_value = r.min_singular_value;
+    partial.min_singular_step = r.min_singular_step;
+    throw DivergenceError("the run diverged at step " + std::to_string(k) + " (t = " +
+                              str(double(k) * o.sigma) + " s): " + why,
+                          k, std::move(partial));
+  };
+
   for (Eigen::Index k = 0;; ++k) {
     const JointMap qk(r.q.row(k).data(), n);
     task_kinematics(qk.data(), f, J);
@@ -225,9 +255,9 @@ void run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P,
     e = r.actual.row(k).transpose() - P.row(k).transpose();
     r.error.row(k) = e.transpose();
     if (k == 0) error_limit2 = std::pow(e.norm() + o.max_error_growth, 2);
-    if (!e.allFinite()) diverged(k, "the error is not finite");
+    if (!e.allFinite()) diverged(k, true, "the error is not finite");
     if (e.squaredNorm() > error_limit2) {
-      diverged(k, "the error norm " + str(e.norm()) + " m exceeds ||e_0|| + max_error_growth = " +
+      diverged(k, true, "the error norm " + str(e.norm()) + " m exceeds ||e_0|| + max_error_growth = " +
                       str(std::sqrt(error_limit2)) + " m");
     }
     if (k == steps) break;
@@ -236,15 +266,21 @@ void run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P,
     llt.compute(A);
     // The exact λ_min is needed only where it could be a new minimum or fall
     // below the threshold; elsewhere the bound rules both out.
-    if (min_eigenvalue_bound<M>(A, llt) < std::max(min_eigen, threshold2)) {
+    // (The bound is shaded by 1e-6: in floating point it can exceed λ_min by ~1e-7.)
+    if (min_eigenvalue_bound<M>(A, llt) * (1 - 1e-6) < std::max(min_eigen, threshold2)) {
       const double lmin = min_eigenvalue<M>(A);
       if (lmin < min_eigen) {
         min_eigen = lmin;
         r.min_singular_value = std::sqrt(std::max(0.0, lmin));
         r.min_singular_step = k;
       }
-      const double smin = std::sqrt(std::max(0.0, lmin));
-      if (lambda2 == 0.0 && smin < o.singular_threshold) {
+      // Near the threshold the decision is taken on the exact value ("near":
+      // within twice the threshold plus the eigenvalue's noise, ~1e-8·σ_max).
+      const double near = 2 * o.singular_threshold + 1e-7 * std::sqrt(A.trace());
+      const double smin = lambda2 == 0.0 && std::sqrt(std::max(0.0, lmin)) < near
+                              ? exact_singular_value(qk.data())
+                              : std::numeric_limits<double>::infinity();
+      if (smin < o.singular_threshold) {
         const Eigen::VectorXd q_at = qk;
         throw SingularityError(
             "the task Jacobian is singular at step " + std::to_string(k) + " (t = " +
@@ -273,13 +309,14 @@ void run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P,
       for (int j = 0; j < s; ++j) qnext += c[j] * JointMap(r.q.row(k - j).data(), n);
     }
     r.q.row(k + 1) = qnext.transpose();
-    if (!qnext.allFinite()) diverged(k + 1, "q is not finite");
+    if (!qnext.allFinite()) diverged(k + 1, false, "q is not finite");
     const double step = (qnext - qk).cwiseAbs().maxCoeff();
     if (step > o.max_joint_step) {
-      diverged(k + 1, "a joint moved " + str(step) + " in one step, more than max_joint_step = " +
+      diverged(k + 1, false, "a joint moved " + str(step) + " in one step, more than max_joint_step = " +
                           str(o.max_joint_step));
     }
   }
+  refine_min_singular_value();
 }
 
 template <int M>

@@ -61,6 +61,14 @@ std::string link_list(const urdf::ModelInterface& model) {
 KDL::Segment to_segment(const urdf::Joint& joint) {
   const KDL::Frame origin = to_kdl(joint.parent_to_joint_origin_transform);
   const KDL::Vector axis(joint.axis.x, joint.axis.y, joint.axis.z);
+  const bool movable = joint.type == urdf::Joint::REVOLUTE || joint.type == urdf::Joint::CONTINUOUS ||
+                       joint.type == urdf::Joint::PRISMATIC;
+  const double norm = std::hypot(joint.axis.x, joint.axis.y, joint.axis.z);
+  if (movable && !(norm > 1e-9 && std::isfinite(norm))) {
+    throw UrdfError("joint '" + joint.name + "' has axis (" + std::to_string(joint.axis.x) + ", " +
+                    std::to_string(joint.axis.y) + ", " + std::to_string(joint.axis.z) +
+                    "): a movable joint's axis must be a finite, non-zero vector");
+  }
   switch (joint.type) {
     case urdf::Joint::FIXED:
       return KDL::Segment(joint.child_link_name, KDL::Joint(joint.name, KDL::Joint::Fixed),
@@ -135,6 +143,11 @@ UrdfChain read_urdf_chain(const std::string& xml, const std::string& base,
     if (joint->type == urdf::Joint::FIXED) continue;
     out.joint_names.push_back(joint->name);
     const bool limited = joint->type != urdf::Joint::CONTINUOUS && joint->limits;
+    if (limited && !(joint->limits->lower <= joint->limits->upper)) {
+      throw UrdfError("joint '" + joint->name + "' has limits lower = " +
+                      std::to_string(joint->limits->lower) + " > upper = " +
+                      std::to_string(joint->limits->upper) + ": need lower <= upper");
+    }
     const double inf = std::numeric_limits<double>::infinity();
     out.lower.push_back(limited ? joint->limits->lower : -inf);
     out.upper.push_back(limited ? joint->limits->upper : inf);

@@ -10,20 +10,36 @@ from . import _core
 from .errors import DivergenceError, InvalidInputError
 from .paths import Path
 from .result import Result
-from .robot import Robot, as_vector
+from .robot import Robot, as_vector, check_backend
 
 __all__ = ["plan", "plan_samples", "Formula", "formula", "parse_axes"]
 
-Formula = _core.Formula
+class Formula(_core.Formula):
+    """An s-step formula q_{k+1} = Σ c_j q_{k−j} + J⁺(b σ ṗ_k − h e_k) as data:
+    ``name``, coefficients ``c`` (1 to 16 numbers summing to 1) and weight ``b``.
+    Its ``order``, ``convergent_h`` interval and ``spectral_radius(h)`` are derived."""
+
+    def __init__(self, name: str, c, b: float):
+        if not isinstance(name, str):
+            raise InvalidInputError(f"name must be a str, not {type(name).__name__}")
+        if isinstance(c, (str, bytes)) or np.iscomplexobj(c):
+            raise InvalidInputError(f"c must be a sequence of real numbers, not {c!r}")
+        try:
+            coefficients = [float(v) for v in c]
+            weight = float(b)
+        except (TypeError, ValueError):
+            raise InvalidInputError(f"c must be a sequence of real numbers and b a number, got "
+                                    f"c = {c!r}, b = {b!r}") from None
+        super().__init__(name, coefficients, weight)
 
 
-def formula(scheme) -> Formula:
+def formula(scheme) -> _core.Formula:
     """The Formula for ``scheme``: ``"euler"`` (Eq. 6), ``"taylor"`` (Eq. 8) or a Formula."""
-    if isinstance(scheme, Formula):
+    if isinstance(scheme, _core.Formula):
         return scheme
     if not isinstance(scheme, str):
         raise InvalidInputError(f"scheme must be 'euler', 'taylor' or a Formula, not {scheme!r}")
-    return Formula.by_name(scheme)
+    return _core.Formula.by_name(scheme)
 
 
 def parse_axes(axes) -> tuple[int, ...]:
@@ -117,6 +133,9 @@ def plan_samples(robot: Robot, desired, velocity, q0, sigma: float, h: float = 0
     singular_threshold = _number(singular_threshold, "singular_threshold", "m/rad", minimum=0.0)
     max_error_growth = _number(max_error_growth, "max_error_growth", "m", positive=True)
     max_joint_step = _number(max_joint_step, "max_joint_step", "rad or m", positive=True)
+    check_backend(backend)
+    if startup not in ("euler", "rk4"):
+        raise InvalidInputError(f"startup = {startup!r}: accepted are 'euler' (Eq. 9) and 'rk4'")
     desired = _samples(desired, "desired", None, len(axes))
     velocity = _samples(velocity, "velocity", desired.shape[0], len(axes))
     if desired.shape[0] < f.steps + 1:
@@ -143,8 +162,7 @@ def plan_samples(robot: Robot, desired, velocity, q0, sigma: float, h: float = 0
     try:
         arrays = _core.plan(robot._core, desired, velocity, q0, f, sigma, h, list(axes), damping,
                             singular_threshold, bool(check_h), max_error_growth, max_joint_step,
-                            backend if isinstance(backend, str) else repr(backend),
-                            startup if isinstance(startup, str) else repr(startup))
+                            backend, startup)
     except DivergenceError as exc:
         exc.partial = wrap(exc.partial_arrays)
         del exc.partial_arrays

@@ -100,7 +100,8 @@ def reproduce(out: str | Path = "results", quick: bool = False, progress=print) 
                 label=f"{setup.name}, {scheme}")
             c = conv[(arm, scheme)]
             say(f"[convergence] {arm}, {scheme}: slope {c.slope:.3f} over {c.used.sum()} of "
-                f"{len(c.sigmas)} points")
+                f"{len(c.sigmas)} points" + ("" if c.follows_order else
+                                            f"  WARNING: expected {c.order}"))
         pair = [conv[(arm, "euler")], conv[(arm, "taylor")]]
         _save(plots.convergence(pair, f"Convergence, {make().name}, h = {make().h:g}"),
               out / f"convergence_{arm}.png")

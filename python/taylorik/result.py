@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import zipfile
 from dataclasses import dataclass, field, fields
 
 import numpy as np
@@ -82,8 +83,18 @@ class Result:
     @classmethod
     def load(cls, path: str | os.PathLike) -> "Result":
         """Read a Result written by :meth:`save`."""
-        with np.load(path, allow_pickle=False) as z:
-            d = {k: z[k] for k in z.files}
+        from .errors import InvalidInputError
+
+        try:
+            with np.load(path, allow_pickle=False) as z:
+                d = {k: z[k] for k in z.files}
+            return cls._from_arrays(d)
+        except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile) as exc:
+            raise InvalidInputError(f"{os.fspath(path)!r} is not a readable taylorik result (.npz "
+                                    f"from Result.save): {exc}") from None
+
+    @classmethod
+    def _from_arrays(cls, d: dict) -> "Result":
         return cls(
             t=d["t"], q=d["q"], desired=d["desired"], velocity=d["velocity"], actual=d["actual"],
             error=d["error"], axes=tuple(int(a) for a in d["axes"]), scheme=str(d["scheme"]),

@@ -10,7 +10,7 @@ import numpy as np
 from . import _core
 from .errors import InvalidInputError
 
-__all__ = ["Robot", "load_robot", "BUNDLED_ROBOTS"]
+__all__ = ["Robot", "load_robot", "BUNDLED_ROBOTS", "as_vector", "check_backend"]
 
 #: Bundled arms: name -> (URDF file in taylorik/urdf, base link, tip link).
 BUNDLED_ROBOTS = {
@@ -38,6 +38,13 @@ def as_vector(value, size: int, name: str) -> np.ndarray:
     return v
 
 
+def check_backend(backend) -> str:
+    """``backend`` if it is "onepass" or "kdl"; InvalidInputError otherwise."""
+    if backend not in ("onepass", "kdl"):
+        raise InvalidInputError(f"backend = {backend!r}: accepted are 'onepass' and 'kdl'")
+    return backend
+
+
 class Robot:
     """A serial kinematic chain from ``base`` to ``tip`` of a URDF model.
 
@@ -45,11 +52,12 @@ class Robot:
     (revolute) or metres (prismatic); positions in metres, in the base frame.
     """
 
-    __slots__ = ("_core", "_xml")
+    __slots__ = ("_core", "_xml", "_source")
 
-    def __init__(self, core: _core.Robot, xml: str):
+    def __init__(self, core: _core.Robot, xml: str, source: str | None = None):
         object.__setattr__(self, "_core", core)
         object.__setattr__(self, "_xml", xml)
+        object.__setattr__(self, "_source", source)
 
     def __setattr__(self, name, value):
         raise AttributeError(f"Robot is immutable: cannot set {name!r}")
@@ -69,9 +77,10 @@ class Robot:
         if not isinstance(urdf, (str, os.PathLike)):
             raise InvalidInputError(
                 f"urdf must be a file path or URDF XML text, not {type(urdf).__name__}")
-        core = _core.Robot.from_urdf_file(os.fspath(urdf), base, tip)
+        # bytes: a path that is not valid UTF-8 still reaches the file system as it is
+        core = _core.Robot.from_urdf_file(os.fsencode(urdf), base, tip)
         with open(urdf, "rb") as fh:
-            return cls(core, fh.read().decode("utf-8", errors="replace"))
+            return cls(core, fh.read().decode("utf-8", errors="replace"), os.fspath(urdf))
 
     @property
     def dof(self) -> int:
@@ -104,12 +113,12 @@ class Robot:
     @property
     def source(self) -> str | None:
         """The URDF file path, or None when loaded from an XML string."""
-        return self._core.source or None
+        return self._source
 
     def pose(self, q, backend: str = "onepass") -> np.ndarray:
         """Tip frame in the base frame, a (4, 4) homogeneous matrix (m).
         ``backend``: "onepass" (taylorik's) or "kdl" (KDL's solvers, the reference)."""
-        return self._core.pose(as_vector(q, self.dof, "q"), backend)
+        return self._core.pose(as_vector(q, self.dof, "q"), check_backend(backend))
 
     def position(self, q) -> np.ndarray:
         """Tip position in the base frame, (3,) (m)."""
@@ -118,7 +127,7 @@ class Robot:
     def jacobian(self, q, backend: str = "onepass") -> np.ndarray:
         """(6, dof) geometric Jacobian: rows vx vy vz wx wy wz in the base frame,
         reference point at the tip origin (KDL's convention). ``backend`` as in :meth:`pose`."""
-        return self._core.jacobian(as_vector(q, self.dof, "q"), backend)
+        return self._core.jacobian(as_vector(q, self.dof, "q"), check_backend(backend))
 
     def link_positions(self, q) -> np.ndarray:
         """Origins of the base and of every link frame along the chain, (segments+1, 3) m:

@@ -34,6 +34,13 @@ class Convergence:
     floor: float
 
     @property
+    def follows_order(self) -> bool:
+        """The fitted slope is within 0.5 of the formula's order. Not so, for
+        instance, when the Euler start-up dominates (a path that starts with a
+        non-zero acceleration: see plan(startup="rk4"))."""
+        return bool(abs(self.slope - self.order) <= 0.5)
+
+    @property
     def excluded(self) -> np.ndarray:
         """σ values left out of the fit because their error reached the rounding floor."""
         return self.sigmas[~self.used]

@@ -102,8 +102,9 @@ TEST(Planner, EulerErrorFallsFourfoldWhenSigmaHalves) {
 
 TEST(Planner, PaperMagnitudesOnThePlanarArm) {
   const Robot r = planar5();
-  EXPECT_LT(max_error(r, "taylor", 0.01), 1e-6);   // paper Fig. 2: 4.85e-7 m
-  EXPECT_GT(max_error(r, "euler", 0.01), 1e-4);    // paper Fig. 1: 8.33e-4 m
+  // The paper leaves path sizes open (DESIGN.md's choices): agreement to a small factor.
+  EXPECT_NEAR(std::log2(max_error(r, "taylor", 0.01) / 4.85427e-7), 0.0, 1.0);  // paper Fig. 2
+  EXPECT_NEAR(std::log2(max_error(r, "euler", 0.01) / 8.32672e-4), 0.0, 1.0);   // paper Fig. 1
 }
 
 TEST(Planner, RejectsBadOptions) {
@@ -147,13 +148,13 @@ TEST(Planner, OneRobotSharedByThreadsGivesIdenticalRuns) {
   const Robot r = planar5();
   const Eigen::VectorXd q0 = Eigen::VectorXd::Constant(5, M_PI / 18);
   const Task task = tricuspid(r, q0, 0.001);
-  const auto ref = taylorik::plan(r, task.p, task.pdot, q0, options("taylor", 0.001, 0.15)).q;
+  PlanOptions o = options("taylor", 0.001, 0.15);
+  o.backend = taylorik::Backend::kdl;
+  const auto ref = taylorik::plan(r, task.p, task.pdot, q0, o).q;
   std::vector<RowMatrix> out(4);
   std::vector<std::thread> threads;
   for (int i = 0; i < 4; ++i) {
-    threads.emplace_back([&, i] {
-      out[i] = taylorik::plan(r, task.p, task.pdot, q0, options("taylor", 0.001, 0.15)).q;
-    });
+    threads.emplace_back([&, i] { out[i] = taylorik::plan(r, task.p, task.pdot, q0, o).q; });
   }
   for (auto& t : threads) t.join();
   for (const auto& q : out) EXPECT_EQ(q, ref);

@@ -251,12 +251,14 @@ def test_robot_is_immutable(planar5):
         planar5.lower[0] = 0.0   # a read-only view
 
 
-def test_one_robot_shared_by_threads_gives_identical_results(puma560):
-    ref = tk.plan(puma560, tk.paths.astroid(0.15), np.zeros(6), sigma=0.001, h=0.2).q
+@pytest.mark.parametrize("backend", ["onepass", "kdl"])   # KDL joints cache poses: the kdl one races if shared
+def test_one_robot_shared_by_threads_gives_identical_results(puma560, backend):
+    ref = tk.plan(puma560, tk.paths.astroid(0.15), np.zeros(6), sigma=0.001, h=0.2, backend=backend).q
     out = [None] * 4
 
     def work(i):
-        out[i] = tk.plan(puma560, tk.paths.astroid(0.15), np.zeros(6), sigma=0.001, h=0.2).q
+        out[i] = tk.plan(puma560, tk.paths.astroid(0.15), np.zeros(6), sigma=0.001, h=0.2,
+                         backend=backend).q
 
     threads = [threading.Thread(target=work, args=(i,)) for i in range(4)]
     for t in threads:
@@ -272,3 +274,63 @@ def test_robot_outlives_its_loader():
     import gc
     gc.collect()
     assert robot.jacobian(np.zeros(6)).shape == (6, 6)
+
+
+# ---- found in review ----------------------------------------------------------
+
+def test_partial_result_rows_are_all_computed(planar5):
+    with pytest.raises(tk.DivergenceError) as info:
+        bad_plan(planar5, max_joint_step=1e-12)
+    p = info.value.partial
+    np.testing.assert_array_equal(p.error, p.actual - p.desired)
+    np.testing.assert_allclose(p.actual[-1], planar5.position(p.q[-1])[:2], atol=1e-12)
+
+
+def test_min_singular_value_matches_svd_near_a_singularity(planar5):
+    # nearly stretched: σ_min ≈ 1e-5, where the eigenvalue of JJᵀ alone is good to only ~1e-6
+    q0 = np.full(5, 2e-6)
+    res = tk.plan(planar5, tk.paths.circle(0.01), q0, sigma=0.01, h=0.15, duration=0.1,
+                  damping=1e-3, startup="rk4")
+    svals = [np.linalg.svd(planar5.jacobian(q)[:2], compute_uv=False).min() for q in res.q[:-1]]
+    k = int(np.argmin(svals))
+    assert res.min_singular_value == pytest.approx(svals[k], rel=1e-9)  # SVD against SVD: rounding
+    with pytest.raises(tk.SingularityError) as info:
+        tk.plan(planar5, tk.paths.circle(0.1), np.zeros(5), axes="xyz")  # z row of J is exactly 0
+    assert info.value.value < 1e-15
+
+
+def test_bad_joint_axes_and_limits():
+    zero_axis = urdf(ONE_JOINT.format(type="continuous", extra="").replace('xyz="0 0 1"', 'xyz="0 0 0"'))
+    with pytest.raises(tk.URDFError, match="axis must be a finite, non-zero vector"):
+        tk.Robot.from_urdf(zero_axis, "a", "b")
+    swapped = urdf(ONE_JOINT.format(type="revolute",
+                                    extra='<limit lower="1" upper="-1" effort="1" velocity="1"/>'))
+    with pytest.raises(tk.URDFError, match="lower = 1.* > upper = -1"):
+        tk.Robot.from_urdf(swapped, "a", "b")
+
+
+def test_formulas_given_by_the_user():
+    with pytest.raises(tk.InvalidInputError, match="c has 101 entries; accepted are 1 to 16"):
+        tk.Formula("long", [1.0] + [0.0] * 100, 1.0)
+    with pytest.raises(tk.InvalidInputError, match="c must be a sequence of real numbers"):
+        tk.Formula("x", "abc", 1.0)
+    # z² − 2z + 1: a double root on the unit circle, not zero-stable: no convergent h
+    assert tk.Formula("x", [2.0, -1.0], 2.0).convergent_h[1] == 0.0
+    with pytest.raises(tk.InvalidInputError, match="must be finite"):
+        tk.formula("taylor").spectral_radius(float("nan"))
+    ab2 = tk.Formula("ab2-like", [1.0], 1.0)
+    assert ab2.order == 2 and isinstance(ab2, tk.Formula)
+
+
+def test_odd_argument_types_are_taylorik_errors(planar5, tmp_path):
+    with pytest.raises(tk.InvalidInputError, match="backend = None"):
+        planar5.pose(np.zeros(5), backend=None)
+    with pytest.raises(tk.InvalidInputError, match="startup = 3"):
+        bad_plan(planar5, startup=3)
+    with pytest.raises(tk.URDFNotFoundError):
+        tk.Robot.from_urdf(str(tmp_path / "\udcff.urdf"), "a", "b")
+    junk = tmp_path / "junk.npz"
+    junk.write_bytes(b"not a zip")
+    for path in (junk, tmp_path / "missing.npz"):
+        with pytest.raises(tk.InvalidInputError, match="not a readable taylorik result"):
+            tk.Result.load(path)

@@ -32,6 +32,9 @@ def test_planar_magnitudes_of_the_paper(planar5):
     assert run_planar(planar5, 0.01, "taylor").max_error < 1e-6     # paper Fig. 2: 4.85e-7 m
     assert run_planar(planar5, 0.001, "taylor").max_error < 1e-9    # paper Fig. 3: order 1e-11
     assert run_planar(planar5, 0.01, "euler").max_error > 1e-4      # paper Fig. 1: 8.33e-4 m
+    # and within a small factor of the paper's figures (the paper leaves path sizes open)
+    assert 0.5 < run_planar(planar5, 0.01, "euler").max_error / 8.32672e-4 < 2
+    assert 0.5 < run_planar(planar5, 0.01, "taylor").max_error / 4.85427e-7 < 2
 
 
 @pytest.mark.parametrize("scheme, order", [("taylor", 4), ("euler", 2)])

@@ -12,10 +12,13 @@ namespace taylorik {
 /// c = (5/24, 1/2, 1/4, 1/6, −1/8), b = 2.
 class Formula {
  public:
+  /// Most past values a formula may use (its admissible h is found numerically).
+  static constexpr std::size_t kMaxSteps = 16;
+
   /// \param[in] name short name ("euler", "taylor", or a user's own)
   /// \param[in] c    coefficients c_0 … c_{s−1} of q_k … q_{k−s+1}
   /// \param[in] b    weight of σ ṗ_k
-  /// \throws InvalidArgument if c is empty or the formula is not consistent (Σ c_j ≠ 1)
+  /// \throws InvalidArgument if c has not 1 … kMaxSteps entries or Σ c_j ≠ 1
   Formula(std::string name, std::vector<double> c, double b);
 
   static Formula euler();   ///< paper Eq. 6

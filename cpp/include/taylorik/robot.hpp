@@ -51,6 +51,8 @@ class Robot {
   /// The URDF file it was read from; empty when read from a string.
   const std::string& source() const;
   /// The KDL chain from base to tip (fixed joints included as segments).
+  /// KDL joints cache their last pose in mutable members, so evaluate a copy
+  /// of it (as Kinematics does), never this shared one, from several threads.
   const KDL::Chain& chain() const;
   /// The same chain compiled for one-pass kinematics.
   const FlatChain& flat_chain() const;
