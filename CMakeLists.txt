@@ -43,6 +43,10 @@ target_link_libraries(taylorik
   PUBLIC Eigen3::Eigen ${orocos_kdl_LIBRARIES}
   PRIVATE urdfdom::urdfdom_model)
 target_compile_options(taylorik PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra>)
+if(TAYLORIK_SANITIZE)
+  # one instantiation of the loop per task size instead of twelve: compile time
+  target_compile_definitions(taylorik PRIVATE TAYLORIK_DYNAMIC_SIZES_ONLY)
+endif()
 
 if(TAYLORIK_BUILD_PYTHON)
   set(PYBIND11_FINDPYTHON ON)

@@ -114,9 +114,13 @@ double min_eigenvalue(const Eigen::Matrix<double, M, M>& A) {
 }
 
 // A cheap lower bound on λ_min of an M×M symmetric positive definite A from
-// its Cholesky factor L: the other M−1 eigenvalues have a product at most
-// (tr/(M−1))^(M−1) (AM-GM), so λ_min ≥ det(A) / (tr(A)/(M−1))^(M−1), with
-// det(A) = Π L_ii². A failed factorisation (A not positive definite) gives 0.
+// its Cholesky factor L (det(A) = Π L_ii²); 0 when the factorisation failed
+// (A not positive definite). M = 2: the closed form det / λ_max. M = 3: with
+// c1 the sum of the principal 2×2 minors, λ_min = det / (λ_mid λ_max) and
+// λ_mid λ_max = c1 − λ_min (tr − λ_min); x ↦ det / (c1 − x (tr − x)) is
+// increasing below tr/2 and fixes λ_min, so iterating it from x = 0 climbs
+// towards λ_min from below. Two rounds are tight to ~(λ_min/λ_mid)², so the
+// exact eigenvalue is needed only close to a new minimum.
 template <int M>
 double min_eigenvalue_bound(const Eigen::Matrix<double, M, M>& A,
                             const Eigen::LLT<Eigen::Matrix<double, M, M>>& llt) {
@@ -125,10 +129,16 @@ double min_eigenvalue_bound(const Eigen::Matrix<double, M, M>& A,
     return A(0, 0);
   } else {
     const double sqrt_det = llt.matrixLLT().diagonal().prod();
-    const double mean_other = A.trace() / (M - 1);
-    double denom = mean_other;
-    for (int i = 2; i < M; ++i) denom *= mean_other;
-    return sqrt_det * sqrt_det / denom;
+    const double det = sqrt_det * sqrt_det, tr = A.trace();
+    if constexpr (M == 2) {
+      return det / (0.5 * tr + std::sqrt(std::max(0.0, 0.25 * tr * tr - det)));
+    } else {
+      const double c1 = A(0, 0) * A(1, 1) - A(0, 1) * A(0, 1) + A(0, 0) * A(2, 2) -
+                        A(0, 2) * A(0, 2) + A(1, 1) * A(2, 2) - A(1, 2) * A(1, 2);
+      double x = det / c1;
+      x = det / (c1 - x * (tr - x));
+      return det / (c1 - x * (tr - x));
+    }
   }
 }
 
@@ -322,12 +332,17 @@ void run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P,
 template <int M>
 void run_task(const Robot& robot, const Eigen::Ref<const RowMatrix>& P,
               const Eigen::Ref<const RowMatrix>& Pdot, const PlanOptions& o, PlanResult& r) {
+#ifdef TAYLORIK_DYNAMIC_SIZES_ONLY
+  // Sanitizer builds: GCC takes many minutes over each instrumented copy.
+  run<M, Eigen::Dynamic>(robot, P, Pdot, o, r);
+#else
   switch (robot.dof()) {  // the common arm sizes get fixed-size code
     case 5: return run<M, 5>(robot, P, Pdot, o, r);
     case 6: return run<M, 6>(robot, P, Pdot, o, r);
     case 7: return run<M, 7>(robot, P, Pdot, o, r);
     default: return run<M, Eigen::Dynamic>(robot, P, Pdot, o, r);
   }
+#endif
 }
 
 }  // namespace
