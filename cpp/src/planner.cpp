@@ -175,7 +175,6 @@ void run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P,
   double error_limit2 = 0.0;
   double min_eigen = std::numeric_limits<double>::infinity();
 
-
   // The tip on the task axes and the task Jacobian at q.
   TaskVector f;
   auto task_kinematics = [&](const double* q, TaskVector& fq, TaskJacobian& Jq) {
