@@ -223,7 +223,10 @@ void run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P,
   auto exact_singular_value = [&](const double* q) {
     task_kinematics(q, fs, Js);
     if (n < M) return 0.0;
-    Eigen::JacobiSVD<TaskJacobian> svd(Js);
+    // Dynamic-size: called rarely, and one SVD instantiation instead of
+    // twelve fixed-size ones keeps the compile time sane.
+    const Eigen::MatrixXd Jd = Js;
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Jd);
     return svd.singularValues().minCoeff();
   };
   auto refine_min_singular_value = [&]() {
