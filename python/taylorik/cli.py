@@ -14,7 +14,7 @@ from .planner import plan
 from .robot import BUNDLED_ROBOTS, Robot, load_robot
 
 PATHS = {"tricuspid": paths.tricuspid, "astroid": paths.astroid, "circle": paths.circle}
-#: Default path size a (m) and q0 (rad) for the bundled arms: the experiments' set-ups.
+#: Default q0 (rad) of the bundled arms: the experiments' set-ups.
 DEFAULT_Q0 = {"planar5": np.full(5, np.pi / 18), "puma560": np.zeros(6), "ur5": experiments.UR5_Q0}
 
 

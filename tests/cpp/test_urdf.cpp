@@ -96,21 +96,18 @@ TEST(Urdf, StringAndFileGiveTheSameRobot) {
 
 TEST(Urdf, BadInputsThrowNamedErrors) {
   EXPECT_THROW(Robot::from_urdf_file("/nonexistent/arm.urdf", "a", "b"), taylorik::UrdfFileNotFound);
-  EXPECT_NE(message_of<taylorik::UrdfError>([] { Robot::from_urdf_file(kFeatures, "world", "nope"); })
-                .find("tip link 'nope' is not in the URDF; its links are: base_link, camera, finger"),
-            std::string::npos);
-  EXPECT_NE(message_of<taylorik::UrdfError>([] { Robot::from_urdf_file(kFeatures, "tool0", "l2"); })
-                .find("is not below base link"),
-            std::string::npos);
-  EXPECT_NE(message_of<taylorik::UrdfError>([] { Robot::from_urdf_file(kFeatures, "base_link", "camera"); })
-                .find("no movable joint"),
-            std::string::npos);
-  EXPECT_NE(message_of<taylorik::UrdfError>([] { Robot::from_urdf_file(kFeatures, "l4", "finger"); })
-                .find("mimic"),
-            std::string::npos);
-  EXPECT_NE(message_of<taylorik::UrdfError>([] { Robot::from_urdf_file(kFeatures, "world", "free_body"); })
-                .find("floating"),
-            std::string::npos);
+  struct Case {
+    const char *base, *tip, *message;
+  };
+  for (const Case& c : {Case{"world", "nope", "tip link 'nope' is not in the URDF; its links are: base_link, camera, finger"},
+                        Case{"tool0", "l2", "is not below base link"},
+                        Case{"base_link", "camera", "no movable joint"},
+                        Case{"l4", "finger", "mimic"},
+                        Case{"world", "free_body", "floating"}}) {
+    const std::string what =
+        message_of<taylorik::UrdfError>([&] { Robot::from_urdf_file(kFeatures, c.base, c.tip); });
+    EXPECT_NE(what.find(c.message), std::string::npos) << c.base << " -> " << c.tip << ": " << what;
+  }
   EXPECT_NE(message_of<taylorik::UrdfError>([] { Robot::from_urdf_string("not xml at all <", "a", "b"); })
                 .find("urdfdom rejected the URDF"),
             std::string::npos);
