@@ -80,8 +80,12 @@ FlatChain::FlatChain(const KDL::Chain& chain) {
   tip_p_ = acc.translation();
 }
 
-void FlatChain::evaluate(const double* q, Eigen::Vector3d& p, Eigen::Matrix3d& R, double* J) const {
+// One pass down the chain. Full: the tip rotation R and the 6×dof Jacobian J;
+// otherwise only the 3×dof linear rows (R untouched), for position tasks.
+template <bool Full>
+void FlatChain::pass(const double* q, Eigen::Vector3d& p, Eigen::Matrix3d* R, double* J) const {
   const int n = dof();
+  constexpr int rows = Full ? 6 : 3;
   // The sines and cosines first: independent of each other, they pipeline,
   // while the frame product below is one serial chain.
   double sines[kMaxJoints], cosines[kMaxJoints];
@@ -89,6 +93,11 @@ void FlatChain::evaluate(const double* q, Eigen::Vector3d& p, Eigen::Matrix3d& R
     sines[j] = std::sin(q[j]);
     cosines[j] = std::cos(q[j]);
   }
+  // The joint axes z_j: in J's angular rows, or on the stack for position only.
+  double axes_only[Full ? 1 : 3 * kMaxJoints];
+  auto axis = [&](int j) {
+    return Eigen::Map<Eigen::Vector3d>(Full ? J + 6 * j + 3 : axes_only + 3 * j);
+  };
   // The frame as three column vectors in locals: they stay in registers,
   // where a 3×3 matrix temporary makes the compiler store scalars and reload
   // pairs (a store-forwarding stall per joint).
@@ -106,32 +115,43 @@ void FlatChain::evaluate(const double* q, Eigen::Vector3d& p, Eigen::Matrix3d& R
   for (int j = 0; j < n; ++j) {
     const Joint& c = joints_[j];
     apply(c.R, c.p, c.identity);
-    Eigen::Map<Eigen::Vector3d> linear(J + 6 * j), angular(J + 6 * j + 3);
+    Eigen::Map<Eigen::Vector3d> linear(J + rows * j);
     if (c.revolute) {
       // p_j (the joint's origin) is parked in the linear rows until the tip is known.
       linear = o;
-      angular = z;
+      axis(j) = z;
       const double s = sines[j], cq = cosines[j];
       const Eigen::Vector3d nx = cq * x + s * y;
       y = cq * y - s * x;
       x = nx;
     } else {
       linear = z;
-      angular.setZero();
+      if constexpr (Full) axis(j).setZero();
       o += q[j] * z;
     }
   }
-  apply(tip_R_, tip_p_, false);
+  if constexpr (Full) {
+    apply(tip_R_, tip_p_, false);
+    R->col(0) = x;
+    R->col(1) = y;
+    R->col(2) = z;
+  } else {
+    o += x * tip_p_(0) + y * tip_p_(1) + z * tip_p_(2);  // the tip's rotation is not needed
+  }
   p = o;
-  R.col(0) = x;
-  R.col(1) = y;
-  R.col(2) = z;
   for (int j = 0; j < n; ++j) {
     if (!joints_[j].revolute) continue;
-    Eigen::Map<Eigen::Vector3d> linear(J + 6 * j);
-    const Eigen::Map<const Eigen::Vector3d> angular(J + 6 * j + 3);
-    linear = angular.cross(p - linear);
+    Eigen::Map<Eigen::Vector3d> linear(J + rows * j);
+    linear = axis(j).cross(p - linear);
   }
+}
+
+void FlatChain::evaluate(const double* q, Eigen::Vector3d& p, Eigen::Matrix3d& R, double* J) const {
+  pass<true>(q, p, &R, J);
+}
+
+void FlatChain::position_jacobian(const double* q, Eigen::Vector3d& p, double* Jv) const {
+  pass<false>(q, p, nullptr, Jv);
 }
 
 }  // namespace taylorik

@@ -2,13 +2,13 @@
 
 #include <unistd.h>
 
-#include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 #include <cmath>
 #include <optional>
 #include <sstream>
 
+#include "min_eigenvalue.hpp"
+#include "small_cholesky.hpp"
 #include "taylorik/kinematics.hpp"
 
 namespace taylorik {
@@ -101,47 +101,6 @@ void check_inputs(const Robot& robot, const Eigen::Ref<const RowMatrix>& desired
   }
 }
 
-// Smallest eigenvalue of the symmetric m×m matrix A = J Jᵀ (closed form for m ≤ 3).
-template <int M>
-double min_eigenvalue(const Eigen::Matrix<double, M, M>& A) {
-  if constexpr (M == 1) {
-    return A(0, 0);
-  } else {
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, M, M>> eig;
-    eig.computeDirect(A, Eigen::EigenvaluesOnly);
-    return eig.eigenvalues()(0);
-  }
-}
-
-// A cheap lower bound on λ_min of an M×M symmetric positive definite A from
-// its Cholesky factor L (det(A) = Π L_ii²); 0 when the factorisation failed
-// (A not positive definite). M = 2: the closed form det / λ_max. M = 3: with
-// c1 the sum of the principal 2×2 minors, λ_min = det / (λ_mid λ_max) and
-// λ_mid λ_max = c1 − λ_min (tr − λ_min); x ↦ det / (c1 − x (tr − x)) is
-// increasing below tr/2 and fixes λ_min, so iterating it from x = 0 climbs
-// towards λ_min from below. Two rounds are tight to ~(λ_min/λ_mid)², so the
-// exact eigenvalue is needed only close to a new minimum.
-template <int M>
-double min_eigenvalue_bound(const Eigen::Matrix<double, M, M>& A,
-                            const Eigen::LLT<Eigen::Matrix<double, M, M>>& llt) {
-  if (llt.info() != Eigen::Success) return 0.0;
-  if constexpr (M == 1) {
-    return A(0, 0);
-  } else {
-    const double sqrt_det = llt.matrixLLT().diagonal().prod();
-    const double det = sqrt_det * sqrt_det, tr = A.trace();
-    if constexpr (M == 2) {
-      return det / (0.5 * tr + std::sqrt(std::max(0.0, 0.25 * tr * tr - det)));
-    } else {
-      const double c1 = A(0, 0) * A(1, 1) - A(0, 1) * A(0, 1) + A(0, 0) * A(2, 2) -
-                        A(0, 2) * A(0, 2) + A(1, 1) * A(2, 2) - A(1, 2) * A(1, 2);
-      double x = det / c1;
-      x = det / (c1 - x * (tr - x));
-      return det / (c1 - x * (tr - x));
-    }
-  }
-}
-
 // The recurrence for a task of M rows and N joints (Eigen::Dynamic for any);
 // fixed sizes keep J, J Jᵀ and its LDLT on the stack and the loops unrolled.
 template <int M, int N>
@@ -164,12 +123,12 @@ void run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P,
   const FlatChain* flat = o.backend == Backend::onepass ? &robot.flat_chain() : nullptr;
   std::optional<Kinematics> kdl;
   if (!flat) kdl.emplace(robot, Backend::kdl);
-  Eigen::Matrix<double, 6, N> full(6, n);
+  Eigen::Matrix<double, 3, N> linear(3, n);  // the position rows of the Jacobian
   Eigen::Vector3d tip;
-  Eigen::Matrix3d tip_rotation;
   TaskJacobian J(M, n);
   TaskMatrix A;
-  Eigen::LLT<TaskMatrix> llt;  // J Jᵀ is symmetric positive definite away from singularities
+  SmallCholesky<M> chol;  // J Jᵀ is symmetric positive definite away from singularities
+  MinEigenvalue<M> watch;
   TaskVector e, rhs;
   JointVector qnext(n);
   double error_limit2 = 0.0;
@@ -179,15 +138,15 @@ void run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P,
   TaskVector f;
   auto task_kinematics = [&](const double* q, TaskVector& fq, TaskJacobian& Jq) {
     if (flat) {
-      flat->evaluate(q, tip, tip_rotation, full.data());
+      flat->position_jacobian(q, tip, linear.data());
     } else {
       kdl->update(JointMap(q, n));
       tip = kdl->position();
-      full = kdl->jacobian();
+      linear = kdl->jacobian().topRows<3>();
     }
     for (int i = 0; i < M; ++i) {
       fq(i) = tip(o.axes[i]);
-      Jq.row(i) = full.row(o.axes[i]);
+      Jq.row(i) = linear.row(o.axes[i]);
     }
   };
   // rk4 start-up: Eq. 4, q̇ = J⁺(q)(ṗ − μ(f(q) − p)) with Eq. 9's gain μ = h/σ,
@@ -196,13 +155,13 @@ void run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P,
   // exact to O(σ⁴) and O(σ³), so each start-up step errs by O(σ⁵).
   TaskJacobian Js(M, n);
   TaskVector fs;
-  Eigen::LLT<TaskMatrix> llts;
+  SmallCholesky<M> chol_s;
   auto rate = [&](const JointVector& q, const TaskVector& p, const TaskVector& pdot) -> JointVector {
     task_kinematics(q.data(), fs, Js);
     TaskMatrix As = Js * Js.transpose();
     As.diagonal().array() += lambda2;
-    llts.compute(As);
-    return Js.transpose() * llts.solve(pdot - (o.h / o.sigma) * (fs - p));
+    chol_s.compute(As);
+    return Js.transpose() * chol_s.solve(pdot - (o.h / o.sigma) * (fs - p));
   };
   auto rk4_step = [&](Eigen::Index k, const JointVector& q) -> JointVector {
     const TaskVector p0 = P.row(k).transpose(), p1 = P.row(k + 1).transpose();
@@ -275,12 +234,11 @@ void run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P,
     if (k == steps) break;
 
     A.noalias() = J * J.transpose();
-    llt.compute(A);
-    // The exact λ_min is needed only where it could be a new minimum or fall
-    // below the threshold; elsewhere the bound rules both out.
-    // (The bound is shaded by 1e-6: in floating point it can exceed λ_min by ~1e-7.)
-    if (min_eigenvalue_bound<M>(A, llt) * (1 - 1e-6) < std::max(min_eigen, threshold2)) {
-      const double lmin = min_eigenvalue<M>(A);
+    chol.compute(A);
+    // λ_min is needed only where it could be a new minimum or fall below the
+    // threshold; elsewhere a bound rules both out.
+    if (!MinEigenvalue<M>::rules_out(A, chol, std::max(min_eigen, threshold2))) {
+      const double lmin = watch.value(A, chol, k);
       if (lmin < min_eigen) {
         min_eigen = lmin;
         r.min_singular_value = std::sqrt(std::max(0.0, lmin));
@@ -304,7 +262,7 @@ void run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P,
     }
     if (lambda2 > 0.0) {
       A.diagonal().array() += lambda2;
-      llt.compute(A);
+      chol.compute(A);
     }
 
     // Eq. 9 for the first s−1 steps (or rk4), then Eq. 8 (or whichever formula).
@@ -313,11 +271,11 @@ void run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P,
       qnext = rk4_step(k, qk);
     } else if (startup) {
       rhs = o.sigma * Pdot.row(k).transpose() - o.h * e;
-      qnext.noalias() = J.transpose() * llt.solve(rhs);
+      qnext.noalias() = J.transpose() * chol.solve(rhs);
       qnext += qk;
     } else {
       rhs = o.formula.b() * o.sigma * Pdot.row(k).transpose() - o.h * e;
-      qnext.noalias() = J.transpose() * llt.solve(rhs);
+      qnext.noalias() = J.transpose() * chol.solve(rhs);
       for (int j = 0; j < s; ++j) qnext += c[j] * JointMap(r.q.row(k - j).data(), n);
     }
     r.q.row(k + 1) = qnext.transpose();

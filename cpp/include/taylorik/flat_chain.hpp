@@ -35,7 +35,17 @@ class FlatChain {
   /// \param[out] J 6×dof column-major storage
   void evaluate(const double* q, Eigen::Vector3d& p, Eigen::Matrix3d& R, double* J) const;
 
+  /// Tip position p (m) and the 3×dof linear rows of the Jacobian
+  /// (column-major), for position tasks: evaluate() without the rotation.
+  /// \param[in]  q  joint values (size dof, rad or m)
+  /// \param[out] p  tip position
+  /// \param[out] Jv 3×dof column-major storage
+  void position_jacobian(const double* q, Eigen::Vector3d& p, double* Jv) const;
+
  private:
+  template <bool Full>
+  void pass(const double* q, Eigen::Vector3d& p, Eigen::Matrix3d* R, double* J) const;
+
   struct Joint {
     Eigen::Matrix3d R;   // constant rotation before the joint
     Eigen::Vector3d p;   // constant translation before the joint

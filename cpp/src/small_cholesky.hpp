@@ -1,0 +1,75 @@
+// Cholesky factorisation of the small (1×1 to 3×3) matrix J Jᵀ the loop
+// solves with at every step.
+#pragma once
+
+#include <Eigen/Core>
+#include <cmath>
+#include <limits>
+
+namespace taylorik {
+
+/// A = L Lᵀ for a symmetric positive definite M×M A, M ≤ 3, fully unrolled.
+///
+/// Written by hand because Eigen's LLT runs its general unblocked loop out of
+/// line even for a fixed 3×3 matrix: measured at 17% of a PUMA560 step
+/// (perf, BM_Plan/1/0). The arithmetic is the textbook one, in the same order
+/// (column by column), so it rounds like Eigen's.
+template <int M>
+class SmallCholesky {
+  static_assert(M >= 1 && M <= 3, "task matrices are 1×1 to 3×3");
+
+ public:
+  using Matrix = Eigen::Matrix<double, M, M>;
+  using Vector = Eigen::Matrix<double, M, 1>;
+
+  /// Factor A (only its lower triangle is read). ok() is false when a pivot
+  /// is not > 0, i.e. A is not numerically positive definite.
+  void compute(const Matrix& A) {
+    ok_ = true;
+    for (int j = 0; j < M; ++j) {
+      double d = A(j, j);
+      for (int k = 0; k < j; ++k) d -= L_(j, k) * L_(j, k);
+      if (!(d > 0.0)) {
+        ok_ = false;
+        L_.setConstant(std::numeric_limits<double>::quiet_NaN());  // solve() gives NaN, never garbage
+        return;
+      }
+      L_(j, j) = std::sqrt(d);
+      for (int i = j + 1; i < M; ++i) {
+        double a = A(i, j);
+        for (int k = 0; k < j; ++k) a -= L_(i, k) * L_(j, k);
+        L_(i, j) = a / L_(j, j);
+      }
+    }
+  }
+
+  bool ok() const { return ok_; }
+
+  /// det(A) = Π L_jj² (NaN after a failed factorisation).
+  double determinant() const {
+    const double r = L_.diagonal().prod();
+    return r * r;
+  }
+
+  /// x = A⁻¹ b by forward and back substitution.
+  Vector solve(const Vector& b) const {
+    Vector y;
+    for (int i = 0; i < M; ++i) {
+      double s = b(i);
+      for (int k = 0; k < i; ++k) s -= L_(i, k) * y(k);
+      y(i) = s / L_(i, i);
+    }
+    for (int i = M - 1; i >= 0; --i) {
+      double s = y(i);
+      for (int k = i + 1; k < M; ++k) s -= L_(k, i) * y(k);
+      y(i) = s / L_(i, i);
+    }
+    return y;
+  }
+
+ private:
+  Matrix L_ = Matrix::Zero();
+  bool ok_ = false;
+};
+
+}  // namespace taylorik
