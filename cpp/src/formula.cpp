@@ -42,10 +42,17 @@ Formula::Formula(std::string name, std::vector<double> c, double b)
   h_max_ = lo;
 }
 
-Formula Formula::euler() { return Formula("euler", {1.0}, 1.0); }
+// The built-in formulas are made once: the constructor's scan for h_max
+// solves ~700 companion eigenproblems (3 ms, half of a σ = 0.001 PUMA560 run),
+// and every PlanOptions starts from taylor().
+Formula Formula::euler() {
+  static const Formula f("euler", {1.0}, 1.0);
+  return f;
+}
 
 Formula Formula::taylor() {
-  return Formula("taylor", {5.0 / 24, 1.0 / 2, 1.0 / 4, 1.0 / 6, -1.0 / 8}, 2.0);
+  static const Formula f("taylor", {5.0 / 24, 1.0 / 2, 1.0 / 4, 1.0 / 6, -1.0 / 8}, 2.0);
+  return f;
 }
 
 Formula Formula::by_name(const std::string& name) {
