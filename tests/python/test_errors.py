@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import taylorik as tk
+from taylorik import experiments
 
 Q0 = np.full(5, np.pi / 18)
 
@@ -212,11 +213,23 @@ def test_damping_carries_on_through_the_singularity(planar5):
     assert res.error_norm[-100:].max() < 1e-3
 
 
-def test_min_singular_value_is_recorded(puma560):
-    res = tk.plan(puma560, tk.paths.astroid(0.15), np.zeros(6), sigma=0.01, h=0.2)
-    svals = [np.linalg.svd(puma560.jacobian(q)[:3], compute_uv=False).min() for q in res.q[:-1]]
-    assert res.min_singular_value == pytest.approx(min(svals), rel=1e-9)
-    assert res.min_singular_time == pytest.approx(res.t[int(np.argmin(svals))])
+@pytest.mark.parametrize("arm, axes, path", [
+    ("puma560", "xyz", tk.paths.astroid(0.15)), ("ur5", "xyz", tk.paths.astroid(0.15)),
+    ("puma560", "xy", tk.paths.astroid(0.15)), ("planar5", "xy", tk.paths.circle(0.3)),
+    ("puma560", "y", tk.paths.astroid(0.15)), ("planar5", "y", tk.paths.astroid(0.15))])
+def test_min_singular_value_is_recorded(arm, axes, path):
+    # every task size (1 to 3 rows), each with its minimum inside the run
+    # (steps 194 to 768 of 1000): the loop's division-free gate and its λ_min
+    # must find the step that an SVD at every step finds
+    robot = tk.load_robot(arm)
+    q0 = {"puma560": np.zeros(6), "ur5": experiments.UR5_Q0, "planar5": Q0}[arm]
+    res = tk.plan(robot, path, q0, sigma=0.01, h=0.2, axes=axes)
+    rows = ["xyz".index(a) for a in axes]
+    svals = [np.linalg.svd(robot.jacobian(q)[rows], compute_uv=False).min() for q in res.q[:-1]]
+    k = int(np.argmin(svals))
+    assert 0 < k < len(svals) - 1
+    assert res.min_singular_value == pytest.approx(svals[k], rel=1e-9)  # SVD against SVD: rounding
+    assert res.min_singular_time == pytest.approx(res.t[k])
 
 
 def test_divergence_keeps_the_partial_result(planar5):
