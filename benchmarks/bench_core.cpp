@@ -7,6 +7,7 @@
 #include <random>
 
 #include "handwritten_puma.hpp"
+#include "small_cholesky.hpp"
 #include "taylorik/taylorik.hpp"
 
 using namespace taylorik;
@@ -78,19 +79,48 @@ void BM_Kinematics(benchmark::State& state) {
 }
 BENCHMARK(BM_Kinematics)->ArgsProduct({{0, 1, 2}, {0, 1}});
 
+// The planner's own path: position rows of the Jacobian only, into a fixed buffer.
+void BM_PositionKinematics(benchmark::State& state) {
+  const Robot r = arm(static_cast<int>(state.range(0)));
+  const FlatChain& flat = r.flat_chain();
+  std::mt19937 gen(1);
+  std::uniform_real_distribution<double> u(-M_PI, M_PI);
+  Eigen::VectorXd q(r.dof());
+  for (int i = 0; i < r.dof(); ++i) q(i) = u(gen);
+  Eigen::Vector3d p;
+  Eigen::Matrix<double, 3, Eigen::Dynamic> J(3, r.dof());
+  for (auto _ : state) {
+    flat.position_jacobian(q.data(), p, J.data());
+    benchmark::DoNotOptimize(J.data());
+    q(0) += 1e-9;
+  }
+  state.SetLabel(std::string(arm_name(state.range(0))) + " one-pass, position + position Jacobian");
+}
+BENCHMARK(BM_PositionKinematics)->DenseRange(0, 2);
+
+// J⁺e = Jᵀ (JJᵀ)⁻¹ e for a 3×6 J: the planner's unrolled Cholesky (0) against
+// Eigen's LLT (1) and LDLT (2).
 void BM_PseudoInverseSolve(benchmark::State& state) {
-  // J⁺e = Jᵀ (JJᵀ)⁻¹ e by LDLT, fixed-size 3×6 as in the planner
   Eigen::Matrix<double, 3, 6> J = Eigen::Matrix<double, 3, 6>::Random();
   Eigen::Vector3d e = Eigen::Vector3d::Random();
+  SmallCholesky<3> small;
+  Eigen::LLT<Eigen::Matrix3d> llt;
   Eigen::LDLT<Eigen::Matrix3d> ldlt;
   for (auto _ : state) {
-    ldlt.compute(J * J.transpose());
-    Eigen::Matrix<double, 6, 1> dq = J.transpose() * ldlt.solve(e);
+    const Eigen::Matrix3d A = J * J.transpose();
+    Eigen::Matrix<double, 6, 1> dq;
+    switch (state.range(0)) {
+      case 0: small.compute(A); dq = J.transpose() * small.solve(e); break;
+      case 1: llt.compute(A); dq = J.transpose() * llt.solve(e); break;
+      default: ldlt.compute(A); dq = J.transpose() * ldlt.solve(e); break;
+    }
     benchmark::DoNotOptimize(dq.data());
     e(0) += 1e-12;
   }
+  static const char* names[] = {"taylorik SmallCholesky", "Eigen LLT", "Eigen LDLT"};
+  state.SetLabel(names[state.range(0)]);
 }
-BENCHMARK(BM_PseudoInverseSolve);
+BENCHMARK(BM_PseudoInverseSolve)->DenseRange(0, 2);
 
 void BM_Plan(benchmark::State& state) {
   const Robot r = arm(static_cast<int>(state.range(0)));

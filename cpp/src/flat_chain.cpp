@@ -95,15 +95,16 @@ void FlatChain::pass(const double* q, Eigen::Vector3d& p, Eigen::Matrix3d* R, do
   }
   // The joint axes z_j: in J's angular rows, or on the stack for position only.
   double axes_only[Full ? 1 : 3 * kMaxJoints];
-  auto axis = [&](int j) {
-    return Eigen::Map<Eigen::Vector3d>(Full ? J + 6 * j + 3 : axes_only + 3 * j);
-  };
+  double* const axes = Full ? J + 3 : axes_only;
   // The frame as three column vectors in locals: they stay in registers,
   // where a 3×3 matrix temporary makes the compiler store scalars and reload
   // pairs (a store-forwarding stall per joint).
   Eigen::Vector3d x = Eigen::Vector3d::UnitX(), y = Eigen::Vector3d::UnitY(),
                   z = Eigen::Vector3d::UnitZ(), o = Eigen::Vector3d::Zero();
-  auto apply = [&](const Eigen::Matrix3d& C, const Eigen::Vector3d& t, bool identity) {
+  // Forced inline: GCC keeps it out of line in the full pass otherwise (a call
+  // per joint, 25% slower in BM_Kinematics).
+  auto apply = [&](const Eigen::Matrix3d& C, const Eigen::Vector3d& t, bool identity)
+                   __attribute__((always_inline)) {
     o += x * t(0) + y * t(1) + z * t(2);
     if (identity) return;
     const Eigen::Vector3d nx = x * C(0, 0) + y * C(1, 0) + z * C(2, 0);
@@ -115,18 +116,18 @@ void FlatChain::pass(const double* q, Eigen::Vector3d& p, Eigen::Matrix3d* R, do
   for (int j = 0; j < n; ++j) {
     const Joint& c = joints_[j];
     apply(c.R, c.p, c.identity);
-    Eigen::Map<Eigen::Vector3d> linear(J + rows * j);
+    Eigen::Map<Eigen::Vector3d> linear(J + rows * j), angular(axes + rows * j);
     if (c.revolute) {
       // p_j (the joint's origin) is parked in the linear rows until the tip is known.
       linear = o;
-      axis(j) = z;
+      angular = z;
       const double s = sines[j], cq = cosines[j];
       const Eigen::Vector3d nx = cq * x + s * y;
       y = cq * y - s * x;
       x = nx;
     } else {
       linear = z;
-      if constexpr (Full) axis(j).setZero();
+      if constexpr (Full) angular.setZero();
       o += q[j] * z;
     }
   }
@@ -142,7 +143,8 @@ void FlatChain::pass(const double* q, Eigen::Vector3d& p, Eigen::Matrix3d* R, do
   for (int j = 0; j < n; ++j) {
     if (!joints_[j].revolute) continue;
     Eigen::Map<Eigen::Vector3d> linear(J + rows * j);
-    linear = axis(j).cross(p - linear);
+    const Eigen::Map<const Eigen::Vector3d> angular(axes + rows * j);
+    linear = angular.cross(p - linear);
   }
 }
 
