@@ -11,7 +11,8 @@ namespace taylorik {
 
 /// λ_min of the M×M symmetric A = J Jᵀ (M ≤ 3), built so that the planner
 /// pays almost nothing on the steps where λ_min cannot be a new minimum, and
-/// little on the others. Accurate to ~ε·tr(A) on every route.
+/// little on the others. Accurate to ~100 ε·tr(A) on every route (absolute:
+/// forming J Jᵀ in floating point already moves its eigenvalues by ~ε·tr).
 ///
 /// M = 3: with c1 the sum of A's principal 2×2 minors, the characteristic
 /// polynomial is p(x) = det − c1 x + tr x² − x³ = (λ1 − x)(λ2 − x)(λ3 − x).
@@ -30,11 +31,14 @@ namespace taylorik {
 ///
 /// Rounding: det, c1 and so p(x) carry an error of ~ε·tr·c1, which moves a
 /// root of p by that over |p'|. Both routes through p are therefore taken
-/// only where |p'| ≥ c1/100 (λ1 at least 1% clear of λ2), which bounds the
-/// error by ~100 ε·tr; for clustered eigenvalues, or an A that is not
-/// positive definite, rules_out() declines and value() asks Eigen's iterative
-/// solver (~ε·tr always; its closed form computeDirect errs by up to 7e-9·tr
-/// there, like any method through p).
+/// only where |p'| ≥ c1/100 at the point tested (for value(), the Newton
+/// result), which bounds the absolute error by ~100 ε·tr. (Relative accuracy
+/// is not promised for λ_min below ~1e-12·tr: there, deep inside any
+/// singularity threshold, a near double root can leave Newton 1% short; the
+/// planner's reported minimum is an SVD of J in any case.) For clustered
+/// eigenvalues, or an A that is not positive definite, rules_out() declines
+/// and value() asks Eigen's iterative solver (~ε·tr always; its closed form
+/// computeDirect errs by up to 7e-9·tr there, like any method through p).
 template <int M>
 class MinEigenvalue {
  public:

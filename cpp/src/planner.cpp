@@ -102,7 +102,7 @@ void check_inputs(const Robot& robot, const Eigen::Ref<const RowMatrix>& desired
 }
 
 // The recurrence for a task of M rows and N joints (Eigen::Dynamic for any);
-// fixed sizes keep J, J Jᵀ and its LDLT on the stack and the loops unrolled.
+// fixed sizes keep J, J Jᵀ and its Cholesky factor on the stack and the loops unrolled.
 template <int M, int N>
 void run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P,
          const Eigen::Ref<const RowMatrix>& Pdot, const PlanOptions& o, PlanResult& r) {

@@ -31,7 +31,8 @@ class SmallCholesky {
       for (int k = 0; k < j; ++k) d -= L_(j, k) * L_(j, k);
       if (!(d > 0.0)) {
         ok_ = false;
-        L_.setConstant(std::numeric_limits<double>::quiet_NaN());  // solve() gives NaN, never garbage
+        // solve() gives NaN, never garbage (only the lower triangle is ever read or written)
+        L_.template triangularView<Eigen::Lower>().setConstant(std::numeric_limits<double>::quiet_NaN());
         return;
       }
       L_(j, j) = std::sqrt(d);
