@@ -176,21 +176,22 @@ void run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P,
     return q + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
   };
 
-  // The exact smallest singular value of the task Jacobian at q, by SVD: the
+  // The exact smallest singular value of a task Jacobian, by SVD: the
   // eigenvalue of J Jᵀ used in the loop carries an absolute error of about
   // ε·σ_max², which is noise for σ_min below √ε·σ_max.
-  auto exact_singular_value = [&](const double* q) {
-    task_kinematics(q, fs, Js);
+  auto exact_singular_value = [&](const TaskJacobian& Jq) {
     if (n < M) return 0.0;
     // Dynamic-size: called rarely, and one SVD instantiation instead of
     // twelve fixed-size ones keeps the compile time sane.
-    const Eigen::MatrixXd Jd = Js;
+    const Eigen::MatrixXd Jd = Jq;
     const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Jd);
     return svd.singularValues().minCoeff();
   };
+  // The result's smallest singular value: exact, at the step of the smallest λ_min.
   auto refine_min_singular_value = [&]() {
-    if (std::isfinite(r.min_singular_value)) {
-      r.min_singular_value = exact_singular_value(r.q.row(r.min_singular_step).data());
+    if (std::isfinite(min_eigen)) {
+      task_kinematics(r.q.row(r.min_singular_step).data(), fs, Js);
+      r.min_singular_value = exact_singular_value(Js);
     }
   };
 
@@ -241,14 +242,13 @@ void run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P,
       const double lmin = watch.value(A, chol, k);
       if (lmin < min_eigen) {
         min_eigen = lmin;
-        r.min_singular_value = std::sqrt(std::max(0.0, lmin));
         r.min_singular_step = k;
       }
       // Near the threshold the decision is taken on the exact value ("near":
       // within twice the threshold plus the eigenvalue's noise, ~1e-8·σ_max).
       const double near = 2 * o.singular_threshold + 1e-7 * std::sqrt(A.trace());
       const double smin = lambda2 == 0.0 && std::sqrt(std::max(0.0, lmin)) < near
-                              ? exact_singular_value(qk.data())
+                              ? exact_singular_value(J)
                               : std::numeric_limits<double>::infinity();
       if (smin < o.singular_threshold) {
         const Eigen::VectorXd q_at = qk;

@@ -100,10 +100,7 @@ def _samples(array, name: str, rows: int | None, m: int) -> np.ndarray:
         want = f"({rows if rows is not None else 'N+1'}, {m})"
         raise InvalidInputError(f"{name} has shape {a.shape}; expected {want}: a row per sample, "
                                 f"a column per task axis")
-    if not np.all(np.isfinite(a)):
-        row = int(np.flatnonzero(~np.all(np.isfinite(a), axis=1))[0])
-        raise InvalidInputError(f"{name} row {row} (t = {row} sigma) has a non-finite entry")
-    return np.ascontiguousarray(a)
+    return np.ascontiguousarray(a)  # the core checks the values (finite) and the row count
 
 
 def plan_samples(robot: Robot, desired, velocity, q0, sigma: float, h: float = 0.2,
@@ -124,11 +121,7 @@ def plan_samples(robot: Robot, desired, velocity, q0, sigma: float, h: float = 0
     axes = parse_axes(axes)
     q0 = as_vector(q0, robot.dof, "q0")
     sigma = _number(sigma, "sigma", "s", positive=True)
-    h = _number(h, "h", "")
-    lo, hi = f.convergent_h
-    if check_h and not lo < h < hi:
-        raise InvalidInputError(f"h = {h}: formula '{f.name}' converges only for {lo:g} < h < {hi:.6g} "
-                                f"(pass check_h=False to run it anyway)")
+    h = _number(h, "h", "")  # its range (formula.convergent_h) is checked by the core
     damping = _number(damping, "damping", "m", minimum=0.0)
     singular_threshold = _number(singular_threshold, "singular_threshold", "m/rad", minimum=0.0)
     max_error_growth = _number(max_error_growth, "max_error_growth", "m", positive=True)
@@ -138,11 +131,6 @@ def plan_samples(robot: Robot, desired, velocity, q0, sigma: float, h: float = 0
         raise InvalidInputError(f"startup = {startup!r}: accepted are 'euler' (Eq. 9) and 'rk4'")
     desired = _samples(desired, "desired", None, len(axes))
     velocity = _samples(velocity, "velocity", desired.shape[0], len(axes))
-    if desired.shape[0] < f.steps + 1:
-        raise InvalidInputError(
-            f"desired has {desired.shape[0]} samples; formula '{f.name}' needs at least {f.steps + 1} "
-            f"(its {f.steps - 1} Euler start-up steps and one of its own): lengthen the duration "
-            f"or shorten sigma")
     rows = desired.shape[0]
     if not np.isfinite((rows - 1) * sigma):
         raise InvalidInputError(f"sigma = {sigma} s over {rows} samples spans a time that overflows: "
