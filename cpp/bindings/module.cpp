@@ -6,6 +6,7 @@
 #include <pybind11/stl.h>
 
 #include <cstring>
+#include <optional>
 
 #include "taylorik/taylorik.hpp"
 
@@ -61,6 +62,7 @@ PYBIND11_MODULE(_core, m) {
       a["time"] = e.time;
       a["q"] = py::cast(e.q);
       a["value"] = e.value;
+      a["partial_arrays"] = to_dict(PlanResult(e.partial));
       raise("SingularityError", e.what(), a);
     } catch (DivergenceError& e) {
       py::dict a;
@@ -81,6 +83,7 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("joint_names", &Robot::joint_names)
       .def_property_readonly("lower", &Robot::lower)
       .def_property_readonly("upper", &Robot::upper)
+      .def_property_readonly("max_velocity", &Robot::max_velocity)
       .def_property_readonly("base", &Robot::base)
       .def_property_readonly("tip", &Robot::tip)
       .def_property_readonly("source", &Robot::source)
@@ -96,6 +99,14 @@ PYBIND11_MODULE(_core, m) {
       .def(py::init<std::string, std::vector<double>, double>(), py::arg("name"), py::arg("c"),
            py::arg("b"))
       .def_static("by_name", &Formula::by_name, py::arg("name"))
+      // Pickles as (name, c, b), so sweeps with a custom formula run in process pools.
+      .def(py::pickle(
+          [](const Formula& f) { return py::make_tuple(f.name(), f.c(), f.b()); },
+          [](const py::tuple& t) {
+            if (t.size() != 3) throw InvalidArgument("a pickled Formula holds (name, c, b)");
+            return Formula(t[0].cast<std::string>(), t[1].cast<std::vector<double>>(),
+                           t[2].cast<double>());
+          }))
       .def_property_readonly("name", &Formula::name)
       .def_property_readonly("c", &Formula::c)
       .def_property_readonly("b", &Formula::b)
@@ -110,7 +121,8 @@ PYBIND11_MODULE(_core, m) {
          const Eigen::Ref<const RowMatrix>& velocity, const Eigen::Ref<const Eigen::VectorXd>& q0,
          const Formula& formula, double sigma, double h, std::vector<int> axes, double damping,
          double singular_threshold, bool check_h, double max_error_growth,
-         double max_joint_step, const std::string& backend, const std::string& startup) {
+         double max_joint_step, const std::string& backend, const std::string& startup,
+         bool interruptible) {
         PlanOptions o;
         o.formula = formula;
         o.sigma = sigma;
@@ -126,15 +138,35 @@ PYBIND11_MODULE(_core, m) {
           throw InvalidArgument("startup = '" + startup + "': accepted are 'euler' (Eq. 9) and 'rk4'");
         }
         o.startup = startup == "rk4" ? Startup::rk4 : Startup::euler;
+        // Ctrl-C: Python's handler only sets a flag, which PyErr_CheckSignals
+        // (with the GIL, in the main thread) turns into KeyboardInterrupt; the
+        // loop polls it every kInterruptInterval steps and stops with the
+        // rows done so far. Other threads are not polled (Python delivers
+        // signals to the main thread only).
+        std::optional<py::error_already_set> pending;
+        Interrupt interrupt;
+        if (interruptible) {
+          interrupt = [&pending]() {
+            py::gil_scoped_acquire gil;
+            if (PyErr_CheckSignals() == 0) return false;
+            pending.emplace();  // takes the raised exception (KeyboardInterrupt)
+            return true;
+          };
+        }
         PlanResult r;
-        {
+        try {
           py::gil_scoped_release release;
-          r = plan(robot, desired, velocity, q0, o);
+          r = plan(robot, desired, velocity, q0, o, interrupt);
+        } catch (Interrupted& e) {
+          if (!pending) throw;
+          py::setattr(pending->value(), "partial_arrays", to_dict(std::move(e.partial)));
+          throw std::move(*pending);
         }
         return to_dict(std::move(r));
       },
       py::arg("robot"), py::arg("desired"), py::arg("velocity"), py::arg("q0"),
       py::arg("formula"), py::arg("sigma"), py::arg("h"), py::arg("axes"), py::arg("damping"),
       py::arg("singular_threshold"), py::arg("check_h"), py::arg("max_error_growth"),
-      py::arg("max_joint_step"), py::arg("backend") = "onepass", py::arg("startup") = "euler");
+      py::arg("max_joint_step"), py::arg("backend") = "onepass", py::arg("startup") = "euler",
+      py::arg("interruptible") = false);
 }

@@ -20,6 +20,23 @@ Eigen::Isometry3d to_eigen(const KDL::Frame& f) {
 
 Eigen::Vector3d to_eigen(const KDL::Vector& v) { return {v.x(), v.y(), v.z()}; }
 
+// A rotation Q = [x y a] whose third column is the unit vector a, exact to a
+// few ulps for every direction of a (Duff et al., "Building an Orthonormal
+// Basis, Revisited", JCGT 2017). The shortest-arc rotation from z to a
+// (Eigen's FromTwoVectors) is not: it divides by 1 + a_z, which loses all
+// precision as a approaches −z (an axis flipped by rpy ≈ π, common in CAD
+// exports). Any Q with Q e_z = a serves: Rot(a, q) = Q Rz(q) Qᵀ for each.
+Eigen::Matrix3d basis_with_z(const Eigen::Vector3d& a) {
+  const double sign = std::copysign(1.0, a.z());
+  const double s = -1.0 / (sign + a.z());
+  const double b = a.x() * a.y() * s;
+  Eigen::Matrix3d Q;
+  Q.col(0) << 1.0 + sign * a.x() * a.x() * s, sign * b, -sign * a.x();
+  Q.col(1) << b, sign + a.y() * a.y() * s, -a.y();
+  Q.col(2) = a;
+  return Q;
+}
+
 bool is_rotation(KDL::Joint::JointType t) {
   return t == KDL::Joint::RotAxis || t == KDL::Joint::RotX || t == KDL::Joint::RotY ||
          t == KDL::Joint::RotZ;
@@ -40,8 +57,7 @@ FlatChain::FlatChain(const KDL::Chain& chain) {
     if (joint.getType() > KDL::Joint::TransZ) {
       throw UrdfError("joint '" + joint.getName() + "' has a type the one-pass kinematics do not know");
     }
-    const Eigen::Vector3d a = to_eigen(joint.JointAxis()).normalized();
-    const Eigen::Matrix3d Q = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), a).toRotationMatrix();
+    const Eigen::Matrix3d Q = basis_with_z(to_eigen(joint.JointAxis()).normalized());
     // The joint's motion, in the frame before the segment, is Trans(o) Rot(a, q)
     // Trans(−o) for a rotation about the axis through o, or Trans(q a) for a
     // translation; with Rot(a, q) = Q Rz(q) Qᵀ both become a z motion between
@@ -63,7 +79,9 @@ FlatChain::FlatChain(const KDL::Chain& chain) {
                        before.linear().isIdentity(0.0)});
     acc = after;
     // KDL evaluates a joint at scale·q + offset; the model above assumes 1 and 0
-    // (as every URDF joint has): check it reproduces the segment at q = 1.
+    // (as every URDF joint has): check it reproduces the segment at q = 1. The
+    // construction is exact to a few ulps for every axis direction, so the
+    // tolerance is rounding-sized, scaled by the lengths involved.
     Eigen::Isometry3d motion = Eigen::Isometry3d::Identity();
     if (is_rotation(joint.getType())) {
       motion.rotate(Eigen::AngleAxisd(1.0, Eigen::Vector3d::UnitZ()));
@@ -71,7 +89,9 @@ FlatChain::FlatChain(const KDL::Chain& chain) {
       motion.translate(Eigen::Vector3d::UnitZ());
     }
     const Eigen::Isometry3d model = before * motion * after;
-    if (!(model.matrix() - (prev * to_eigen(s.pose(1.0))).matrix()).isZero(1e-9)) {
+    const Eigen::Isometry3d kdl = prev * to_eigen(s.pose(1.0));
+    const double scale = 1.0 + prev.translation().norm() + F0.translation().norm();
+    if (!(model.matrix() - kdl.matrix()).isZero(1e-12 * scale)) {
       throw UrdfError("joint '" + joint.getName() +
                       "' has a scale or offset, which the one-pass kinematics do not support");
     }

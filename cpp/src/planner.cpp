@@ -105,7 +105,8 @@ void check_inputs(const Robot& robot, const Eigen::Ref<const RowMatrix>& desired
 // fixed sizes keep J, J Jᵀ and its Cholesky factor on the stack and the loops unrolled.
 template <int M, int N>
 void run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P,
-         const Eigen::Ref<const RowMatrix>& Pdot, const PlanOptions& o, PlanResult& r) {
+         const Eigen::Ref<const RowMatrix>& Pdot, const PlanOptions& o, const Interrupt& interrupt,
+         PlanResult& r) {
   using TaskJacobian = Eigen::Matrix<double, M, N>;
   using TaskMatrix = Eigen::Matrix<double, M, M>;
   using TaskVector = Eigen::Matrix<double, M, 1>;
@@ -195,6 +196,16 @@ void run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P,
     }
   };
 
+  // Rows 0 … k of the run so far.
+  auto head = [&](Eigen::Index k) {
+    PlanResult partial;
+    partial.q = r.q.topRows(k + 1);
+    partial.actual = r.actual.topRows(k + 1);
+    partial.error = r.error.topRows(k + 1);
+    partial.min_singular_value = r.min_singular_value;
+    partial.min_singular_step = r.min_singular_step;
+    return partial;
+  };
   // Stop at step k, keeping rows 0 … k; row k's tip and error are computed
   // here when the step failed before they were (from q_k if it is finite).
   auto diverged = [&](Eigen::Index k, bool tip_done, const std::string& why) {
@@ -209,15 +220,9 @@ void run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P,
       }
     }
     refine_min_singular_value();
-    PlanResult partial;
-    partial.q = r.q.topRows(k + 1);
-    partial.actual = r.actual.topRows(k + 1);
-    partial.error = r.error.topRows(k + 1);
-    partial.min_singular_value = r.min_singular_value;
-    partial.min_singular_step = r.min_singular_step;
     throw DivergenceError("the run diverged at step " + std::to_string(k) + " (t = " +
                               str(double(k) * o.sigma) + " s): " + why,
-                          k, std::move(partial));
+                          k, head(k));
   };
 
   for (Eigen::Index k = 0;; ++k) {
@@ -232,7 +237,12 @@ void run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P,
       diverged(k, true, "the error norm " + str(e.norm()) + " m exceeds ||e_0|| + max_error_growth = " +
                       str(std::sqrt(error_limit2)) + " m");
     }
-    if (k == steps) break;
+    if (interrupt && k % kInterruptInterval == 0 && k > 0 && interrupt()) {
+      refine_min_singular_value();
+      throw Interrupted("the run was interrupted at step " + std::to_string(k) + " (t = " +
+                            str(double(k) * o.sigma) + " s)",
+                        k, head(k));
+    }
 
     A.noalias() = J * J.transpose();
     chol.compute(A);
@@ -250,16 +260,21 @@ void run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P,
       const double smin = lambda2 == 0.0 && std::sqrt(std::max(0.0, lmin)) < near
                               ? exact_singular_value(J)
                               : std::numeric_limits<double>::infinity();
-      if (smin < o.singular_threshold) {
+      // The last sample is watched too (its smallest singular value is part of
+      // the result), but it ends the run rather than stopping it: no step is
+      // taken from it.
+      if (smin < o.singular_threshold && k < steps) {
         const Eigen::VectorXd q_at = qk;
+        refine_min_singular_value();
         throw SingularityError(
             "the task Jacobian is singular at step " + std::to_string(k) + " (t = " +
                 str(double(k) * o.sigma) + " s, q = " + vec_str(q_at) + "): smallest singular value " +
                 str(smin) + " < singular_threshold = " + str(o.singular_threshold) +
                 "; pass damping > 0 to carry on with damped least squares",
-            k, double(k) * o.sigma, q_at, smin);
+            k, double(k) * o.sigma, q_at, smin, head(k));
       }
     }
+    if (k == steps) break;
     if (lambda2 > 0.0) {
       A.diagonal().array() += lambda2;
       chol.compute(A);
@@ -291,16 +306,17 @@ void run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P,
 
 template <int M>
 void run_task(const Robot& robot, const Eigen::Ref<const RowMatrix>& P,
-              const Eigen::Ref<const RowMatrix>& Pdot, const PlanOptions& o, PlanResult& r) {
+              const Eigen::Ref<const RowMatrix>& Pdot, const PlanOptions& o,
+              const Interrupt& interrupt, PlanResult& r) {
 #ifdef TAYLORIK_DYNAMIC_SIZES_ONLY
   // Sanitizer builds: GCC takes many minutes over each instrumented copy.
-  run<M, Eigen::Dynamic>(robot, P, Pdot, o, r);
+  run<M, Eigen::Dynamic>(robot, P, Pdot, o, interrupt, r);
 #else
   switch (robot.dof()) {  // the common arm sizes get fixed-size code
-    case 5: return run<M, 5>(robot, P, Pdot, o, r);
-    case 6: return run<M, 6>(robot, P, Pdot, o, r);
-    case 7: return run<M, 7>(robot, P, Pdot, o, r);
-    default: return run<M, Eigen::Dynamic>(robot, P, Pdot, o, r);
+    case 5: return run<M, 5>(robot, P, Pdot, o, interrupt, r);
+    case 6: return run<M, 6>(robot, P, Pdot, o, interrupt, r);
+    case 7: return run<M, 7>(robot, P, Pdot, o, interrupt, r);
+    default: return run<M, Eigen::Dynamic>(robot, P, Pdot, o, interrupt, r);
   }
 #endif
 }
@@ -313,7 +329,8 @@ double plan_result_bytes(Eigen::Index rows, int dof, int m) {
 
 PlanResult plan(const Robot& robot, const Eigen::Ref<const RowMatrix>& desired,
                 const Eigen::Ref<const RowMatrix>& velocity,
-                const Eigen::Ref<const Eigen::VectorXd>& q0, const PlanOptions& options) {
+                const Eigen::Ref<const Eigen::VectorXd>& q0, const PlanOptions& options,
+                const Interrupt& interrupt) {
   check_inputs(robot, desired, velocity, q0, options);
   const Eigen::Index rows = desired.rows();
   const auto m = static_cast<Eigen::Index>(options.axes.size());
@@ -323,9 +340,9 @@ PlanResult plan(const Robot& robot, const Eigen::Ref<const RowMatrix>& desired,
   r.error.resize(rows, m);
   r.q.row(0) = q0.transpose();
   switch (m) {
-    case 1: run_task<1>(robot, desired, velocity, options, r); break;
-    case 2: run_task<2>(robot, desired, velocity, options, r); break;
-    default: run_task<3>(robot, desired, velocity, options, r); break;
+    case 1: run_task<1>(robot, desired, velocity, options, interrupt, r); break;
+    case 2: run_task<2>(robot, desired, velocity, options, interrupt, r); break;
+    default: run_task<3>(robot, desired, velocity, options, interrupt, r); break;
   }
   return r;
 }

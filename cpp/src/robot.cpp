@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "taylorik/errors.hpp"
@@ -15,11 +16,15 @@
 namespace taylorik {
 
 struct Robot::Data {
-  explicit Data(KDL::Chain c) : chain(std::move(c)), flat(chain) {}
+  explicit Data(KDL::Chain c) : chain(std::move(c)) {
+    // A chain longer than the one-pass kinematics take still loads: KDL's
+    // solvers (backend kdl) have no such limit.
+    if (chain.getNrOfJoints() <= static_cast<unsigned>(FlatChain::kMaxJoints)) flat.emplace(chain);
+  }
   KDL::Chain chain;
-  FlatChain flat;
+  std::optional<FlatChain> flat;
   std::vector<std::string> joint_names;
-  Eigen::VectorXd lower, upper;
+  Eigen::VectorXd lower, upper, max_velocity;
   std::string base, tip, source;
 };
 
@@ -32,6 +37,7 @@ Robot Robot::from_urdf_string(const std::string& xml, const std::string& base,
   d->joint_names = std::move(c.joint_names);
   d->lower = Eigen::Map<const Eigen::VectorXd>(c.lower.data(), c.lower.size());
   d->upper = Eigen::Map<const Eigen::VectorXd>(c.upper.data(), c.upper.size());
+  d->max_velocity = Eigen::Map<const Eigen::VectorXd>(c.max_velocity.data(), c.max_velocity.size());
   d->base = base;
   d->tip = tip;
   return Robot(std::move(d));
@@ -62,11 +68,20 @@ int Robot::dof() const { return static_cast<int>(data_->joint_names.size()); }
 const std::vector<std::string>& Robot::joint_names() const { return data_->joint_names; }
 const Eigen::VectorXd& Robot::lower() const { return data_->lower; }
 const Eigen::VectorXd& Robot::upper() const { return data_->upper; }
+const Eigen::VectorXd& Robot::max_velocity() const { return data_->max_velocity; }
 const std::string& Robot::base() const { return data_->base; }
 const std::string& Robot::tip() const { return data_->tip; }
 const std::string& Robot::source() const { return data_->source; }
 const KDL::Chain& Robot::chain() const { return data_->chain; }
-const FlatChain& Robot::flat_chain() const { return data_->flat; }
+const FlatChain& Robot::flat_chain() const {
+  if (!data_->flat) {
+    throw InvalidArgument("the chain has " + std::to_string(dof()) + " movable joints, more than the " +
+                          std::to_string(FlatChain::kMaxJoints) +
+                          " the one-pass kinematics take (their scratch lives on the stack): "
+                          "use backend = 'kdl'");
+  }
+  return *data_->flat;
+}
 
 void Robot::check_configuration(const Eigen::Ref<const Eigen::VectorXd>& q,
                                 const std::string& name) const {

@@ -8,7 +8,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
+#include <map>
 #include <mutex>
 #include <sstream>
 
@@ -96,10 +98,99 @@ KDL::Segment to_segment(const urdf::Joint& joint) {
   }
 }
 
+// Deepest element nesting in the XML text, counted up to `limit` + 1. A
+// lexical scan, not a parser: it skips comments, CDATA, processing
+// instructions and declarations, and quoted attribute values, which is all it
+// needs to see the tags. TinyXML (under urdfdom) parses recursively and
+// overflows the stack at ~40,000 levels, so depth is checked before parsing.
+int element_depth(const std::string& xml, int limit) {
+  int depth = 0, deepest = 0;
+  const std::size_t n = xml.size();
+  auto skip_past = [&](std::size_t from, const char* end) {
+    const std::size_t at = xml.find(end, from);
+    return at == std::string::npos ? n : at + std::strlen(end);
+  };
+  for (std::size_t i = xml.find('<'); i < n; i = xml.find('<', i)) {
+    if (xml.compare(i, 4, "<!--") == 0) {
+      i = skip_past(i + 4, "-->");
+    } else if (xml.compare(i, 9, "<![CDATA[") == 0) {
+      i = skip_past(i + 9, "]]>");
+    } else if (i + 1 < n && (xml[i + 1] == '?' || xml[i + 1] == '!')) {
+      i = skip_past(i + 2, ">");
+    } else if (i + 1 < n && xml[i + 1] == '/') {
+      depth = std::max(0, depth - 1);
+      i = skip_past(i + 2, ">");
+    } else {
+      // a start tag: find its end outside quoted attribute values
+      char quote = 0;
+      std::size_t j = i + 1;
+      for (; j < n; ++j) {
+        const char ch = xml[j];
+        if (quote) {
+          if (ch == quote) quote = 0;
+        } else if (ch == '"' || ch == '\'') {
+          quote = ch;
+        } else if (ch == '>') {
+          break;
+        }
+      }
+      const bool self_closing = j < n && xml[j - 1] == '/';
+      if (!self_closing && ++depth > deepest) {
+        deepest = depth;
+        if (deepest > limit) return deepest;
+      }
+      i = j;
+    }
+  }
+  return deepest;
+}
+
+// urdfdom links each child to its parent joint and says nothing when a link
+// is the child of two joints (the last wins) or when the links form a cycle
+// that does not pass through the root (every link of it has a parent).
+void check_link_graph(const urdf::ModelInterface& model) {
+  std::map<std::string, std::string> parent_joint_of;  // child link -> joint
+  for (const auto& [name, joint] : model.joints_) {
+    const auto [it, fresh] = parent_joint_of.emplace(joint->child_link_name, name);
+    if (!fresh) {
+      throw UrdfError("link '" + joint->child_link_name + "' is the child of two joints, '" +
+                      it->second + "' and '" + name +
+                      "': a URDF is a tree, each link has at most one parent joint");
+    }
+  }
+  // Walking up from any link must reach a link without a parent within as
+  // many steps as there are links; otherwise the walk is in a cycle.
+  const std::size_t links = model.links_.size();
+  for (const auto& [start, link_ptr] : model.links_) {
+    std::string at = start;
+    std::vector<std::string> walked;
+    for (std::size_t steps = 0;; ++steps) {
+      const auto p = parent_joint_of.find(at);
+      if (p == parent_joint_of.end()) break;
+      if (steps > links) {
+        // the cycle is the tail of the walk from the first repeated link
+        const auto first = std::find(walked.begin(), walked.end(), at);
+        std::string cycle;
+        for (auto k = first; k != walked.end(); ++k) cycle += *k + " -> ";
+        throw UrdfError("the links form a cycle (" + cycle + at +
+                        "): a URDF must be a tree");
+      }
+      walked.push_back(at);
+      at = model.joints_.at(p->second)->parent_link_name;
+    }
+  }
+}
+
 }  // namespace
 
 UrdfChain read_urdf_chain(const std::string& xml, const std::string& base,
                           const std::string& tip) {
+  constexpr int kMaxDepth = 1000;  // a URDF nests about five deep
+  if (element_depth(xml, kMaxDepth) > kMaxDepth) {
+    throw UrdfError("the XML nests elements more than " + std::to_string(kMaxDepth) +
+                    " deep; a URDF nests about five deep (refused before parsing: the XML "
+                    "parser is recursive)");
+  }
   urdf::ModelInterfaceSharedPtr model;
   {
     CapturedLog log;
@@ -113,6 +204,7 @@ UrdfChain read_urdf_chain(const std::string& xml, const std::string& base,
                       (log.text().empty() ? std::string("no reason given") : log.text()));
     }
   }
+  check_link_graph(*model);
   for (const auto* name : {&base, &tip}) {
     if (!model->getLink(*name)) {
       throw UrdfError(std::string(name == &base ? "base" : "tip") + " link '" + *name +
@@ -151,6 +243,10 @@ UrdfChain read_urdf_chain(const std::string& xml, const std::string& base,
     const double inf = std::numeric_limits<double>::infinity();
     out.lower.push_back(limited ? joint->limits->lower : -inf);
     out.upper.push_back(limited ? joint->limits->upper : inf);
+    // urdfdom reads an absent velocity as 0; no joint of a real arm has a zero
+    // speed limit, so 0 (or less) means "not given".
+    const double v = joint->limits ? joint->limits->velocity : 0.0;
+    out.max_velocity.push_back(v > 0.0 && std::isfinite(v) ? v : inf);
   }
   if (out.joint_names.empty()) {
     throw UrdfError("the chain from base link '" + base + "' to tip link '" + tip +

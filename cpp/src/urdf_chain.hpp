@@ -13,6 +13,7 @@ struct UrdfChain {
   KDL::Chain chain;
   std::vector<std::string> joint_names;
   std::vector<double> lower, upper;
+  std::vector<double> max_velocity;  // +inf where the URDF gives none
 };
 
 /// Parse URDF XML with urdfdom (its console messages are captured and passed

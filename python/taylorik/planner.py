@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 import os
+import threading
 
 import numpy as np
 
 from . import _core
-from .errors import DivergenceError, InvalidInputError
+from .errors import DivergenceError, InvalidInputError, SingularityError
 from .paths import Path
 from .result import Result
 from .robot import Robot, as_vector, check_backend
@@ -62,6 +63,8 @@ def parse_axes(axes) -> tuple[int, ...]:
 
 
 def _number(value, name: str, unit: str, *, positive: bool = False, minimum: float | None = None) -> float:
+    if isinstance(value, np.ndarray) and value.ndim == 0 and value.dtype.kind in "iuf":
+        value = value.item()  # a 0-d array, e.g. from arithmetic on numpy scalars
     if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
         raise InvalidInputError(f"{name} must be a real number ({unit}), not {value!r}")
     v = float(value)
@@ -81,9 +84,16 @@ def _available_bytes() -> float:
         return float("inf")
 
 
+#: Peak bytes per sample of plan(), in doubles: t and the error norm (2), the
+#: path's positions and velocities with their anchored and task-axis copies
+#: (4 × 3 + 2m), the core's q, actual and error (dof + 2m), and the path
+#: evaluation's temporaries (about 5). PUMA560, 3 axes: 37 doubles, 296 B.
+def _peak_doubles_per_sample(dof: int, m: int) -> int:
+    return 2 + 12 + 2 * m + dof + 2 * m + 5
+
+
 def _check_memory(rows: float, dof: int, m: int, what: str) -> None:
-    # q, actual and error in the core, desired and velocity (and t) on this side
-    need = rows * (dof + 4 * m + 2) * 8.0
+    need = rows * _peak_doubles_per_sample(dof, m) * 8.0
     have = _available_bytes()
     if need > have:
         raise InvalidInputError(
@@ -100,7 +110,9 @@ def _samples(array, name: str, rows: int | None, m: int) -> np.ndarray:
         want = f"({rows if rows is not None else 'N+1'}, {m})"
         raise InvalidInputError(f"{name} has shape {a.shape}; expected {want}: a row per sample, "
                                 f"a column per task axis")
-    return np.ascontiguousarray(a)  # the core checks the values (finite) and the row count
+    # A copy, not a view: the Result keeps it, and must not change when the
+    # caller later writes into their array. The core checks the values.
+    return np.array(a, dtype=np.float64, order="C", copy=True)
 
 
 def plan_samples(robot: Robot, desired, velocity, q0, sigma: float, h: float = 0.2,
@@ -150,10 +162,13 @@ def plan_samples(robot: Robot, desired, velocity, q0, sigma: float, h: float = 0
     try:
         arrays = _core.plan(robot._core, desired, velocity, q0, f, sigma, h, list(axes), damping,
                             singular_threshold, bool(check_h), max_error_growth, max_joint_step,
-                            backend, startup)
-    except DivergenceError as exc:
-        exc.partial = wrap(exc.partial_arrays)
-        del exc.partial_arrays
+                            backend, startup,
+                            interruptible=threading.current_thread() is threading.main_thread())
+    except (DivergenceError, SingularityError, KeyboardInterrupt) as exc:
+        # the rows computed before the run stopped, as a Result
+        if hasattr(exc, "partial_arrays"):
+            exc.partial = wrap(exc.partial_arrays)
+            del exc.partial_arrays
         raise
     return wrap(arrays)
 
@@ -169,7 +184,8 @@ def plan(robot: Robot, path: Path, q0, sigma: float = 0.01, h: float = 0.2,
     robot: the arm. path: desired tip path (m). q0: initial joints (rad or m).
     sigma: sampling time σ (s). h: step length (Euler 0 < h < 2, Taylor 0 < h < 2/3).
     axes: task rows, e.g. "xy" (default "xy" for a planar arm, else "xyz").
-    duration: time span (s), default the path's period. anchor: shift the path
+    duration: time span (s), default the path's period; when it is not a whole
+    number of σ the run goes on to the next sample after it. anchor: shift the path
     so it starts at the tip's position at q0 (else the path's own coordinates).
     options (see :func:`plan_samples`): damping λ (m) > 0 for damped least
     squares through singularities; singular_threshold (m/rad) at which an
@@ -188,7 +204,7 @@ def plan(robot: Robot, path: Path, q0, sigma: float = 0.01, h: float = 0.2,
     axes = parse_axes(("x", "y") if robot.is_planar(q0) else ("x", "y", "z")) if axes is None \
         else parse_axes(axes)
     f = formula(scheme)
-    steps = np.floor(duration / sigma + 1e-9)
+    steps = np.ceil(duration / sigma - 1e-9)  # the last sample at or just after the duration
     _check_memory(steps + 1, robot.dof, len(axes), f"duration = {duration} s with sigma = {sigma} s")
     if steps < f.steps:
         raise InvalidInputError(

@@ -2,6 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 add_executable(taylorik_tests
+  test_axes.cpp
   test_formula.cpp
   test_kinematics.cpp
   test_min_eigenvalue.cpp

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/QR>
+#include <Eigen/SVD>
 #include <cmath>
 #include <thread>
 
@@ -158,4 +159,67 @@ TEST(Planner, OneRobotSharedByThreadsGivesIdenticalRuns) {
   }
   for (auto& t : threads) t.join();
   for (const auto& q : out) EXPECT_EQ(q, ref);
+}
+
+TEST(Planner, SingularityErrorCarriesTheRowsDone) {
+  const Robot r = planar5();
+  const Eigen::VectorXd q0 = Eigen::VectorXd::Zero(5);
+  const Task task = tricuspid(r, q0, 0.01);
+  try {
+    taylorik::plan(r, task.p, task.pdot, q0, options("taylor", 0.01, 0.15));
+    FAIL() << "no SingularityError";
+  } catch (const taylorik::SingularityError& e) {
+    ASSERT_EQ(e.partial.q.rows(), e.step + 1);
+    EXPECT_EQ(e.partial.q.row(0), q0.transpose());
+    EXPECT_EQ(e.partial.error.rows(), e.step + 1);
+    EXPECT_TRUE(e.partial.error.allFinite());
+  }
+}
+
+// A path that ends at the stretched-out (singular) configuration: the joints
+// follow q(t) = q0 (1 − s(t)) with a rest-to-rest s from 0 to 1, the path is
+// its tip p = f(q(t)), ṗ = J q̇. The last sample is the most singular one and
+// must be the one the result reports.
+TEST(Planner, LastSampleIsWatchedForSingularity) {
+  const Robot r = planar5();
+  const Eigen::VectorXd q0 = Eigen::VectorXd::Constant(5, 0.3);
+  const double sigma = 0.01, T = 2.0;
+  const auto N = static_cast<Eigen::Index>(std::llround(T / sigma));
+  RowMatrix p(N + 1, 2), pdot(N + 1, 2);
+  for (Eigen::Index k = 0; k <= N; ++k) {
+    const double u = double(k) * sigma / T;
+    const double s = u * u * (3 - 2 * u), ds = 6 * u * (1 - u) / T;
+    const Eigen::VectorXd q = q0 * (1 - s), qdot = -q0 * ds;
+    p.row(k) = r.pose(q).block<2, 1>(0, 3).transpose();
+    pdot.row(k) = (r.jacobian(q).topRows<2>() * qdot).transpose();
+  }
+  PlanOptions o = options("taylor", sigma, 0.15);
+  o.damping = 1e-3;  // carries on into the singularity
+  const auto res = taylorik::plan(r, p, pdot, q0, o);
+  EXPECT_EQ(res.min_singular_step, N);
+  const Eigen::MatrixXd J_last = r.jacobian(res.q.row(N).transpose()).topRows<2>();
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(J_last);
+  // the reported value is the SVD's at that sample, to rounding
+  EXPECT_NEAR(res.min_singular_value, svd.singularValues().minCoeff(), 1e-12);
+}
+
+TEST(Planner, InterruptStopsTheRunWithTheRowsDone) {
+  const Robot r = planar5();
+  const Eigen::VectorXd q0 = Eigen::VectorXd::Constant(5, M_PI / 18);
+  const Task task = tricuspid(r, q0, 0.001);  // 10,000 steps
+  const PlanOptions o = options("taylor", 0.001, 0.15);
+  const RowMatrix full = taylorik::plan(r, task.p, task.pdot, q0, o).q;
+  int polls = 0;
+  try {
+    taylorik::plan(r, task.p, task.pdot, q0, o, [&] { return ++polls == 2; });
+    FAIL() << "no Interrupted";
+  } catch (const taylorik::Interrupted& e) {
+    EXPECT_EQ(e.step, 2 * taylorik::kInterruptInterval);
+    ASSERT_EQ(e.partial.q.rows(), e.step + 1);
+    EXPECT_EQ(e.partial.q, full.topRows(e.step + 1));
+    EXPECT_EQ(e.partial.error.rows(), e.step + 1);
+  }
+  polls = 0;
+  taylorik::plan(r, task.p, task.pdot, q0, o, [&] { return ++polls < 0; });
+  EXPECT_EQ(polls, 10000 / taylorik::kInterruptInterval);  // polled at 4096 and 8192
 }

@@ -119,3 +119,71 @@ TEST(Urdf, BadInputsThrowNamedErrors) {
 TEST(Urdf, DirectoryIsNotAUrdfFile) {
   EXPECT_THROW(Robot::from_urdf_file(TAYLORIK_TEST_DATA_DIR, "a", "b"), taylorik::UrdfFileNotFound);
 }
+
+namespace {
+
+std::string links_and_joints(const std::vector<std::pair<std::string, std::string>>& joints,
+                             const std::vector<std::string>& links) {
+  std::string xml = "<robot name='t'>";
+  for (const auto& l : links) xml += "<link name='" + l + "'/>";
+  int i = 0;
+  for (const auto& [parent, child] : joints) {
+    xml += "<joint name='j" + std::to_string(i++) + "' type='continuous'><parent link='" + parent +
+           "'/><child link='" + child + "'/><axis xyz='0 0 1'/></joint>";
+  }
+  return xml + "</robot>";
+}
+
+}  // namespace
+
+TEST(Urdf, DeepNestingIsRefusedBeforeParsing) {
+  // TinyXML's recursive parser overflows the stack at ~40,000 levels.
+  std::string deep = "<robot name='t'><link name='a'/>";
+  for (int i = 0; i < 50000; ++i) deep += "<x>";
+  for (int i = 0; i < 50000; ++i) deep += "</x>";
+  deep += "</robot>";
+  EXPECT_NE(message_of<taylorik::UrdfError>([&] { Robot::from_urdf_string(deep, "a", "a"); })
+                .find("nests elements more than 1000 deep"),
+            std::string::npos);
+  // tags inside comments, CDATA and attribute values do not count
+  std::string commented = links_and_joints({{"a", "b"}}, {"a", "b"});
+  std::string noise = "<!--";
+  for (int i = 0; i < 2000; ++i) noise += "<x>";
+  noise += "--><![CDATA[<y><y><y>]]>";
+  commented.insert(commented.find("<link"), noise);
+  EXPECT_EQ(Robot::from_urdf_string(commented, "a", "b").dof(), 1);
+}
+
+TEST(Urdf, CycleAwayFromTheRootIsAnError) {
+  // root -> a; b -> c -> b is a cycle that urdfdom's root search does not see
+  const std::string xml = links_and_joints({{"root", "a"}, {"b", "c"}, {"c", "b"}}, {"root", "a", "b", "c"});
+  const std::string what = message_of<taylorik::UrdfError>([&] { Robot::from_urdf_string(xml, "root", "b"); });
+  EXPECT_NE(what.find("cycle"), std::string::npos) << what;
+}
+
+TEST(Urdf, LinkWithTwoParentJointsIsAnError) {
+  const std::string xml = links_and_joints({{"root", "a"}, {"root", "b"}, {"a", "b"}}, {"root", "a", "b"});
+  const std::string what = message_of<taylorik::UrdfError>([&] { Robot::from_urdf_string(xml, "root", "b"); });
+  EXPECT_NE(what.find("link 'b' is the child of two joints"), std::string::npos) << what;
+}
+
+TEST(Urdf, LongChainLoadsForKdlAndNamesTheLimitForOnePass) {
+  std::vector<std::string> links{"l0"};
+  std::vector<std::pair<std::string, std::string>> joints;
+  for (int i = 1; i <= 70; ++i) {
+    links.push_back("l" + std::to_string(i));
+    joints.emplace_back(links[i - 1], links[i]);
+  }
+  const Robot r = Robot::from_urdf_string(links_and_joints(joints, links), "l0", "l70");
+  EXPECT_EQ(r.dof(), 70);
+  EXPECT_TRUE(r.pose(Eigen::VectorXd::Zero(70), taylorik::Backend::kdl).allFinite());
+  const std::string what =
+      message_of<taylorik::InvalidArgument>([&] { r.pose(Eigen::VectorXd::Zero(70)); });
+  EXPECT_NE(what.find("use backend = 'kdl'"), std::string::npos) << what;
+}
+
+TEST(Urdf, VelocityLimitsAreRead) {
+  const Robot r = Robot::from_urdf_file(std::string(TAYLORIK_URDF_DIR) + "/puma560.urdf", "base_link", "tool0");
+  ASSERT_EQ(r.max_velocity().size(), 6);
+  EXPECT_TRUE((r.max_velocity().array() > 0).all());
+}

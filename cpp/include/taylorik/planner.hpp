@@ -2,6 +2,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <functional>
 #include <limits>
 #include <string>
 #include <vector>
@@ -58,13 +59,31 @@ struct PlanResult {
 class SingularityError : public Error {
  public:
   SingularityError(const std::string& what, Eigen::Index step, double time, Eigen::VectorXd q,
-                   double value)
-      : Error(what), step(step), time(time), q(std::move(q)), value(value) {}
+                   double value, PlanResult partial)
+      : Error(what), step(step), time(time), q(std::move(q)), value(value),
+        partial(std::move(partial)) {}
   Eigen::Index step;   ///< k
   double time;         ///< kσ (s)
   Eigen::VectorXd q;   ///< q_k
   double value;        ///< smallest singular value at q_k (m/rad)
+  PlanResult partial;  ///< rows 0 … step of the run (q_k and its error included)
 };
+
+/// The caller asked the run to stop (Interrupt returned true).
+class Interrupted : public Error {
+ public:
+  Interrupted(const std::string& what, Eigen::Index step, PlanResult partial)
+      : Error(what), step(step), partial(std::move(partial)) {}
+  Eigen::Index step;    ///< the last step computed
+  PlanResult partial;   ///< rows 0 … step of the run
+};
+
+/// Polled by plan() every kInterruptInterval steps; returning true stops the
+/// run with Interrupted. The Python bindings check for Ctrl-C here.
+using Interrupt = std::function<bool()>;
+/// Steps between two polls: about 1.4 ms of a PUMA560 run (8 ms with KDL's
+/// solvers), so a stop comes well within 0.1 s at a cost below 0.1%.
+constexpr Eigen::Index kInterruptInterval = 4096;
 
 /// The recurrence blew up (non-finite values, or an exploding error or joint step).
 class DivergenceError : public Error {
@@ -86,9 +105,11 @@ double plan_result_bytes(Eigen::Index rows, int dof, int m);
 /// \param[in] velocity (N+1)×m their time derivatives ṗ_k (m/s)
 /// \param[in] q0       initial joint configuration (size dof, rad or m)
 /// \param[in] options  σ, h, formula, axes, damping
-/// \throws InvalidArgument on bad input, SingularityError, DivergenceError
+/// \param[in] interrupt polled every kInterruptInterval steps (may be empty)
+/// \throws InvalidArgument on bad input, SingularityError, DivergenceError, Interrupted
 PlanResult plan(const Robot& robot, const Eigen::Ref<const RowMatrix>& desired,
                 const Eigen::Ref<const RowMatrix>& velocity,
-                const Eigen::Ref<const Eigen::VectorXd>& q0, const PlanOptions& options);
+                const Eigen::Ref<const Eigen::VectorXd>& q0, const PlanOptions& options,
+                const Interrupt& interrupt = {});
 
 }  // namespace taylorik

@@ -46,6 +46,9 @@ class Robot {
   const Eigen::VectorXd& lower() const;
   /// Upper joint limits (rad or m); +infinity for continuous joints.
   const Eigen::VectorXd& upper() const;
+  /// Joint speed limits from the URDF's `<limit velocity=…>` (rad/s or m/s);
+  /// +infinity where the URDF gives none.
+  const Eigen::VectorXd& max_velocity() const;
   const std::string& base() const;
   const std::string& tip() const;
   /// The URDF file it was read from; empty when read from a string.
