@@ -29,10 +29,14 @@ find_package(urdfdom REQUIRED)      # ships no version file: ask for none
 add_library(taylorik
   cpp/src/flat_chain.cpp
   cpp/src/formula.cpp
-  cpp/src/kinematics.cpp
-  cpp/src/planner.cpp
+  cpp/src/options.cpp
+  cpp/src/plan.cpp
   cpp/src/robot.cpp
-  cpp/src/urdf_chain.cpp)
+  cpp/src/stepper.cpp
+  cpp/src/tasks/pose.cpp
+  cpp/src/tasks/position.cpp
+  cpp/src/urdf_chain.cpp
+  cpp/src/workspace.cpp)
 add_library(taylorik::taylorik ALIAS taylorik)
 set_target_properties(taylorik PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(taylorik PUBLIC

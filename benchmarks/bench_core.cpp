@@ -64,13 +64,13 @@ Task task(const Robot& r, double sigma) {
 
 void BM_Kinematics(benchmark::State& state) {
   const Robot r = arm(static_cast<int>(state.range(0)));
-  Kinematics kin(r, state.range(1) == 0 ? Backend::onepass : Backend::kdl);
+  Workspace kin(r, state.range(1) == 0 ? Backend::onepass : Backend::kdl);
   std::mt19937 gen(1);
   std::uniform_real_distribution<double> u(-M_PI, M_PI);
   Eigen::VectorXd q(r.dof());
   for (int i = 0; i < r.dof(); ++i) q(i) = u(gen);
   for (auto _ : state) {
-    kin.update(q);
+    kin.update(q.data());
     benchmark::DoNotOptimize(kin.jacobian().data());
     q(0) += 1e-9;
   }
@@ -129,7 +129,7 @@ void BM_Plan(benchmark::State& state) {
   PlanOptions o;
   o.sigma = sigma;
   o.h = 0.2;
-  o.axes = t.axes;
+  o.task = std::make_shared<PositionTask>(t.axes.size() == 2 ? "xy" : "xyz");
   o.backend = state.range(1) == 0 ? Backend::onepass : Backend::kdl;
   for (auto _ : state) {
     PlanResult res = plan(r, t.p, t.pdot, t.q0, o);

@@ -1,7 +1,9 @@
-// taylorik._core: thin pybind11 bindings of the C++ core. Inputs are checked
-// (and converted) by the Python layer and again by the core; C++ exceptions
-// become the classes of taylorik.errors.
+// taylorik._core: thin pybind11 bindings of the C++ core. The options cross
+// as one bound struct and are validated once, in C++ (PlanOptions::validate);
+// Python checks only types. C++ exceptions become the classes of taylorik.errors.
 #include <pybind11/eigen.h>
+#include <Eigen/LU>
+#include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
@@ -25,22 +27,113 @@ py::dict to_dict(PlanResult&& r) {
   return d;
 }
 
-// Raise errors.<name>(message) with extra attributes set on the instance.
-void raise(const char* name, const char* what, const py::dict& attrs = py::dict()) {
+// errors.<name>(message) with extra attributes set on the instance.
+py::object make_error(const char* name, const char* what, const py::dict& attrs = py::dict()) {
   py::object cls = py::module_::import("taylorik.errors").attr(name);
   // A message may quote a path that is not valid UTF-8: replace, never fail.
   py::object message = py::reinterpret_steal<py::object>(
       PyUnicode_DecodeUTF8(what, static_cast<Py_ssize_t>(std::strlen(what)), "replace"));
   py::object exc = cls(message);
   for (auto item : attrs) py::setattr(exc, item.first, item.second);
-  PyErr_SetObject(cls.ptr(), exc.ptr());
+  return exc;
 }
+
+void raise(const char* name, const char* what, const py::dict& attrs = py::dict()) {
+  py::object exc = make_error(name, what, attrs);
+  PyErr_SetObject(exc.get_type().ptr(), exc.ptr());
+}
+
+using Vector3 = Eigen::Vector3d;
+using VectorRef = Eigen::Ref<const Eigen::VectorXd>;
 
 Backend backend_of(const std::string& name) {
   if (name == "onepass") return Backend::onepass;
   if (name == "kdl") return Backend::kdl;
   throw InvalidArgument("backend = '" + name + "': accepted are 'onepass' and 'kdl'");
 }
+
+// Samples of one instant from Python into a Reference, shapes checked.
+void load_reference(const Task& task, const VectorRef& p, const VectorRef& pdot, const py::object& R,
+                    const py::object& omega, Reference& ref, const char* which) {
+  const int rows = task.position_rows();
+  if (p.size() != rows || pdot.size() != rows) {
+    throw InvalidArgument(std::string(which) + "p and pdot must have " + std::to_string(rows) +
+                          " entries (the position rows of " + task.name() + "), not " +
+                          std::to_string(p.size()) + " and " + std::to_string(pdot.size()));
+  }
+  ref.p.head(rows) = p;
+  ref.pdot.head(rows) = pdot;
+  if (!task.needs_rotation()) {
+    if (!R.is_none() || !omega.is_none()) {
+      throw InvalidArgument(task.name() + " has no orientation rows: pass no R or omega");
+    }
+    return;
+  }
+  if (R.is_none() || omega.is_none()) {
+    throw InvalidArgument(task.name() + " needs the desired orientation: step(p, pdot, R, omega)");
+  }
+  ref.R = R.cast<Eigen::Matrix3d>();
+  ref.omega = omega.cast<Vector3>();
+  const double off = (ref.R * ref.R.transpose() - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  if (!ref.R.allFinite() || !(off <= 1e-9) || !(std::abs(ref.R.determinant() - 1.0) <= 1e-9)) {
+    throw InvalidArgument(std::string(which) + "R is not a rotation matrix (orthonormal with determinant 1, to 1e-9)");
+  }
+  if (!ref.omega.allFinite()) throw InvalidArgument(std::string(which) + "omega must be finite");
+}
+
+// The Stepper as Python sees it: step() returns q_{k+1} and raises on failure.
+struct PyStepper {
+  Stepper stepper;
+  StepInput in;
+  StepOutput out;
+
+  PyStepper(const Robot& robot, const VectorRef& q0, const PlanOptions& o)
+      : stepper(robot, q0, o), out(stepper.make_output()) {}
+
+  py::object step(const VectorRef& p, const VectorRef& pdot, const py::object& R, const py::object& omega,
+                  const py::object& q_measured, const py::object& next, const py::object& out_array) {
+    const Task& task = *stepper.options().task;
+    load_reference(task, p, pdot, R, omega, in.now, "");
+    const bool lookahead = stepper.options().startup == Startup::rk4 && stepper.in_startup();
+    if (lookahead) {
+      if (next.is_none()) {
+        throw InvalidArgument("startup = 'rk4' needs the next sample during the start-up (step " +
+                              std::to_string(stepper.steps()) + " of " +
+                              std::to_string(stepper.options().formula.steps() - 1) +
+                              "): step(p, pdot, ..., next=(p_next, pdot_next[, R_next, omega_next]))");
+      }
+      const py::tuple t = next.cast<py::tuple>();
+      if (t.size() != 2 && t.size() != 4) throw InvalidArgument("next must be (p, pdot) or (p, pdot, R, omega)");
+      load_reference(task, t[0].cast<Eigen::VectorXd>(), t[1].cast<Eigen::VectorXd>(),
+                     t.size() == 4 ? py::object(t[2]) : py::none(), t.size() == 4 ? py::object(t[3]) : py::none(),
+                     in.next, "next: ");
+    }
+    Status status;
+    if (q_measured.is_none()) {
+      status = stepper.step(in, out);
+    } else {
+      status = stepper.step(in, q_measured.cast<Eigen::VectorXd>(), out);
+    }
+    if (status != Status::ok) throw_failure();
+    if (out_array.is_none()) return py::cast(out.q);
+    auto a = out_array.cast<py::array_t<double>>();
+    if (a.ndim() != 1 || a.shape(0) != out.q.size() || !(a.flags() & py::array::c_style) || !a.writeable()) {
+      throw InvalidArgument("out must be a writeable float64 array of shape (" + std::to_string(out.q.size()) + ",)");
+    }
+    std::memcpy(a.mutable_data(), out.q.data(), sizeof(double) * out.q.size());
+    return out_array;
+  }
+
+  [[noreturn]] void throw_failure() {
+    py::dict a;
+    a["step"] = stepper.steps();
+    a["time"] = double(stepper.steps()) * stepper.options().sigma;
+    a["q"] = py::cast(stepper.q());
+    const char* cls = stepper.status() == Status::singular ? "SingularityError" : "DivergenceError";
+    raise(cls, stepper.message().c_str(), a);
+    throw py::error_already_set();
+  }
+};
 
 }  // namespace
 
@@ -56,13 +149,13 @@ PYBIND11_MODULE(_core, m) {
       raise("URDFError", e.what());
     } catch (const InvalidArgument& e) {
       raise("InvalidInputError", e.what());
-    } catch (const SingularityError& e) {
+    } catch (SingularityError& e) {
       py::dict a;
       a["step"] = e.step;
       a["time"] = e.time;
       a["q"] = py::cast(e.q);
       a["value"] = e.value;
-      a["partial_arrays"] = to_dict(PlanResult(e.partial));
+      a["partial_arrays"] = to_dict(std::move(e.partial));
       raise("SingularityError", e.what(), a);
     } catch (DivergenceError& e) {
       py::dict a;
@@ -74,11 +167,12 @@ PYBIND11_MODULE(_core, m) {
     }
   });
 
+  py::enum_<Backend>(m, "Backend").value("onepass", Backend::onepass).value("kdl", Backend::kdl);
+  py::enum_<Startup>(m, "Startup").value("euler", Startup::euler).value("rk4", Startup::rk4);
+
   py::class_<Robot>(m, "Robot")
-      .def_static("from_urdf_file", &Robot::from_urdf_file, py::arg("path"), py::arg("base"),
-                  py::arg("tip"))
-      .def_static("from_urdf_string", &Robot::from_urdf_string, py::arg("xml"), py::arg("base"),
-                  py::arg("tip"))
+      .def_static("from_urdf_file", &Robot::from_urdf_file, py::arg("path"), py::arg("base"), py::arg("tip"))
+      .def_static("from_urdf_string", &Robot::from_urdf_string, py::arg("xml"), py::arg("base"), py::arg("tip"))
       .def_property_readonly("dof", &Robot::dof)
       .def_property_readonly("joint_names", &Robot::joint_names)
       .def_property_readonly("lower", &Robot::lower)
@@ -87,25 +181,22 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("base", &Robot::base)
       .def_property_readonly("tip", &Robot::tip)
       .def_property_readonly("source", &Robot::source)
-      .def("pose", [](const Robot& r, const Eigen::Ref<const Eigen::VectorXd>& q,
-                      const std::string& backend) { return r.pose(q, backend_of(backend)); },
+      .def("pose", [](const Robot& r, const VectorRef& q, const std::string& b) { return r.pose(q, backend_of(b)); },
            py::arg("q"), py::arg("backend") = "onepass")
-      .def("jacobian", [](const Robot& r, const Eigen::Ref<const Eigen::VectorXd>& q,
-                          const std::string& backend) { return r.jacobian(q, backend_of(backend)); },
+      .def("jacobian",
+           [](const Robot& r, const VectorRef& q, const std::string& b) { return r.jacobian(q, backend_of(b)); },
            py::arg("q"), py::arg("backend") = "onepass")
       .def("link_positions", &Robot::link_positions, py::arg("q"));
 
   py::class_<Formula>(m, "Formula")
-      .def(py::init<std::string, std::vector<double>, double>(), py::arg("name"), py::arg("c"),
-           py::arg("b"))
+      .def(py::init<std::string, std::vector<double>, double>(), py::arg("name"), py::arg("c"), py::arg("b"))
       .def_static("by_name", &Formula::by_name, py::arg("name"))
       // Pickles as (name, c, b), so sweeps with a custom formula run in process pools.
       .def(py::pickle(
           [](const Formula& f) { return py::make_tuple(f.name(), f.c(), f.b()); },
           [](const py::tuple& t) {
             if (t.size() != 3) throw InvalidArgument("a pickled Formula holds (name, c, b)");
-            return Formula(t[0].cast<std::string>(), t[1].cast<std::vector<double>>(),
-                           t[2].cast<double>());
+            return Formula(t[0].cast<std::string>(), t[1].cast<std::vector<double>>(), t[2].cast<double>());
           }))
       .def_property_readonly("name", &Formula::name)
       .def_property_readonly("c", &Formula::c)
@@ -115,29 +206,56 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("convergent_h", &Formula::convergent_h)
       .def("spectral_radius", &Formula::spectral_radius, py::arg("h"));
 
+  py::class_<Task, std::shared_ptr<Task>>(m, "Task")
+      .def_property_readonly("rows", &Task::rows)
+      .def_property_readonly("position_rows", &Task::position_rows)
+      .def_property_readonly("position_axes", &Task::position_axes)
+      .def_property_readonly("needs_rotation", &Task::needs_rotation)
+      .def_property_readonly("name", &Task::name)
+      .def("__repr__", &Task::name);
+  py::class_<PositionTask, Task, std::shared_ptr<PositionTask>>(m, "PositionTask")
+      .def(py::init<const std::string&>(), py::arg("axes") = "xyz")
+      .def_property_readonly("axes", &PositionTask::axes)
+      .def(py::pickle([](const PositionTask& t) { return py::make_tuple(t.name().substr(14, t.rows())); },
+                      [](const py::tuple& s) { return PositionTask(s[0].cast<std::string>()); }));
+  py::class_<PoseTask, Task, std::shared_ptr<PoseTask>>(m, "PoseTask")
+      .def(py::init([](const py::object& free_axis) {
+             return PoseTask(free_axis.is_none() ? std::string() : free_axis.cast<std::string>());
+           }),
+           py::arg("free_axis") = py::none())
+      .def_property_readonly("free_axis", [](const PoseTask& t) -> py::object {
+        if (t.free_axis() < 0) return py::object(py::none());
+        return py::object(py::str(std::string(1, "xyz"[t.free_axis()])));
+      })
+      .def(py::pickle(
+          [](const PoseTask& t) {
+            return py::make_tuple(t.free_axis() < 0 ? std::string() : std::string(1, "xyz"[t.free_axis()]));
+          },
+          [](const py::tuple& s) { return PoseTask(s[0].cast<std::string>()); }));
+
+  py::class_<PlanOptions>(m, "PlanOptions")
+      .def(py::init<>())
+      .def_readwrite("sigma", &PlanOptions::sigma)
+      .def_readwrite("h", &PlanOptions::h)
+      .def_readwrite("formula", &PlanOptions::formula)
+      .def_property(
+          "task", [](const PlanOptions& o) { return std::const_pointer_cast<Task>(o.task); },
+          [](PlanOptions& o, std::shared_ptr<Task> t) { o.task = std::move(t); })
+      .def_readwrite("damping", &PlanOptions::damping)
+      .def_readwrite("singular_threshold", &PlanOptions::singular_threshold)
+      .def_readwrite("check_h", &PlanOptions::check_h)
+      .def_readwrite("max_error_growth", &PlanOptions::max_error_growth)
+      .def_readwrite("max_joint_step", &PlanOptions::max_joint_step)
+      .def_readwrite("backend", &PlanOptions::backend)
+      .def_readwrite("startup", &PlanOptions::startup)
+      .def("validate", &PlanOptions::validate, py::arg("robot"));
+
   m.def(
       "plan",
-      [](const Robot& robot, const Eigen::Ref<const RowMatrix>& desired,
-         const Eigen::Ref<const RowMatrix>& velocity, const Eigen::Ref<const Eigen::VectorXd>& q0,
-         const Formula& formula, double sigma, double h, std::vector<int> axes, double damping,
-         double singular_threshold, bool check_h, double max_error_growth,
-         double max_joint_step, const std::string& backend, const std::string& startup,
-         bool interruptible) {
-        PlanOptions o;
-        o.formula = formula;
-        o.sigma = sigma;
-        o.h = h;
-        o.axes = std::move(axes);
-        o.damping = damping;
-        o.singular_threshold = singular_threshold;
-        o.check_h = check_h;
-        o.max_error_growth = max_error_growth;
-        o.max_joint_step = max_joint_step;
-        o.backend = backend_of(backend);
-        if (startup != "euler" && startup != "rk4") {
-          throw InvalidArgument("startup = '" + startup + "': accepted are 'euler' (Eq. 9) and 'rk4'");
-        }
-        o.startup = startup == "rk4" ? Startup::rk4 : Startup::euler;
+      [](const Robot& robot, const Eigen::Ref<const RowMatrix>& desired, const Eigen::Ref<const RowMatrix>& velocity,
+         const std::optional<Eigen::Ref<const RowMatrix>>& rotation,
+         const std::optional<Eigen::Ref<const RowMatrix>>& angular_velocity, const VectorRef& q0,
+         const PlanOptions& o, bool interruptible) {
         // Ctrl-C: Python's handler only sets a flag, which PyErr_CheckSignals
         // (with the GIL, in the main thread) turns into KeyboardInterrupt; the
         // loop polls it every kInterruptInterval steps and stops with the
@@ -156,7 +274,11 @@ PYBIND11_MODULE(_core, m) {
         PlanResult r;
         try {
           py::gil_scoped_release release;
-          r = plan(robot, desired, velocity, q0, o, interrupt);
+          if (rotation.has_value() != angular_velocity.has_value()) {
+            throw InvalidArgument("give both rotation and angular_velocity, or neither");
+          }
+          r = rotation ? plan(robot, desired, velocity, *rotation, *angular_velocity, q0, o, interrupt)
+                       : plan(robot, desired, velocity, q0, o, interrupt);
         } catch (Interrupted& e) {
           if (!pending) throw;
           py::setattr(pending->value(), "partial_arrays", to_dict(std::move(e.partial)));
@@ -164,9 +286,35 @@ PYBIND11_MODULE(_core, m) {
         }
         return to_dict(std::move(r));
       },
-      py::arg("robot"), py::arg("desired"), py::arg("velocity"), py::arg("q0"),
-      py::arg("formula"), py::arg("sigma"), py::arg("h"), py::arg("axes"), py::arg("damping"),
-      py::arg("singular_threshold"), py::arg("check_h"), py::arg("max_error_growth"),
-      py::arg("max_joint_step"), py::arg("backend") = "onepass", py::arg("startup") = "euler",
-      py::arg("interruptible") = false);
+      py::arg("robot"), py::arg("desired"), py::arg("velocity"), py::arg("rotation"),
+      py::arg("angular_velocity"), py::arg("q0"), py::arg("options"), py::arg("interruptible") = false);
+  m.def("plan_result_bytes", &plan_result_bytes, py::arg("rows"), py::arg("dof"), py::arg("p"), py::arg("m"));
+
+  py::class_<PyStepper>(m, "Stepper")
+      .def(py::init<const Robot&, const VectorRef&, const PlanOptions&>(), py::arg("robot"), py::arg("q0"),
+           py::arg("options"))
+      .def("step", &PyStepper::step, py::arg("p"), py::arg("pdot"), py::arg("R") = py::none(),
+           py::arg("omega") = py::none(), py::kw_only(), py::arg("q_measured") = py::none(),
+           py::arg("next") = py::none(), py::arg("out") = py::none(),
+           "Advance one step from q_k; returns q_{k+1}. p, pdot: the desired position (m) and velocity "
+           "(m/s) at t_k on the task's position rows; R (3x3), omega (3,) rad/s: desired orientation "
+           "and angular velocity for pose tasks; q_measured: measured joints replacing q_k (closed "
+           "loop); next: the sample at t_{k+1}, needed by the rk4 start-up; out: write q_{k+1} there "
+           "instead of a new array.")
+      .def("reset", [](PyStepper& s, const VectorRef& q0) { s.stepper.reset(q0); }, py::arg("q0"))
+      .def_property_readonly("error", [](const PyStepper& s) { return Eigen::VectorXd(s.stepper.error()); })
+      .def_property_readonly("status", [](const PyStepper& s) {
+        const Status st = s.stepper.status();
+        return st == Status::ok ? "ok" : st == Status::singular ? "singular" : "diverged";
+      })
+      .def_property_readonly("message", [](const PyStepper& s) { return s.stepper.message(); })
+      .def_property_readonly("steps", [](const PyStepper& s) { return s.stepper.steps(); })
+      .def_property_readonly("in_startup", [](const PyStepper& s) { return s.stepper.in_startup(); })
+      .def_property_readonly("q", [](const PyStepper& s) { return s.stepper.q(); })
+      .def_property_readonly("position", [](const PyStepper& s) { return Eigen::Vector3d(s.out.position); })
+      .def_property_readonly("min_singular_value", [](const PyStepper& s) { return s.stepper.min_singular_value(); })
+      .def_property_readonly("min_singular_time", [](const PyStepper& s) {
+        return double(s.stepper.min_singular_step()) * s.stepper.options().sigma;
+      })
+      .def_property_readonly("options", [](const PyStepper& s) { return s.stepper.options(); });
 }

@@ -51,6 +51,10 @@ class MinEigenvalue {
     const double tr = A.trace(), x = level * (1 + 1e-6) + 1e-12 * tr;
     if constexpr (M == 1) {
       return A(0, 0) > x;
+    } else if constexpr (M > 3) {
+      // λ_min ≥ 1/tr(A⁻¹) = 1/‖L⁻¹‖_F², within a factor M of λ_min
+      const Matrix Linv = chol.inverse_factor();
+      return Linv.squaredNorm() * x < 1.0;
     } else if constexpr (M == 2) {
       return tr - 2 * x >= 0.01 * tr && chol.determinant() - x * (tr - x) > 0.0;
     } else {
@@ -82,6 +86,8 @@ class MinEigenvalue {
   static double compute(const Matrix& A, const SmallCholesky<M>& chol, double warm) {
     if constexpr (M == 1) {
       return A(0, 0);
+    } else if constexpr (M > 3) {
+      return iterative(A);  // pose tasks: Eigen's solver (the bound above skips most steps)
     } else if constexpr (M == 2) {
       if (!chol.ok()) return iterative(A);
       const double lmax = 0.5 * A.trace() + std::hypot(0.5 * (A(0, 0) - A(1, 1)), A(1, 0));

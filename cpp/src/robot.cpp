@@ -10,7 +10,7 @@
 #include <sstream>
 
 #include "taylorik/errors.hpp"
-#include "taylorik/kinematics.hpp"
+#include "taylorik/workspace.hpp"
 #include "urdf_chain.hpp"
 
 namespace taylorik {
@@ -99,8 +99,8 @@ void Robot::check_configuration(const Eigen::Ref<const Eigen::VectorXd>& q,
 
 Eigen::Matrix4d Robot::pose(const Eigen::Ref<const Eigen::VectorXd>& q, Backend backend) const {
   check_configuration(q);
-  Kinematics k(*this, backend);
-  k.update(q);
+  Workspace k(*this, backend);
+  k.update(q.data());
   Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
   T.topLeftCorner<3, 3>() = k.rotation();
   T.topRightCorner<3, 1>() = k.position();
@@ -109,8 +109,8 @@ Eigen::Matrix4d Robot::pose(const Eigen::Ref<const Eigen::VectorXd>& q, Backend 
 
 Jacobian Robot::jacobian(const Eigen::Ref<const Eigen::VectorXd>& q, Backend backend) const {
   check_configuration(q);
-  Kinematics k(*this, backend);
-  k.update(q);
+  Workspace k(*this, backend);
+  k.update(q.data());
   return k.jacobian();
 }
 

@@ -1,4 +1,4 @@
-// Cholesky factorisation of the small (1×1 to 3×3) matrix J Jᵀ the loop
+// Cholesky factorisation of the small (1×1 to 6×6) matrix J Jᵀ the loop
 // solves with at every step.
 #pragma once
 
@@ -8,7 +8,7 @@
 
 namespace taylorik {
 
-/// A = L Lᵀ for a symmetric positive definite M×M A, M ≤ 3, fully unrolled.
+/// A = L Lᵀ for a symmetric positive definite M×M A, M ≤ 6, fully unrolled.
 ///
 /// Written by hand because Eigen's LLT runs its general unblocked loop out of
 /// line even for a fixed 3×3 matrix: measured at 17% of a PUMA560 step
@@ -16,7 +16,7 @@ namespace taylorik {
 /// (column by column), so it rounds like Eigen's.
 template <int M>
 class SmallCholesky {
-  static_assert(M >= 1 && M <= 3, "task matrices are 1×1 to 3×3");
+  static_assert(M >= 1 && M <= 6, "task matrices are 1×1 to 6×6");
 
  public:
   using Matrix = Eigen::Matrix<double, M, M>;
@@ -50,6 +50,20 @@ class SmallCholesky {
   double determinant() const {
     const double r = L_.diagonal().prod();
     return r * r;
+  }
+
+  /// L⁻¹ (lower triangular) by forward substitution.
+  Matrix inverse_factor() const {
+    Matrix X = Matrix::Zero();
+    for (int j = 0; j < M; ++j) {
+      X(j, j) = 1.0 / L_(j, j);
+      for (int i = j + 1; i < M; ++i) {
+        double s = 0.0;
+        for (int k = j; k < i; ++k) s -= L_(i, k) * X(k, j);
+        X(i, j) = s / L_(i, i);
+      }
+    }
+    return X;
   }
 
   /// x = A⁻¹ b by forward and back substitution.

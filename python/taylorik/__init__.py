@@ -7,7 +7,7 @@ The pseudo-inverse scheme discretised by Euler (error O(σ²)) and by the
 from . import paths
 from .errors import (DivergenceError, InvalidInputError, SingularityError, TaylorIKError,
                      URDFError, URDFNotFoundError)
-from .planner import Formula, formula, plan, plan_samples
+from .planner import Formula, PoseTask, PositionTask, Stepper, formula, plan, plan_samples
 from .result import Result
 from .robot import BUNDLED_ROBOTS, Robot, load_robot
 from .sweeps import Case, Summary, sweep
@@ -20,9 +20,12 @@ __all__ = [
     "DivergenceError",
     "Formula",
     "InvalidInputError",
+    "PoseTask",
+    "PositionTask",
     "Result",
     "Robot",
     "SingularityError",
+    "Stepper",
     "Summary",
     "TaylorIKError",
     "URDFError",

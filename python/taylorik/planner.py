@@ -13,7 +13,11 @@ from .paths import Path
 from .result import Result
 from .robot import Robot, as_vector, check_backend
 
-__all__ = ["plan", "plan_samples", "Formula", "formula", "parse_axes"]
+__all__ = ["plan", "plan_samples", "Formula", "formula", "parse_axes", "PositionTask", "PoseTask",
+           "Stepper", "make_options"]
+
+PositionTask = _core.PositionTask
+PoseTask = _core.PoseTask
 
 class Formula(_core.Formula):
     """An s-step formula q_{k+1} = Σ c_j q_{k−j} + J⁺(b σ ṗ_k − h e_k) as data:
@@ -89,7 +93,7 @@ def _available_bytes() -> float:
 #: (4 × 3 + 2m), the core's q, actual and error (dof + 2m), and the path
 #: evaluation's temporaries (about 5). PUMA560, 3 axes: 37 doubles, 296 B.
 def _peak_doubles_per_sample(dof: int, m: int) -> int:
-    return 2 + 12 + 2 * m + dof + 2 * m + 5
+    return 2 + 12 + 2 * m + dof + 2 * m + 5  # m: task rows (an upper bound for pose tasks)
 
 
 def _check_memory(rows: float, dof: int, m: int, what: str) -> None:
@@ -115,13 +119,62 @@ def _samples(array, name: str, rows: int | None, m: int) -> np.ndarray:
     return np.array(a, dtype=np.float64, order="C", copy=True)
 
 
-def plan_samples(robot: Robot, desired, velocity, q0, sigma: float, h: float = 0.2,
-                 scheme="taylor", *, axes=("x", "y", "z"), damping: float = 0.0,
+def make_options(robot: Robot, sigma, h, scheme="taylor", task=None, *, damping: float = 0.0,
                  singular_threshold: float = 1e-4, check_h: bool = True,
+                 max_error_growth: float = 1.0, max_joint_step: float = np.pi,
+                 backend: str = "onepass", startup: str = "euler") -> _core.PlanOptions:
+    """The core's option struct for these settings, validated by the core
+    (ranges: PlanOptions::validate); here only what Python alone sees (types)."""
+    o = _core.PlanOptions()
+    o.sigma = _number(sigma, "sigma", "s")
+    o.h = _number(h, "h", "")
+    o.formula = formula(scheme)
+    o.task = PositionTask("xyz") if task is None else _task(task)
+    o.damping = _number(damping, "damping", "m")
+    o.singular_threshold = _number(singular_threshold, "singular_threshold", "m/rad")
+    o.check_h = bool(check_h)
+    o.max_error_growth = _number(max_error_growth, "max_error_growth", "m")
+    o.max_joint_step = _number(max_joint_step, "max_joint_step", "rad or m")
+    o.backend = _core.Backend.__members__[check_backend(backend)]
+    if startup not in ("euler", "rk4"):
+        raise InvalidInputError(f"startup = {startup!r}: accepted are 'euler' (Eq. 9) and 'rk4'")
+    o.startup = _core.Startup.__members__[startup]
+    o.validate(robot._core)
+    return o
+
+
+def _task(task) -> _core.Task:
+    if not isinstance(task, _core.Task):
+        raise InvalidInputError(f"task must be a taylorik.PositionTask or taylorik.PoseTask, not {task!r}")
+    return task
+
+
+def _letters(axes) -> str:
+    return "".join("xyz"[a] for a in parse_axes(axes))
+
+
+def _rotations(array, rows: int) -> np.ndarray:
+    try:
+        a = np.asarray(array, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise InvalidInputError(f"orientation must be an array of numbers: {exc}") from None
+    if a.shape != (rows, 3, 3):
+        raise InvalidInputError(f"orientation has shape {a.shape}; expected ({rows}, 3, 3): a rotation "
+                                f"matrix per sample")
+    return np.array(a.reshape(rows, 9), order="C", copy=True)
+
+
+def plan_samples(robot: Robot, desired, velocity, q0, sigma: float, h: float = 0.2,
+                 scheme="taylor", *, axes=None, task=None, orientation=None, angular_velocity=None,
+                 damping: float = 0.0, singular_threshold: float = 1e-4, check_h: bool = True,
                  max_error_growth: float = 1.0, max_joint_step: float = np.pi,
                  backend: str = "onepass", startup: str = "euler") -> Result:
     """Run the recurrence on a sampled path: ``desired`` p_k (m) and ``velocity``
-    ṗ_k (m/s), both (N+1, m) with row k at time kσ and a column per task axis.
+    ṗ_k (m/s), both (N+1, p) with row k at time kσ and a column per position
+    row of the task (a PositionTask's axes; x, y, z for a PoseTask).
+    task: PositionTask(axes) (default, ``axes`` default "xyz") or PoseTask();
+    orientation (N+1, 3, 3) desired tool rotations and angular_velocity
+    (N+1, 3) rad/s in the base frame, for pose tasks.
     ``backend``: kinematics by "onepass" (default) or "kdl" (KDL's solvers).
     ``startup``: the first s−1 steps by "euler" (Eq. 9, default) or "rk4"
     (Runge-Kutta on Eq. 4: keeps O(σ⁴) for paths that start with a non-zero
@@ -129,40 +182,49 @@ def plan_samples(robot: Robot, desired, velocity, q0, sigma: float, h: float = 0
     Other arguments as in :func:`plan`."""
     if not isinstance(robot, Robot):
         raise InvalidInputError(f"robot must be a taylorik.Robot, not {type(robot).__name__}")
-    f = formula(scheme)
-    axes = parse_axes(axes)
+    if task is not None and axes is not None:
+        raise InvalidInputError("give task or axes, not both (axes is shorthand for PositionTask(axes))")
+    task = PositionTask(_letters(("x", "y", "z") if axes is None else axes)) if task is None \
+        else _task(task)
     q0 = as_vector(q0, robot.dof, "q0")
-    sigma = _number(sigma, "sigma", "s", positive=True)
-    h = _number(h, "h", "")  # its range (formula.convergent_h) is checked by the core
-    damping = _number(damping, "damping", "m", minimum=0.0)
-    singular_threshold = _number(singular_threshold, "singular_threshold", "m/rad", minimum=0.0)
-    max_error_growth = _number(max_error_growth, "max_error_growth", "m", positive=True)
-    max_joint_step = _number(max_joint_step, "max_joint_step", "rad or m", positive=True)
-    check_backend(backend)
-    if startup not in ("euler", "rk4"):
-        raise InvalidInputError(f"startup = {startup!r}: accepted are 'euler' (Eq. 9) and 'rk4'")
-    desired = _samples(desired, "desired", None, len(axes))
-    velocity = _samples(velocity, "velocity", desired.shape[0], len(axes))
+    o = make_options(robot, sigma, h, scheme, task, damping=damping,
+                     singular_threshold=singular_threshold, check_h=check_h,
+                     max_error_growth=max_error_growth, max_joint_step=max_joint_step,
+                     backend=backend, startup=startup)
+    p = task.position_rows
+    desired = _samples(desired, "desired", None, p)
+    velocity = _samples(velocity, "velocity", desired.shape[0], p)
     rows = desired.shape[0]
-    if not np.isfinite((rows - 1) * sigma):
-        raise InvalidInputError(f"sigma = {sigma} s over {rows} samples spans a time that overflows: "
-                                f"give a sigma in seconds")
-    t = np.arange(rows, dtype=np.float64) * sigma
+    rotation = omega = None
+    if task.needs_rotation:
+        if orientation is None or angular_velocity is None:
+            raise InvalidInputError(f"task {task.name} needs orientation (N+1, 3, 3) and "
+                                    f"angular_velocity (N+1, 3) samples")
+        rotation = _rotations(orientation, rows)
+        omega = _samples(angular_velocity, "angular_velocity", rows, 3)
+    elif orientation is not None or angular_velocity is not None:
+        raise InvalidInputError(f"task {task.name} has no orientation rows: pass no orientation "
+                                f"or angular_velocity")
+    if not np.isfinite((rows - 1) * o.sigma):
+        raise InvalidInputError(f"sigma = {o.sigma} s over {rows} samples spans a time that "
+                                f"overflows: give a sigma in seconds")
+    t = np.arange(rows, dtype=np.float64) * o.sigma
+    axes_used = tuple(task.position_axes)
+    f = o.formula
 
     def wrap(arrays) -> Result:
         n = arrays["q"].shape[0]
         return Result(
             t=t[:n], q=arrays["q"], desired=desired[:n], velocity=velocity[:n],
-            actual=arrays["actual"], error=arrays["error"], axes=axes, scheme=f.name,
-            sigma=sigma, h=h, joint_names=robot.joint_names,
+            actual=arrays["actual"], error=arrays["error"], axes=axes_used, scheme=f.name,
+            sigma=o.sigma, h=o.h, joint_names=robot.joint_names,
             min_singular_value=float(arrays["min_singular_value"]),
-            min_singular_time=float(arrays["min_singular_step"]) * sigma,
-            lower=robot.lower, upper=robot.upper)
+            min_singular_time=float(arrays["min_singular_step"]) * o.sigma,
+            lower=robot.lower, upper=robot.upper, task=task.name,
+            orientation_rows=task.rows - p)
 
     try:
-        arrays = _core.plan(robot._core, desired, velocity, q0, f, sigma, h, list(axes), damping,
-                            singular_threshold, bool(check_h), max_error_growth, max_joint_step,
-                            backend, startup,
+        arrays = _core.plan(robot._core, desired, velocity, rotation, omega, q0, o,
                             interruptible=threading.current_thread() is threading.main_thread())
     except (DivergenceError, SingularityError, KeyboardInterrupt) as exc:
         # the rows computed before the run stopped, as a Result
@@ -174,8 +236,8 @@ def plan_samples(robot: Robot, desired, velocity, q0, sigma: float, h: float = 0
 
 
 def plan(robot: Robot, path: Path, q0, sigma: float = 0.01, h: float = 0.2,
-         scheme="taylor", *, axes=None, duration: float | None = None, anchor: bool = True,
-         **options) -> Result:
+         scheme="taylor", *, axes=None, task=None, duration: float | None = None,
+         anchor: bool = True, **options) -> Result:
     """Plan a joint trajectory that makes the tip of ``robot`` follow ``path``.
 
     Runs q_{k+1} = Σ c_j q_{k−j} + J⁺(q_k)(b σ ṗ_k − h e_k) (paper Eq. 8 for
@@ -183,7 +245,11 @@ def plan(robot: Robot, path: Path, q0, sigma: float = 0.01, h: float = 0.2,
 
     robot: the arm. path: desired tip path (m). q0: initial joints (rad or m).
     sigma: sampling time σ (s). h: step length (Euler 0 < h < 2, Taylor 0 < h < 2/3).
-    axes: task rows, e.g. "xy" (default "xy" for a planar arm, else "xyz").
+    task: what the tip must do: ``PositionTask(axes)`` or ``PoseTask()`` (the
+    full pose; the orientation is held at the tool's orientation at q0) or
+    ``PoseTask(free_axis="z")`` (position and the tool z axis's direction).
+    axes: shorthand for ``PositionTask(axes)``, e.g. "xy" (default "xy" for a
+    planar arm, else "xyz").
     duration: time span (s), default the path's period; when it is not a whole
     number of σ the run goes on to the next sample after it. anchor: shift the path
     so it starts at the tip's position at q0 (else the path's own coordinates).
@@ -198,18 +264,23 @@ def plan(robot: Robot, path: Path, q0, sigma: float = 0.01, h: float = 0.2,
         raise InvalidInputError(f"robot must be a taylorik.Robot, not {type(robot).__name__}")
     if not isinstance(path, Path):
         raise InvalidInputError(f"path must be a taylorik.paths.Path, not {type(path).__name__}")
+    if task is not None and axes is not None:
+        raise InvalidInputError("give task or axes, not both (axes is shorthand for PositionTask(axes))")
     q0 = as_vector(q0, robot.dof, "q0")
     sigma = _number(sigma, "sigma", "s", positive=True)
     duration = path.period if duration is None else _number(duration, "duration", "s", positive=True)
-    axes = parse_axes(("x", "y") if robot.is_planar(q0) else ("x", "y", "z")) if axes is None \
-        else parse_axes(axes)
+    if task is None:
+        planar = axes is None and robot.is_planar(q0)
+        task = PositionTask(_letters(("x", "y") if planar else ("x", "y", "z")) if axes is None
+                            else _letters(axes))
+    task = _task(task)
     f = formula(scheme)
     steps = np.ceil(duration / sigma - 1e-9)  # the last sample at or just after the duration
-    _check_memory(steps + 1, robot.dof, len(axes), f"duration = {duration} s with sigma = {sigma} s")
+    _check_memory(steps + 1, robot.dof, task.rows, f"duration = {duration} s with sigma = {sigma} s")
     if steps < f.steps:
         raise InvalidInputError(
             f"duration = {duration} s with sigma = {sigma} s gives {int(steps)} steps; formula "
-            f"'{f.name}' needs at least {f.steps} (its {f.steps - 1} Euler start-up steps and one "
+            f"'{f.name}' needs at least {f.steps} (its {f.steps - 1} start-up steps and one "
             f"of its own): lengthen the duration or shorten sigma")
 
     t = np.arange(int(steps) + 1, dtype=np.float64) * sigma
@@ -222,5 +293,34 @@ def plan(robot: Robot, path: Path, q0, sigma: float = 0.01, h: float = 0.2,
     if anchor:
         with np.errstate(all="ignore"):
             position = position + (robot.position(q0) - path.shape(np.zeros(1))[0])
-    return plan_samples(robot, position[:, axes], velocity[:, axes], q0, sigma, h, f, axes=axes,
-                        **options)
+    orientation = omega = None
+    if task.needs_rotation:
+        # paths carry no orientation yet: hold the tool's orientation at q0
+        orientation = np.broadcast_to(robot.pose(q0)[:3, :3], (t.size, 3, 3))
+        omega = np.zeros((t.size, 3))
+    cols = list(task.position_axes)
+    return plan_samples(robot, position[:, cols], velocity[:, cols], q0, sigma, h, f, task=task,
+                        orientation=orientation, angular_velocity=omega, **options)
+
+
+class Stepper(_core.Stepper):
+    """The scheme one control tick at a time: the same step as :func:`plan`.
+
+    ``Stepper(robot, q0, sigma, h, scheme, task=..., **options)`` with the
+    options of :func:`plan_samples`. ``step(p, pdot)`` (pose tasks:
+    ``step(p, pdot, R, omega)``) takes the desired position (m) and velocity
+    (m/s) at t_k on the task's position rows and returns q_{k+1}; keyword
+    ``q_measured`` replaces q_k by measured joints (closed loop), ``next``
+    gives the sample at t_{k+1} (needed while ``in_startup`` with
+    ``startup="rk4"``), ``out`` an array to write q_{k+1} into. A failed step
+    raises SingularityError or DivergenceError; later steps raise until
+    ``reset(q0)``. ``error`` (e_k), ``status``, ``steps``, ``q``,
+    ``min_singular_value`` report the state."""
+
+    def __init__(self, robot: Robot, q0, sigma: float = 0.01, h: float = 0.2, scheme="taylor", *,
+                 task=None, **options):
+        if not isinstance(robot, Robot):
+            raise InvalidInputError(f"robot must be a taylorik.Robot, not {type(robot).__name__}")
+        q0 = as_vector(q0, robot.dof, "q0")
+        super().__init__(robot._core, q0, make_options(robot, sigma, h, scheme, task, **options))
+        self.robot = robot

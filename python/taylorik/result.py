@@ -20,7 +20,11 @@ class Result:
     - ``t`` (N+1,) s; ``q`` (N+1, dof) rad or m;
     - ``desired``, ``velocity``, ``actual``, ``error`` (N+1, m) in m, m/s, m, m,
       on the task ``axes``; ``error = actual − desired``;
-    - ``error_norm`` (N+1,) m and ``max_error`` (its maximum) m;
+    - ``error_norm`` (N+1,) m and ``max_error`` (its maximum) m: the position rows;
+    - ``task`` the task's name; its last ``orientation_rows`` error columns are
+      orientation (rad: a PoseTask's rotation vector, or for a free-axis task the
+      sines of the tool axis's tilt), and ``max_orientation_error`` (rad) their
+      largest angle (None for position tasks);
     - ``min_singular_value`` (m/rad) of the task Jacobian met, at ``min_singular_time`` (s);
     - ``lower``, ``upper`` (dof,): the robot's joint limits, for :attr:`limit_violations`.
     """
@@ -40,14 +44,26 @@ class Result:
     min_singular_time: float = 0.0
     lower: np.ndarray | None = None
     upper: np.ndarray | None = None
+    task: str = ""
+    orientation_rows: int = 0
     error_norm: np.ndarray = field(init=False, repr=False)
     max_error: float = field(init=False)
+    max_orientation_error: float | None = field(init=False)
 
     def __post_init__(self):
+        p = self.error.shape[1] - self.orientation_rows
         with np.errstate(over="ignore"):  # a diverged partial result may hold huge values
-            norm = np.linalg.norm(self.error, axis=1)
+            norm = np.linalg.norm(self.error[:, :p], axis=1)
         object.__setattr__(self, "error_norm", norm)
         object.__setattr__(self, "max_error", float(norm.max()) if norm.size else float("nan"))
+        worst = None
+        if self.orientation_rows and len(self.t):
+            with np.errstate(over="ignore", invalid="ignore"):
+                angle = np.linalg.norm(self.error[:, p:], axis=1)
+            if self.orientation_rows == 2:  # the sine of the tool axis's tilt
+                angle = np.arcsin(np.minimum(angle, 1.0))
+            worst = float(angle.max())
+        object.__setattr__(self, "max_orientation_error", worst)
 
     @property
     def limit_violations(self) -> dict[str, tuple[float, float, float]]:
@@ -102,7 +118,8 @@ class Result:
             joint_names=tuple(str(n) for n in d["joint_names"]),
             min_singular_value=float(d["min_singular_value"]),
             min_singular_time=float(d["min_singular_time"]),
-            lower=d.get("lower"), upper=d.get("upper"))
+            lower=d.get("lower"), upper=d.get("upper"), task=str(d.get("task", "")),
+            orientation_rows=int(d.get("orientation_rows", 0)))
 
     def csv_header(self) -> list[str]:
         """Column names of :meth:`to_csv`."""

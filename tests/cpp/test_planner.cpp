@@ -5,7 +5,8 @@
 #include <cmath>
 #include <thread>
 
-#include "taylorik/planner.hpp"
+#include "taylorik/plan.hpp"
+#include "taylorik/tasks/position.hpp"
 
 using taylorik::Formula;
 using taylorik::PlanOptions;
@@ -46,7 +47,7 @@ PlanOptions options(const std::string& formula, double sigma, double h) {
   o.formula = Formula::by_name(formula);
   o.sigma = sigma;
   o.h = h;
-  o.axes = {0, 1};
+  o.task = std::make_shared<taylorik::PositionTask>("xy");
   return o;
 }
 
@@ -117,7 +118,7 @@ TEST(Planner, RejectsBadOptions) {
   EXPECT_THROW(run(options("taylor", 0.1, 0.7)), taylorik::InvalidArgument);
   EXPECT_THROW(run(options("euler", 0.1, 2.0)), taylorik::InvalidArgument);
   PlanOptions wrong_axes = options("taylor", 0.1, 0.15);
-  wrong_axes.axes = {0, 1, 2};
+  wrong_axes.task = std::make_shared<taylorik::PositionTask>("xyz");
   EXPECT_THROW(run(wrong_axes), taylorik::InvalidArgument);
   EXPECT_THROW(taylorik::plan(r, task.p.topRows(5), task.pdot.topRows(5), q0, options("taylor", 0.1, 0.15)),
                taylorik::InvalidArgument);

@@ -138,7 +138,7 @@ def bad_plan(planar5, **kw):
     (dict(axes="xx"), "distinct"),
     (dict(axes=""), "distinct"),
     (dict(duration=-1.0), "duration = -1.0 s: must be > 0"),
-    (dict(damping=-0.1), "damping = -0.1 m: must be >= 0"),
+    (dict(damping=-0.1), "damping = -0.1 m: must be finite and >= 0"),
     (dict(singular_threshold=np.nan), "singular_threshold = nan"),
     (dict(robot="planar5"), "robot must be a taylorik.Robot"),
     (dict(path=lambda t: t), "path must be a taylorik.paths.Path"),
@@ -181,17 +181,19 @@ def test_bad_sample_arrays(planar5, desired, velocity, axes, match):
 
 
 def test_core_checks_arrays_too(planar5):
-    # the native layer repeats the checks for C++ users and for direct calls
+    # the native layer checks the samples itself, for C++ users and direct calls
     from taylorik import _core
-    f = tk.formula("taylor")
-    with pytest.raises(tk.InvalidInputError, match="desired has 3 columns but axes has 2"):
-        _core.plan(planar5._core, np.zeros((10, 3)), np.zeros((10, 3)), Q0, f, 0.01, 0.15, [0, 1],
-                   0.0, 1e-4, True, 1.0, np.pi)
+    o = _core.PlanOptions()
+    o.sigma, o.h, o.task = 0.01, 0.15, tk.PositionTask("xy")
+    with pytest.raises(tk.InvalidInputError, match=r"desired has 3 columns but task PositionTask\('xy'\) has 2"):
+        _core.plan(planar5._core, np.zeros((10, 3)), np.zeros((10, 3)), None, None, Q0, o)
     with pytest.raises(tk.InvalidInputError, match="velocity row 2 has a non-finite"):
         v = np.zeros((10, 2))
         v[2, 1] = np.nan
-        _core.plan(planar5._core, np.zeros((10, 2)), v, Q0, f, 0.01, 0.15, [0, 1], 0.0, 1e-4, True,
-                   1.0, np.pi)
+        _core.plan(planar5._core, np.zeros((10, 2)), v, None, None, Q0, o)
+    o.h = 0.9
+    with pytest.raises(tk.InvalidInputError, match="converges only for"):
+        _core.plan(planar5._core, np.zeros((10, 2)), np.zeros((10, 2)), None, None, Q0, o)
 
 
 # ---- during a run --------------------------------------------------------------

@@ -1,0 +1,211 @@
+#include "taylorik/plan.hpp"
+
+#include <unistd.h>
+
+#include <Eigen/LU>
+#include <cmath>
+#include <sstream>
+
+#include "step_core.hpp"
+#include "taylorik/workspace.hpp"
+
+namespace taylorik {
+namespace {
+
+std::string str(double v) {
+  std::ostringstream os;
+  os.precision(6);
+  os << v;
+  return os.str();
+}
+
+// Shapes, finiteness, length and memory of the samples (the options are
+// checked by PlanOptions::validate when the step is made).
+void check_samples(const Robot& robot, const Eigen::Ref<const RowMatrix>& desired,
+                   const Eigen::Ref<const RowMatrix>& velocity, const Eigen::Ref<const RowMatrix>* rotation,
+                   const Eigen::Ref<const RowMatrix>* omega, const PlanOptions& o) {
+  if (!o.task) throw InvalidArgument("task is empty: give a PositionTask or a PoseTask");
+  const Eigen::Index p = o.task->position_rows(), rows = desired.rows();
+  if (desired.cols() != p) {
+    throw InvalidArgument("desired has " + std::to_string(desired.cols()) + " columns but task " +
+                          o.task->name() + " has " + std::to_string(p) + " position rows: they must match");
+  }
+  if (velocity.rows() != rows || velocity.cols() != p) {
+    throw InvalidArgument("velocity is " + std::to_string(velocity.rows()) + "x" +
+                          std::to_string(velocity.cols()) + " but desired is " + std::to_string(rows) +
+                          "x" + std::to_string(p) + ": they must have the same shape");
+  }
+  if (o.task->needs_rotation() && !rotation) {
+    throw InvalidArgument("task " + o.task->name() +
+                          " needs orientation samples (rotation and angular_velocity)");
+  }
+  if (rotation && (rotation->rows() != rows || rotation->cols() != 9 || omega->rows() != rows ||
+                   omega->cols() != 3)) {
+    throw InvalidArgument("rotation must be " + std::to_string(rows) + "x9 and angular_velocity " +
+                          std::to_string(rows) + "x3 (a row per sample), not " +
+                          std::to_string(rotation->rows()) + "x" + std::to_string(rotation->cols()) +
+                          " and " + std::to_string(omega->rows()) + "x" + std::to_string(omega->cols()));
+  }
+  const int s = o.formula.steps();
+  if (rows < s + 1) {
+    throw InvalidArgument("desired has " + std::to_string(rows) + " rows: formula '" + o.formula.name() +
+                          "' needs at least " + std::to_string(s + 1) + " (its " + std::to_string(s - 1) +
+                          " start-up steps and one step of its own); lengthen the duration or shorten sigma");
+  }
+  const std::pair<const char*, const Eigen::Ref<const RowMatrix>*> arrays[] = {{"desired", &desired},
+                                                                             {"velocity", &velocity}};
+  for (const auto& [name, a] : arrays) {
+    if (!a->allFinite()) {
+      Eigen::Index r = 0;
+      while (a->row(r).allFinite()) ++r;
+      throw InvalidArgument(std::string(name) + " row " + std::to_string(r) + " has a non-finite entry");
+    }
+  }
+  if (rotation) {
+    for (Eigen::Index k = 0; k < rows; ++k) {
+      const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(rotation->row(k).data());
+      const double off = (R * R.transpose() - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+      if (!R.allFinite() || !(off <= 1e-9) || !(std::abs(R.determinant() - 1.0) <= 1e-9)) {
+        throw InvalidArgument("rotation row " + std::to_string(k) +
+                              " is not a rotation matrix (orthonormal with determinant 1, to 1e-9): "
+                              "|R Rᵀ − I| = " + str(off) + ", det = " + str(R.determinant()));
+      }
+      if (!omega->row(k).allFinite()) {
+        throw InvalidArgument("angular_velocity row " + std::to_string(k) + " has a non-finite entry");
+      }
+    }
+  }
+  const double need = plan_result_bytes(rows, robot.dof(), int(p), o.task->rows());
+  const double have = double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGE_SIZE));
+  if (have > 0 && need > have) {
+    throw InvalidArgument("the result of " + std::to_string(rows) + " rows would need " +
+                          str(need / double(1 << 30)) + " GiB, more than this machine's " +
+                          str(have / double(1 << 30)) + " GiB: raise sigma or shorten the duration");
+  }
+}
+
+PlanResult run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P, const Eigen::Ref<const RowMatrix>& V,
+               const Eigen::Ref<const RowMatrix>* rotation, const Eigen::Ref<const RowMatrix>* omega,
+               const Eigen::Ref<const Eigen::VectorXd>& q0,
+               const PlanOptions& o, const Interrupt& interrupt) {
+  check_samples(robot, P, V, rotation, omega, o);
+  const std::unique_ptr<detail::StepCore> core = detail::make_step_core(robot, o);
+  core->reset(q0);
+  const Eigen::Index N = P.rows() - 1;
+  const int p = o.task->position_rows(), m = o.task->rows(), s = o.formula.steps();
+  const std::vector<int> axes = o.task->position_axes();
+  PlanResult r;
+  r.q.resize(N + 1, robot.dof());
+  r.actual.resize(N + 1, p);
+  r.error.resize(N + 1, m);
+  r.q.row(0) = q0.transpose();
+
+  auto load = [&](Eigen::Index k, Reference& ref) {
+    ref.p.head(p) = P.row(k).transpose();
+    ref.pdot.head(p) = V.row(k).transpose();
+    if (rotation) {
+      ref.R = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(rotation->row(k).data());
+      ref.omega = omega->row(k).transpose();
+    }
+  };
+  auto record = [&](Eigen::Index k, const StepOutput& out) {
+    for (int i = 0; i < p; ++i) r.actual(k, i) = out.position(axes[i]);
+    r.error.row(k) = out.error.transpose();
+  };
+  // Rows 0 … k of the run so far, with the exact smallest singular value.
+  auto head = [&](Eigen::Index k) {
+    PlanResult partial;
+    partial.q = r.q.topRows(k + 1);
+    partial.actual = r.actual.topRows(k + 1);
+    partial.error = r.error.topRows(k + 1);
+    partial.min_singular_value = core->exact_min_singular_value();
+    partial.min_singular_step = core->min_singular_step();
+    return partial;
+  };
+  // A step that diverged on q_{k+1}: its row gets q_{k+1} and, if finite, its error.
+  auto bad_row = [&](Eigen::Index k, const StepOutput& out) {
+    r.q.row(k) = out.q.transpose();
+    if (out.q.allFinite()) {
+      Workspace ws(robot, o.backend);
+      ws.update(out.q.data(), o.task->needs_rotation());
+      Reference ref;
+      load(k, ref);
+      Eigen::Matrix<double, kMaxTaskRows, 1> e, v;
+      Eigen::MatrixXd J(m, robot.dof());
+      o.task->evaluate(ws, ref, e.data(), v.data(), J.data());
+      for (int i = 0; i < p; ++i) r.actual(k, i) = ws.position()(axes[i]);
+      r.error.row(k) = e.head(m).transpose();
+    } else {
+      r.actual.row(k).setConstant(std::numeric_limits<double>::quiet_NaN());
+      r.error.row(k).setConstant(std::numeric_limits<double>::quiet_NaN());
+    }
+  };
+  auto failed = [&](Eigen::Index k, const StepOutput& out) {
+    if (core->status() == Status::singular) {
+      throw SingularityError(core->message(), k, double(k) * o.sigma, r.q.row(k).transpose(),
+                             core->singular_value(), head(k));
+    }
+    if (core->stepped()) {  // the bad values are q_{k+1}'s
+      bad_row(k + 1, out);
+      throw DivergenceError(core->message(), k + 1, head(k + 1));
+    }
+    throw DivergenceError(core->message(), k, head(k));
+  };
+
+  StepInput in;
+  StepOutput out;
+  out.q.resize(robot.dof());
+  const bool rk4 = o.startup == Startup::rk4;
+  load(0, in.now);
+  for (Eigen::Index k = 0; k < N; ++k) {
+    const bool lookahead = rk4 && k < s - 1;  // the rk4 start-up reads the next sample
+    if (lookahead) load(k + 1, in.next);
+    const Status status = core->step(in, nullptr, out);
+    record(k, out);
+    if (status != Status::ok) failed(k, out);
+    r.q.row(k + 1) = out.q.transpose();
+    if (interrupt && k % kInterruptInterval == 0 && k > 0 && interrupt()) {
+      throw Interrupted("the run was interrupted at step " + std::to_string(k) + " (t = " +
+                            str(double(k) * o.sigma) + " s)",
+                        k, head(k));
+    }
+    if (lookahead) {
+      std::swap(in.now, in.next);
+    } else {
+      load(k + 1, in.now);
+    }
+  }
+  // The last sample: its error and the watch, no step from it.
+  if (core->evaluate(in.now, out) != Status::ok) {
+    record(N, out);
+    throw DivergenceError(core->message(), N, head(N));
+  }
+  record(N, out);
+  r.min_singular_value = core->exact_min_singular_value();
+  r.min_singular_step = core->min_singular_step();
+  return r;
+}
+
+}  // namespace
+
+double plan_result_bytes(Eigen::Index rows, int dof, int p, int m) {
+  return double(rows) * double(dof + p + m) * double(sizeof(double));
+}
+
+PlanResult plan(const Robot& robot, const Eigen::Ref<const RowMatrix>& desired,
+                const Eigen::Ref<const RowMatrix>& velocity, const Eigen::Ref<const Eigen::VectorXd>& q0,
+                const PlanOptions& options, const Interrupt& interrupt) {
+  robot.check_configuration(q0, "q0");
+  return run(robot, desired, velocity, nullptr, nullptr, q0, options, interrupt);
+}
+
+PlanResult plan(const Robot& robot, const Eigen::Ref<const RowMatrix>& desired,
+                const Eigen::Ref<const RowMatrix>& velocity, const Eigen::Ref<const RowMatrix>& rotation,
+                const Eigen::Ref<const RowMatrix>& angular_velocity,
+                const Eigen::Ref<const Eigen::VectorXd>& q0, const PlanOptions& options,
+                const Interrupt& interrupt) {
+  robot.check_configuration(q0, "q0");
+  return run(robot, desired, velocity, &rotation, &angular_velocity, q0, options, interrupt);
+}
+
+}  // namespace taylorik

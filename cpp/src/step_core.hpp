@@ -1,0 +1,61 @@
+// The state and the step behind Stepper, shared with plan(). Internal.
+#pragma once
+
+#include <limits>
+#include <memory>
+#include <string>
+
+#include "taylorik/stepper.hpp"
+#include "taylorik/workspace.hpp"
+
+namespace taylorik::detail {
+
+/// Size-independent state; the step itself is a template over the task rows
+/// and the joint count (stepper.cpp), reached through one virtual call.
+class StepCore {
+ public:
+  StepCore(const Robot& robot, const PlanOptions& o);
+  virtual ~StepCore() = default;
+  /// \param[in] q_measured dof values replacing q_k, or nullptr
+  virtual Status step(const StepInput& in, const double* q_measured, StepOutput& out) = 0;
+  virtual Status evaluate(const Reference& ref, StepOutput& out) = 0;
+  virtual void reset(const Eigen::Ref<const Eigen::VectorXd>& q0) = 0;
+  virtual Eigen::VectorXd q() const = 0;
+  /// SVD at the q of the smallest watched eigenvalue (a kinematics evaluation).
+  virtual double exact_min_singular_value() = 0;
+
+  const Robot& robot() const { return robot_; }
+  const PlanOptions& options() const { return o_; }
+  Status status() const { return status_; }
+  const std::string& message() const { return message_; }
+  Eigen::Index steps() const { return k_; }
+  Eigen::Index min_singular_step() const { return min_step_; }
+  /// Whether the last step got as far as computing q_{k+1} (StepOutput::q).
+  bool stepped() const { return stepped_; }
+  /// The exact value that made a step singular.
+  double singular_value() const { return singular_value_; }
+  const Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxTaskRows, 1>& error() const { return error_; }
+
+ protected:
+  const Robot robot_;   // a shared handle: the Workspace references this copy
+  const PlanOptions o_;
+  std::shared_ptr<const Task> task_;
+  Workspace ws_;
+  const double lambda2_, threshold2_;
+  Eigen::Index k_ = 0;
+  int head_ = 0;
+  Status status_ = Status::ok;
+  std::string message_;
+  double min_eigen_ = std::numeric_limits<double>::infinity();
+  Eigen::Index min_step_ = 0;
+  Eigen::VectorXd q_at_min_;
+  double singular_value_ = 0.0;
+  double error_limit2_ = -1.0;
+  bool stepped_ = false;
+  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxTaskRows, 1> error_;
+};
+
+/// The step for robot and options (validated here).
+std::unique_ptr<StepCore> make_step_core(const Robot& robot, const PlanOptions& o);
+
+}  // namespace taylorik::detail

@@ -1,0 +1,352 @@
+#include "taylorik/stepper.hpp"
+
+#include <Eigen/SVD>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "min_eigenvalue.hpp"
+#include "small_cholesky.hpp"
+#include "so3.hpp"
+#include "step_core.hpp"
+#include "taylorik/errors.hpp"
+#include "taylorik/workspace.hpp"
+
+namespace taylorik {
+namespace detail {
+namespace {
+
+std::string str(double v) {
+  std::ostringstream os;
+  os.precision(6);
+  os << v;
+  return os.str();
+}
+
+std::string vec_str(const Eigen::VectorXd& v) {
+  std::ostringstream os;
+  os.precision(6);
+  os << "[";
+  for (Eigen::Index i = 0; i < v.size(); ++i) os << (i ? ", " : "") << v(i);
+  os << "]";
+  return os.str();
+}
+
+// The desired motion halfway between two samples, σ apart, for the rk4
+// start-up: the cubic Hermite interpolant of (p, ṗ), whose midpoint value
+// and slope are exact to O(σ⁴) and O(σ³), and the same on SO(3) in the
+// coordinates δ(t) of R_d(t) = exp(δ(t)) R_d(t_k): δ(0) = 0, δ̇(0) = ω_k,
+// δ(σ) = log(R_{k+1} R_kᵀ), δ̇(σ) = J_l⁻¹(δ(σ)) ω_{k+1}, ω = J_l(δ) δ̇.
+Reference midpoint(const Reference& a, const Reference& b, double dt, bool rotation) {
+  Reference m;
+  m.p = 0.5 * (a.p + b.p) + dt / 8 * (a.pdot - b.pdot);
+  m.pdot = 1.5 / dt * (b.p - a.p) - 0.25 * (a.pdot + b.pdot);
+  if (rotation) {
+    const Eigen::Vector3d d1 = so3::log(b.R * a.R.transpose());
+    const Eigen::Vector3d w1 = so3::left_jacobian_inverse(d1) * b.omega;
+    const Eigen::Vector3d dm = 0.5 * d1 + dt / 8 * (a.omega - w1);
+    const Eigen::Vector3d wm = 1.5 / dt * d1 - 0.25 * (a.omega + w1);
+    m.R = so3::exp(dm) * a.R;
+    m.omega = so3::left_jacobian(dm) * wm;
+  }
+  return m;
+}
+
+// The step for a task of M rows and an arm of N joints (Eigen::Dynamic for
+// any): fixed sizes keep J, J Jᵀ and its Cholesky factor on the stack and the
+// loops unrolled.
+template <int M, int N>
+class Core final : public StepCore {
+  using TaskJacobian = Eigen::Matrix<double, M, N>;
+  using TaskMatrix = Eigen::Matrix<double, M, M>;
+  using TaskVector = Eigen::Matrix<double, M, 1>;
+  using JointVector = Eigen::Matrix<double, N, 1>;
+  using JointMap = Eigen::Map<const JointVector>;
+
+ public:
+  Core(const Robot& robot, const PlanOptions& o)
+      : StepCore(robot, o),
+        n_(robot.dof()),
+        s_(o.formula.steps()),
+        J_(M, n_),
+        Js_(M, n_),
+        history_(n_, s_),
+        qnext_(n_) {}
+
+  Status step(const StepInput& in, const double* q_measured, StepOutput& out) override {
+    if (status_ != Status::ok) {
+      throw InvalidArgument("step() after a failed step (" + message_ + "): call reset(q0) first");
+    }
+    stepped_ = false;
+    if (q_measured) history_.col(head_) = JointMap(q_measured, n_);
+    const JointMap qk(history_.col(head_).data(), n_);
+    // kinematics → e_k, v_k, J
+    task_rows(qk.data(), in.now, e_, v_, J_);
+    write_output(qk, out);
+    if (!guard_error()) return status_;
+    // J⁺ through the Cholesky factor of J Jᵀ (+ λ² I), watching σ_min
+    if (!factor_and_watch(qk, true)) return status_;
+    // Eq. 9 (or rk4) for the first s−1 steps, then Eq. 8 (or the formula's own)
+    const std::vector<double>& c = o_.formula.c();
+    if (k_ < s_ - 1 && o_.startup == Startup::rk4) {
+      qnext_ = rk4_step(qk, in.now, in.next);
+    } else if (k_ < s_ - 1) {
+      qnext_.noalias() = J_.transpose() * chol_.solve(o_.sigma * v_ - o_.h * e_);
+      qnext_ += qk;
+    } else {
+      qnext_.noalias() = J_.transpose() * chol_.solve(o_.formula.b() * o_.sigma * v_ - o_.h * e_);
+      for (int j = 0; j < s_; ++j) qnext_ += c[j] * past(j);
+    }
+    out.q = qnext_;
+    stepped_ = true;
+    if (!guard_step(qk)) return status_;
+    head_ = head_ + 1 == s_ ? 0 : head_ + 1;
+    history_.col(head_) = qnext_;
+    ++k_;
+    return status_;
+  }
+
+  Status evaluate(const Reference& ref, StepOutput& out) override {
+    const JointMap qk(history_.col(head_).data(), n_);
+    task_rows(qk.data(), ref, e_, v_, J_);
+    write_output(qk, out);
+    out.q = qk;
+    if (!guard_error()) return status_;
+    factor_and_watch(qk, false);
+    return status_;
+  }
+
+  void reset(const Eigen::Ref<const Eigen::VectorXd>& q0) override {
+    robot_.check_configuration(q0, "q0");
+    head_ = 0;
+    history_.col(0) = q0;
+    k_ = 0;
+    status_ = Status::ok;
+    message_.clear();
+    min_eigen_ = std::numeric_limits<double>::infinity();
+    min_step_ = 0;
+    q_at_min_ = q0;
+    error_limit2_ = -1.0;
+    watch_ = MinEigenvalue<M>();
+    error_.resize(0);
+  }
+
+  Eigen::VectorXd q() const override { return history_.col(head_); }
+
+  double exact_min_singular_value() override {
+    if (!std::isfinite(min_eigen_)) return std::numeric_limits<double>::infinity();
+    task_rows(q_at_min_.data(), Reference(), es_, vs_, Js_);  // J does not depend on the reference
+    return exact_singular_value(Js_);
+  }
+
+ private:
+  JointMap past(int j) const {
+    const int i = head_ - j < 0 ? head_ - j + s_ : head_ - j;
+    return JointMap(history_.col(i).data(), n_);
+  }
+
+  void task_rows(const double* q, const Reference& ref, TaskVector& e, TaskVector& v, TaskJacobian& J) {
+    ws_.update(q, task_->needs_rotation());
+    task_->evaluate(ws_, ref, e.data(), v.data(), J.data());
+  }
+
+  void write_output(const JointMap&, StepOutput& out) {
+    out.error = e_;
+    out.position = ws_.position();
+    error_ = e_;
+  }
+
+  bool fail(Status s, std::string why) {
+    status_ = s;
+    message_ = std::move(why);
+    return false;
+  }
+
+  std::string at() const {
+    return "step " + std::to_string(k_) + " (t = " + str(double(k_) * o_.sigma) + " s)";
+  }
+
+  // ‖e_k‖ ≤ ‖e_0‖ + max_error_growth, and finite.
+  bool guard_error() {
+    if (error_limit2_ < 0.0) error_limit2_ = std::pow(e_.norm() + o_.max_error_growth, 2);
+    if (!e_.allFinite()) return fail(Status::diverged, "the run diverged at " + at() + ": the error is not finite");
+    if (e_.squaredNorm() > error_limit2_) {
+      return fail(Status::diverged, "the run diverged at " + at() + ": the error norm " + str(e_.norm()) +
+                                        " exceeds ||e_0|| + max_error_growth = " + str(std::sqrt(error_limit2_)));
+    }
+    return true;
+  }
+
+  // q_{k+1} finite and within max_joint_step of q_k.
+  bool guard_step(const JointMap& qk) {
+    if (!qnext_.allFinite()) return fail(Status::diverged, "the run diverged at " + next_at() + ": q is not finite");
+    const double step = (qnext_ - qk).cwiseAbs().maxCoeff();
+    if (step > o_.max_joint_step) {
+      return fail(Status::diverged, "the run diverged at " + next_at() + ": a joint moved " + str(step) +
+                                        " in one step, more than max_joint_step = " + str(o_.max_joint_step));
+    }
+    return true;
+  }
+
+  std::string next_at() const {
+    return "step " + std::to_string(k_ + 1) + " (t = " + str(double(k_ + 1) * o_.sigma) + " s)";
+  }
+
+  // Factor J Jᵀ (+ λ²I) into chol_ and watch its smallest eigenvalue. λ_min is
+  // needed only where it could be a new minimum or fall below the threshold;
+  // elsewhere a bound rules both out. With `may_stop`, an undamped step below
+  // the threshold fails.
+  bool factor_and_watch(const JointMap& qk, bool may_stop) {
+    A_.noalias() = J_ * J_.transpose();
+    chol_.compute(A_);
+    if (!MinEigenvalue<M>::rules_out(A_, chol_, std::max(min_eigen_, threshold2_))) {
+      const double lmin = watch_.value(A_, chol_, k_);
+      if (lmin < min_eigen_) {
+        min_eigen_ = lmin;
+        min_step_ = k_;
+        q_at_min_ = qk;
+      }
+      // Near the threshold the decision is taken on the exact value ("near":
+      // within twice the threshold plus the eigenvalue's noise, ~1e-8·σ_max).
+      const double near = 2 * o_.singular_threshold + 1e-7 * std::sqrt(A_.trace());
+      const double smin = lambda2_ == 0.0 && std::sqrt(std::max(0.0, lmin)) < near
+                              ? exact_singular_value(J_)
+                              : std::numeric_limits<double>::infinity();
+      if (may_stop && smin < o_.singular_threshold) {
+        singular_value_ = smin;
+        return fail(Status::singular,
+                    "the task Jacobian is singular at " + at() + ", q = " + vec_str(qk) +
+                        ": smallest singular value " + str(smin) + " < singular_threshold = " +
+                        str(o_.singular_threshold) + "; pass damping > 0 to carry on with damped least squares");
+      }
+    }
+    if (lambda2_ > 0.0) {
+      A_.diagonal().array() += lambda2_;
+      chol_.compute(A_);
+    }
+    return true;
+  }
+
+  // The exact smallest singular value of a task Jacobian, by SVD: the
+  // eigenvalue of J Jᵀ carries an absolute error of about ε·σ_max², which is
+  // noise for σ_min below √ε·σ_max. Dynamic-size: called rarely, and one SVD
+  // instantiation instead of one per size keeps the compile time sane.
+  double exact_singular_value(const TaskJacobian& Jq) const {
+    if (n_ < M) return 0.0;
+    const Eigen::MatrixXd Jd = Jq;
+    return Eigen::JacobiSVD<Eigen::MatrixXd>(Jd).singularValues().minCoeff();
+  }
+
+  // rk4 start-up: Eq. 4, q̇ = J⁺(q)(v − μ e) with Eq. 9's gain μ = h/σ, by the
+  // classical Runge-Kutta method over [t_k, t_{k+1}], the desired motion
+  // between the samples from midpoint().
+  JointVector rate(const JointVector& q, const Reference& ref) {
+    task_rows(q.data(), ref, es_, vs_, Js_);
+    TaskMatrix As = Js_ * Js_.transpose();
+    As.diagonal().array() += lambda2_;
+    chol_s_.compute(As);
+    return Js_.transpose() * chol_s_.solve(vs_ - (o_.h / o_.sigma) * es_);
+  }
+
+  JointVector rk4_step(const JointMap& q, const Reference& a, const Reference& b) {
+    const double dt = o_.sigma;
+    const Reference m = midpoint(a, b, dt, task_->needs_rotation());
+    const JointVector q0 = q;
+    const JointVector k1 = rate(q0, a);
+    const JointVector k2 = rate(q0 + dt / 2 * k1, m);
+    const JointVector k3 = rate(q0 + dt / 2 * k2, m);
+    const JointVector k4 = rate(q0 + dt * k3, b);
+    return q0 + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+  }
+
+  const int n_, s_;
+  TaskJacobian J_, Js_;
+  TaskMatrix A_;
+  TaskVector e_, v_, es_, vs_;
+  SmallCholesky<M> chol_, chol_s_;
+  MinEigenvalue<M> watch_;
+  Eigen::Matrix<double, N, Eigen::Dynamic> history_;  // column per past q, head_ newest
+  JointVector qnext_;
+};
+
+template <int M>
+std::unique_ptr<StepCore> make_for_rows(const Robot& robot, const PlanOptions& o) {
+#ifdef TAYLORIK_DYNAMIC_SIZES_ONLY
+  // Sanitizer builds: GCC takes many minutes over each instrumented copy.
+  return std::make_unique<Core<M, Eigen::Dynamic>>(robot, o);
+#else
+  switch (robot.dof()) {  // the common arm sizes get fixed-size code
+    case 5: return std::make_unique<Core<M, 5>>(robot, o);
+    case 6: return std::make_unique<Core<M, 6>>(robot, o);
+    case 7: return std::make_unique<Core<M, 7>>(robot, o);
+    default: return std::make_unique<Core<M, Eigen::Dynamic>>(robot, o);
+  }
+#endif
+}
+
+}  // namespace
+
+StepCore::StepCore(const Robot& robot, const PlanOptions& o)
+    : robot_(robot),
+      o_(o),
+      task_(o.task),
+      ws_(robot_, o.backend),
+      lambda2_(o.damping * o.damping),
+      threshold2_(o.singular_threshold * o.singular_threshold) {}
+
+std::unique_ptr<StepCore> make_step_core(const Robot& robot, const PlanOptions& o) {
+  o.validate(robot);
+  switch (o.task->rows()) {
+    case 1: return make_for_rows<1>(robot, o);
+    case 2: return make_for_rows<2>(robot, o);
+    case 3: return make_for_rows<3>(robot, o);
+    case 5: return make_for_rows<5>(robot, o);
+    case 6: return make_for_rows<6>(robot, o);
+    default:
+      throw InvalidArgument("task " + o.task->name() + " has " + std::to_string(o.task->rows()) +
+                            " rows; the built-in sizes are 1, 2, 3, 5 and 6");
+  }
+}
+
+}  // namespace detail
+
+Stepper::Stepper(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q0, const PlanOptions& options)
+    : core_(detail::make_step_core(robot, options)) {
+  core_->reset(q0);
+}
+Stepper::~Stepper() = default;
+Stepper::Stepper(Stepper&&) noexcept = default;
+Stepper& Stepper::operator=(Stepper&&) noexcept = default;
+
+Status Stepper::step(const StepInput& in, StepOutput& out) { return core_->step(in, nullptr, out); }
+
+Status Stepper::step(const StepInput& in, const Eigen::Ref<const Eigen::VectorXd>& q_measured, StepOutput& out) {
+  core_->robot().check_configuration(q_measured, "q_measured");
+  return core_->step(in, q_measured.data(), out);
+}
+
+Status Stepper::evaluate(const Reference& ref, StepOutput& out) { return core_->evaluate(ref, out); }
+void Stepper::reset(const Eigen::Ref<const Eigen::VectorXd>& q0) { core_->reset(q0); }
+
+StepOutput Stepper::make_output() const {
+  StepOutput out;
+  out.q = Eigen::VectorXd::Zero(core_->robot().dof());
+  out.error = Eigen::VectorXd::Zero(core_->options().task->rows());
+  out.position.setZero();
+  return out;
+}
+
+Status Stepper::status() const { return core_->status(); }
+const std::string& Stepper::message() const { return core_->message(); }
+Eigen::Index Stepper::steps() const { return core_->steps(); }
+bool Stepper::in_startup() const { return core_->steps() < core_->options().formula.steps() - 1; }
+Eigen::VectorXd Stepper::q() const { return core_->q(); }
+const Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxTaskRows, 1>& Stepper::error() const {
+  return core_->error();
+}
+double Stepper::min_singular_value() const { return core_->exact_min_singular_value(); }
+Eigen::Index Stepper::min_singular_step() const { return core_->min_singular_step(); }
+const PlanOptions& Stepper::options() const { return core_->options(); }
+const Robot& Stepper::robot() const { return core_->robot(); }
+
+}  // namespace taylorik
