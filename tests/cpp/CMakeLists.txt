@@ -6,6 +6,7 @@ add_executable(taylorik_tests
   test_kinematics.cpp
   test_min_eigenvalue.cpp
   test_planner.cpp
+  test_seven_dof.cpp
   test_urdf.cpp)
 find_package(Threads REQUIRED)
 # the loop's internal headers (cpp/src) are tested directly
