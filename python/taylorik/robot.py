@@ -17,6 +17,8 @@ BUNDLED_ROBOTS = {
     "planar5": ("planar5.urdf", "base_link", "tool0"),
     "puma560": ("puma560.urdf", "base_link", "tool0"),
     "ur5": ("ur5.urdf", "base_link", "tool0"),
+    "panda": ("panda.urdf", "panda_link0", "panda_link8"),
+    "iiwa14": ("iiwa14.urdf", "iiwa_link_0", "iiwa_link_ee"),
 }
 
 
@@ -152,7 +154,10 @@ def _rebuild(xml: str, base: str, tip: str, source: str | None) -> Robot:
 
 
 def load_robot(name: str) -> Robot:
-    """One of the bundled arms: ``"planar5"``, ``"puma560"`` or ``"ur5"``."""
+    """One of the bundled arms: ``"planar5"``, ``"puma560"``, ``"ur5"`` (6-DOF and fewer), or the
+    7-DOF ``"panda"`` (Franka Emika Panda, base panda_link0, tip the flange panda_link8) and
+    ``"iiwa14"`` (KUKA LBR iiwa 14 R820, base the mounting flange iiwa_link_0, tip the media
+    flange iiwa_link_ee). Each URDF's header gives its parameters, frames and sources."""
     if name not in BUNDLED_ROBOTS:
         raise InvalidInputError(
             f"robot {name!r} is not bundled; choose one of {', '.join(BUNDLED_ROBOTS)}")
