@@ -11,6 +11,7 @@ import numpy as np
 from . import experiments, paths, plots
 from .errors import TaylorIKError
 from .planner import plan
+from .result import atomic_write
 from .robot import BUNDLED_ROBOTS, Robot, load_robot
 
 PATHS = {"tricuspid": paths.tricuspid, "astroid": paths.astroid, "circle": paths.circle}
@@ -108,8 +109,9 @@ def cmd_plan(args) -> int:
     out.mkdir(parents=True, exist_ok=True)
     res.to_csv(out / "trajectory.csv")
     res.save(out / "result.npz")
-    plots.motion(res, robot).savefig(out / "motion.png", dpi=110)
-    plots.error(res).savefig(out / "error.png", dpi=110)
+    for name, fig in (("motion.png", plots.motion(res, robot)), ("error.png", plots.error(res))):
+        with atomic_write(out / name) as fh:
+            fig.savefig(fh, format="png", dpi=110)
     for joint, (first, last, excess) in res.limit_violations.items():
         print(f"warning: joint {joint} leaves its URDF limits from t = {first:g} s to t = {last:g} s "
               f"(by up to {excess:.4g} rad or m)", file=sys.stderr)
@@ -134,6 +136,9 @@ def main(argv=None) -> int:
     except TaylorIKError as exc:
         print(f"taylorik {args.command}: error: {exc}", file=sys.stderr)
         return 2
+    except OSError as exc:  # an output that cannot be written (full disk, no permission, ...)
+        print(f"taylorik {args.command}: error: {exc}", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":

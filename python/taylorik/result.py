@@ -2,15 +2,47 @@
 
 from __future__ import annotations
 
+import contextlib
 import os
+import secrets
+import stat
 import zipfile
 from dataclasses import dataclass, field, fields
 
 import numpy as np
 
-__all__ = ["Result"]
+__all__ = ["Result", "atomic_write"]
 
 AXIS_NAMES = "xyz"
+
+
+@contextlib.contextmanager
+def atomic_write(path: str | os.PathLike, mode: str = "wb", **open_args):
+    """Open a temporary file beside ``path`` for writing; when the block ends
+    without error, move it over ``path`` in one step (``os.replace``).
+
+    A write that fails (full disk, file-size limit, Ctrl-C) leaves the previous
+    file as it was and removes the temporary one. ``mode`` and ``open_args`` as
+    for :func:`open` (e.g. ``"w", newline=""``). An OSError names ``path``."""
+    target = os.path.realpath(os.fsdecode(os.fspath(path)))  # through a symlink, as open() writes
+    folder, name = os.path.split(target)
+    tmp = os.path.join(folder, f".{name}.{secrets.token_hex(4)}.tmp")
+    try:
+        # 0o666 and O_EXCL as open() does: the umask applies, and no other file is reused
+        fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
+        with os.fdopen(fd, mode, **open_args) as fh:
+            yield fh
+            fh.flush()
+            os.fsync(fh.fileno())  # the data is on disk before the name points at it
+        with contextlib.suppress(FileNotFoundError):  # overwriting keeps the old file's mode
+            os.chmod(tmp, stat.S_IMODE(os.stat(target).st_mode))
+        os.replace(tmp, target)
+    except BaseException as exc:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        if isinstance(exc, OSError) and exc.filename in (None, tmp):  # EFBIG from a write has none
+            exc.filename = os.fsdecode(os.fspath(path))
+        raise
 
 
 @dataclass(frozen=True)
@@ -77,7 +109,7 @@ class Result:
         for name in ("lower", "upper"):
             if data[name] is None:
                 del data[name]
-        with open(path, "wb") as fh:  # a file object keeps numpy from appending ".npz"
+        with atomic_write(path) as fh:  # a file object also keeps numpy from appending ".npz"
             np.savez_compressed(fh, **data)
 
     @classmethod
@@ -112,10 +144,12 @@ class Result:
                 + [f"actual_{a}" for a in ax] + [f"error_{a}" for a in ax] + ["error_norm"])
 
     def to_csv(self, path: str | os.PathLike) -> None:
-        """Write t (s), q (rad or m), desired, actual, error (m) and the error norm (m), a row per step."""
+        """Write t (s), q (rad or m), desired, actual, error (m) and the error norm (m), a row per
+        step, under a header of :meth:`csv_header`."""
         table = np.column_stack([self.t, self.q, self.desired, self.actual, self.error, self.error_norm])
-        np.savetxt(path, table, delimiter=",", header=",".join(self.csv_header()), comments="",
-                   fmt="%.17g")
+        with atomic_write(path, "w", newline="", encoding="utf-8") as fh:
+            fh.write(",".join(self.csv_header()) + "\n")
+            np.savetxt(fh, table, delimiter=",", fmt="%.17g")
 
     def __repr__(self) -> str:
         return (f"Result(scheme={self.scheme!r}, sigma={self.sigma:g}, h={self.h:g}, "
