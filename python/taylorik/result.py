@@ -6,10 +6,11 @@ import contextlib
 import os
 import secrets
 import stat
-import zipfile
-from dataclasses import dataclass, field, fields
+from dataclasses import MISSING, dataclass, field, fields
 
 import numpy as np
+
+from .errors import InvalidInputError
 
 __all__ = ["Result", "atomic_write"]
 
@@ -43,6 +44,78 @@ def atomic_write(path: str | os.PathLike, mode: str = "wb", **open_args):
         if isinstance(exc, OSError) and exc.filename in (None, tmp):  # EFBIG from a write has none
             exc.filename = os.fsdecode(os.fspath(path))
         raise
+
+
+#: What a file of :meth:`Result.save` holds: field -> (kind, shape). Shapes are in the
+#: sizes N+1 (rows, set by t), dof (set by q) and m (task axes, set by axes), each set by
+#: the first field that has it, so the order matters. A field with a default in Result
+#: may be absent from a file. A new field is one line here (and one in Result).
+FILE_FIELDS = {
+    "t": ("real", ("N+1",)),
+    "q": ("real", ("N+1", "dof")),
+    "axes": ("int", ("m",)),
+    "desired": ("real", ("N+1", "m")),
+    "velocity": ("real", ("N+1", "m")),
+    "actual": ("real", ("N+1", "m")),
+    "error": ("real", ("N+1", "m")),
+    "scheme": ("text", ()),
+    "sigma": ("real", ()),
+    "h": ("real", ()),
+    "joint_names": ("text", ("dof",)),  # or empty: a Result made without names
+    "min_singular_value": ("real", ()),
+    "min_singular_time": ("real", ()),
+    "lower": ("real", ("dof",)),
+    "upper": ("real", ("dof",)),
+}
+_SMALLEST = {"N+1": 1, "m": 1}  # a result has at least row 0 and one task axis
+_KINDS = {"real": "fiu", "int": "iu", "text": "U"}  # numpy dtype kinds each accepts
+_KIND_NAMES = {"real": ("a real number", "real numbers"), "int": ("an integer", "integers"),
+               "text": ("text", "text")}
+
+
+def _check_values(name: str, value) -> None:
+    if name in ("sigma", "h") and not np.isfinite(value):
+        raise InvalidInputError(f"{name} = {value}: must be finite")
+    if name == "axes" and (len(set(value)) != len(value) or not all(0 <= a <= 2 for a in value)):
+        raise InvalidInputError(f"axes = {list(value)}: must be distinct integers 0, 1, 2 (x, y, z)")
+
+
+def _checked_fields(arrays: dict) -> dict:
+    """The Result arguments from a file's arrays, checked against FILE_FIELDS;
+    InvalidInputError naming the first field that does not fit."""
+    defaults = {f.name for f in fields(Result) if f.init and f.default is not MISSING}
+    sizes: dict[str, int] = {}
+    out = {}
+    for name, (kind, shape) in FILE_FIELDS.items():
+        if name not in arrays:
+            if name in defaults:
+                continue
+            raise InvalidInputError(f"{name} is missing")
+        a = arrays[name]
+        if a.dtype.kind not in _KINDS[kind]:
+            raise InvalidInputError(f"{name} must be {_KIND_NAMES[kind][bool(shape)]}, "
+                                    f"not an array of dtype {a.dtype}")
+        if not (name == "joint_names" and a.shape == (0,)):
+            if a.ndim == len(shape):
+                for symbol, n in zip(shape, a.shape):
+                    if symbol not in sizes:
+                        if n < _SMALLEST.get(symbol, 0):
+                            raise InvalidInputError(f"{name} has shape {a.shape}: {symbol} must be "
+                                                    f"at least {_SMALLEST[symbol]}")
+                        sizes[symbol] = n
+            want = tuple(sizes.get(symbol, symbol) for symbol in shape)
+            if a.shape != want:
+                text = ", ".join(map(str, want)) + ("," if len(want) == 1 else "")
+                raise InvalidInputError(f"{name} has shape {a.shape}; expected ({text})")
+        if not shape:
+            value = a.item() if kind == "text" else float(a)
+        elif kind == "real":
+            value = a.astype(np.float64, copy=False)
+        else:
+            value = tuple(a.tolist())
+        _check_values(name, value)
+        out[name] = value
+    return out
 
 
 @dataclass(frozen=True)
@@ -114,27 +187,34 @@ class Result:
 
     @classmethod
     def load(cls, path: str | os.PathLike) -> "Result":
-        """Read a Result written by :meth:`save`."""
-        from .errors import InvalidInputError
+        """Read a Result written by :meth:`save`. Anything else (a damaged or
+        truncated file, arrays whose shapes or types do not fit together) raises
+        InvalidInputError naming the file and the field. Arrays a newer taylorik
+        may add and this one does not know are ignored."""
+        if not isinstance(path, (str, bytes, os.PathLike)):  # an int would be taken as a descriptor
+            raise InvalidInputError(f"path must be a file path (str or os.PathLike), not "
+                                    f"{type(path).__name__}")
+        shown = os.fsdecode(os.fspath(path))
+
+        def refused(reason: str) -> InvalidInputError:
+            return InvalidInputError(f"{shown!r} is not a readable taylorik result (.npz from "
+                                     f"Result.save): {reason}")
 
         try:
-            with np.load(path, allow_pickle=False) as z:
-                d = {k: z[k] for k in z.files}
-            return cls._from_arrays(d)
-        except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile) as exc:
-            raise InvalidInputError(f"{os.fspath(path)!r} is not a readable taylorik result (.npz "
-                                    f"from Result.save): {exc}") from None
-
-    @classmethod
-    def _from_arrays(cls, d: dict) -> "Result":
-        return cls(
-            t=d["t"], q=d["q"], desired=d["desired"], velocity=d["velocity"], actual=d["actual"],
-            error=d["error"], axes=tuple(int(a) for a in d["axes"]), scheme=str(d["scheme"]),
-            sigma=float(d["sigma"]), h=float(d["h"]),
-            joint_names=tuple(str(n) for n in d["joint_names"]),
-            min_singular_value=float(d["min_singular_value"]),
-            min_singular_time=float(d["min_singular_time"]),
-            lower=d.get("lower"), upper=d.get("upper"))
+            with open(path, "rb") as fh:  # our own handle: closed even when numpy fails half-way
+                z = np.load(fh, allow_pickle=False)
+                if not isinstance(z, np.lib.npyio.NpzFile):
+                    raise refused("it holds a single array (.npy), not the arrays of a Result")
+                with z:
+                    arrays = {k: z[k] for k in z.files if k in FILE_FIELDS}
+        except InvalidInputError:
+            raise
+        except Exception as exc:  # a damaged file gets OSError, zlib.error, BadZipFile, ValueError, …
+            raise refused(f"{type(exc).__name__}: {exc}") from None
+        try:
+            return cls(**_checked_fields(arrays))
+        except InvalidInputError as exc:
+            raise refused(str(exc)) from None
 
     def csv_header(self) -> list[str]:
         """Column names of :meth:`to_csv`."""

@@ -4,9 +4,11 @@ that is not a consistent taylorik result with an InvalidInputError naming the fi
 import csv
 import os
 import pathlib
+import struct
 import subprocess
 import sys
 import textwrap
+import zipfile
 
 import numpy as np
 import pytest
@@ -109,3 +111,119 @@ def test_saves_keep_the_file_mode_and_write_through_symlinks(tmp_path):
     make_result(7).save(link)
     assert link.is_symlink() and len(tk.Result.load(target).t) == 7
     assert (target.stat().st_mode & 0o777) == 0o640
+
+
+# ---- item 6: load validates everything and raises only InvalidInputError -------------
+
+def raw(res: tk.Result, tmp_path) -> dict:
+    """The arrays of ``res`` as save writes them."""
+    res.save(tmp_path / "good.npz")
+    with np.load(tmp_path / "good.npz") as z:
+        return {k: z[k] for k in z.files}
+
+
+def write_raw(path, data: dict):
+    np.savez(path, **data)
+    return path
+
+
+def test_files_written_by_save_load_back_exactly(tmp_path):
+    for res in (make_result(6), make_result(1, dof=2, axes=(2,), lower=None, upper=None, joint_names=()),
+                make_result(4, axes=(0, 1, 2), min_singular_value=float("inf"))):
+        res.save(tmp_path / "r.npz")
+        back = tk.Result.load(tmp_path / "r.npz")
+        for f in ("t", "q", "desired", "velocity", "actual", "error", "error_norm"):
+            np.testing.assert_array_equal(getattr(back, f), getattr(res, f))
+        for f in ("axes", "scheme", "sigma", "h", "joint_names", "min_singular_value",
+                  "min_singular_time", "max_error"):
+            assert getattr(back, f) == getattr(res, f), f
+        for f in ("lower", "upper"):
+            assert (getattr(back, f) is None) == (getattr(res, f) is None)
+        repr(back)
+        back.to_csv(tmp_path / "r.csv")
+
+
+@pytest.mark.parametrize("change, match", [
+    (dict(sigma=np.array([0.01, 0.02])), r"sigma has shape \(2,\); expected \(\)"),
+    (dict(h=np.array(np.nan)), r"h = nan: must be finite"),
+    (dict(sigma=np.array("fast")), r"sigma must be a real number"),
+    (dict(axes=np.array([7])), r"axes = \[7\]: must be distinct integers 0, 1, 2"),
+    (dict(axes=np.array([0, 0])), r"axes = \[0, 0\]: must be distinct"),
+    (dict(axes=np.array([0.0, 1.0])), r"axes must be integers"),
+    (dict(axes=np.zeros((1, 2), dtype=np.int64)), r"axes has shape \(1, 2\)"),
+    (dict(q=np.zeros((4, 3))), r"q has shape \(4, 3\); expected \(6, 3\)"),
+    (dict(t=np.zeros((6, 1))), r"t has shape \(6, 1\); expected \(N\+1,\)"),
+    (dict(t=np.zeros(0)), r"t has shape \(0,\): N\+1 must be at least 1"),
+    (dict(error=np.zeros((6, 3))), r"error has shape \(6, 3\); expected \(6, 2\)"),
+    (dict(desired=np.zeros(6)), r"desired has shape \(6,\); expected \(6, 2\)"),
+    (dict(velocity=np.zeros((6, 2), dtype=bool)), r"velocity must be real numbers"),
+    (dict(joint_names=np.array(["a", "b"])), r"joint_names has shape \(2,\); expected \(3,\)"),
+    (dict(joint_names=np.array([1, 2, 3])), r"joint_names must be text"),
+    (dict(lower=np.zeros(2)), r"lower has shape \(2,\); expected \(3,\)"),
+    (dict(scheme=np.array(3)), r"scheme must be text"),
+    (dict(min_singular_value=np.zeros(3)), r"min_singular_value has shape \(3,\); expected \(\)"),
+    (dict(q=None), r"q is missing"),
+])
+def test_inconsistent_files_are_refused_naming_the_file_and_the_field(tmp_path, change, match):
+    data = raw(make_result(6), tmp_path)
+    for k, v in change.items():
+        if v is None:
+            del data[k]
+        else:
+            data[k] = v
+    path = write_raw(tmp_path / "bad.npz", data)
+    with pytest.raises(tk.InvalidInputError, match=match) as info:
+        tk.Result.load(path)
+    assert "bad.npz" in str(info.value)
+
+
+def test_an_npy_file_is_refused(tmp_path):
+    path = tmp_path / "array.npy"
+    np.save(path, np.zeros(3))
+    with pytest.raises(tk.InvalidInputError, match="array.npy.*not a readable taylorik result"):
+        tk.Result.load(path)
+
+
+def test_object_arrays_are_refused_without_unpickling(tmp_path):
+    data = raw(make_result(6), tmp_path)
+    data["scheme"] = np.array([{"x": 1}], dtype=object)
+    with pytest.raises(tk.InvalidInputError, match="bad.npz"):
+        tk.Result.load(write_raw(tmp_path / "bad.npz", data))
+
+
+def test_every_flipped_byte_and_every_truncation_gives_a_result_or_invalid_input(tmp_path):
+    make_result(6).save(tmp_path / "good.npz")
+    good = (tmp_path / "good.npz").read_bytes()
+    path = tmp_path / "damaged.npz"
+    kinds = set()
+    for i in range(0, len(good), 11):  # every 11th byte: all parts of the file, in seconds
+        for damaged in (good[:i] + bytes([good[i] ^ 0x5A]) + good[i + 1:], good[:i]):
+            path.write_bytes(damaged)
+            try:
+                tk.Result.load(path)
+                kinds.add("loaded")
+            except tk.InvalidInputError as exc:
+                assert "damaged.npz" in str(exc)
+                kinds.add("refused")
+    assert "refused" in kinds
+
+
+def test_flipped_byte_in_compressed_data_is_invalid_input_not_zlib_error(tmp_path):
+    make_result(6).save(tmp_path / "good.npz")
+    good = bytearray((tmp_path / "good.npz").read_bytes())
+    with zipfile.ZipFile(tmp_path / "good.npz") as z:
+        offset = z.getinfo("q.npy").header_offset
+    # the member's deflated data follow its 30-byte local header, name and extra field;
+    # bits 1-2 of their first byte are the block type, and 0b11 is none (zlib.error)
+    name_length, extra_length = struct.unpack("<HH", good[offset + 26:offset + 30])
+    good[offset + 30 + name_length + extra_length] |= 0b110
+    (tmp_path / "flipped.npz").write_bytes(bytes(good))
+    with pytest.raises(tk.InvalidInputError, match="flipped.npz.*error: Error -3 while decompressing"):
+        tk.Result.load(tmp_path / "flipped.npz")
+
+
+def test_load_wants_a_path(tmp_path):
+    with pytest.raises(tk.InvalidInputError, match="path must be a file path"):
+        tk.Result.load(3)   # not file descriptor 3
+    with pytest.raises(tk.InvalidInputError, match="not a readable taylorik result.*IsADirectoryError"):
+        tk.Result.load(tmp_path)
