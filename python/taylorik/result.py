@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import csv
 import os
 import secrets
 import stat
@@ -225,10 +226,11 @@ class Result:
 
     def to_csv(self, path: str | os.PathLike) -> None:
         """Write t (s), q (rad or m), desired, actual, error (m) and the error norm (m), a row per
-        step, under a header of :meth:`csv_header`."""
+        step, under a header of :meth:`csv_header` (quoted where a joint name needs it)."""
         table = np.column_stack([self.t, self.q, self.desired, self.actual, self.error, self.error_norm])
         with atomic_write(path, "w", newline="", encoding="utf-8") as fh:
-            fh.write(",".join(self.csv_header()) + "\n")
+            # the csv module quotes a name holding a comma or a quote; "\n" as savetxt ends rows
+            csv.writer(fh, lineterminator="\n").writerow(self.csv_header())
             np.savetxt(fh, table, delimiter=",", fmt="%.17g")
 
     def __repr__(self) -> str:

@@ -227,3 +227,17 @@ def test_load_wants_a_path(tmp_path):
         tk.Result.load(3)   # not file descriptor 3
     with pytest.raises(tk.InvalidInputError, match="not a readable taylorik result.*IsADirectoryError"):
         tk.Result.load(tmp_path)
+
+
+# ---- item 9: the CSV header survives joint names with commas and quotes ---------------
+
+def test_csv_header_quotes_joint_names_with_commas_and_quotes(tmp_path):
+    names = ("shoulder,pan", 'elbow "lift"', "wrist")
+    res = make_result(4, joint_names=names)
+    res.to_csv(tmp_path / "r.csv")
+    with open(tmp_path / "r.csv", newline="", encoding="utf-8") as fh:
+        rows = list(csv.reader(fh))
+    assert rows[0] == res.csv_header()
+    assert rows[0][1:4] == [f"q_{n}" for n in names]
+    assert all(len(row) == len(rows[0]) for row in rows[1:]) and len(rows) == 5
+    np.testing.assert_array_equal(np.array(rows[1:], dtype=float)[:, 1:4], res.q)
