@@ -89,7 +89,7 @@ def _robot(args) -> tuple[Robot, np.ndarray]:
     if args.urdf:
         if not (args.base and args.tip):
             raise SystemExit("taylorik plan: --urdf needs --base LINK and --tip LINK")
-        robot = Robot.from_urdf(args.urdf, args.base, args.tip)
+        robot = Robot.from_urdf_file(args.urdf, args.base, args.tip)  # a path, even one starting with "<"
         q0 = np.zeros(robot.dof)
     else:
         name = args.robot or "planar5"

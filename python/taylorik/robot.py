@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
+import codecs
 import os
 from importlib import resources
 
 import numpy as np
 
 from . import _core
-from .errors import InvalidInputError
+from .errors import InvalidInputError, URDFError, URDFNotFoundError
 
 __all__ = ["Robot", "load_robot", "BUNDLED_ROBOTS", "as_vector", "check_backend"]
 
@@ -54,7 +55,7 @@ class Robot:
 
     __slots__ = ("_core", "_xml", "_source")
 
-    def __init__(self, core: _core.Robot, xml: str, source: str | None = None):
+    def __init__(self, core: _core.Robot, xml: bytes, source: str | None = None):
         object.__setattr__(self, "_core", core)
         object.__setattr__(self, "_xml", xml)
         object.__setattr__(self, "_source", source)
@@ -63,24 +64,71 @@ class Robot:
         raise AttributeError(f"Robot is immutable: cannot set {name!r}")
 
     def __reduce__(self):
-        # Pickles as its URDF text, so it travels to process pools and Dask workers.
+        # Pickles as the URDF text it was built from (never the file name, whose file may have
+        # changed since), so it travels to process pools and Dask workers as the same arm.
         return (_rebuild, (self._xml, self.base, self.tip, self.source))
 
     @classmethod
     def from_urdf(cls, urdf: str | os.PathLike, base: str, tip: str) -> "Robot":
-        """Load the chain ``base`` → ``tip`` from a URDF file path or a URDF XML string."""
-        for value, name in ((base, "base"), (tip, "tip")):
-            if not isinstance(value, str):
-                raise InvalidInputError(f"{name} must be a link name (str), not {type(value).__name__}")
-        if isinstance(urdf, str) and urdf.lstrip().startswith("<"):
-            return cls(_core.Robot.from_urdf_string(urdf, base, tip), urdf)
+        """Load the chain ``base`` → ``tip`` from a URDF file or URDF XML text.
+
+        A ``pathlib.Path`` (any os.PathLike) is a file. A str is XML when it starts,
+        after whitespace and an optional byte-order mark, with "<", and a file path
+        otherwise. :meth:`from_urdf_file` and :meth:`from_urdf_string` say which
+        without guessing."""
+        if isinstance(urdf, str) and _without_bom(urdf).startswith("<"):
+            return cls.from_urdf_string(urdf, base, tip)
         if not isinstance(urdf, (str, os.PathLike)):
             raise InvalidInputError(
                 f"urdf must be a file path or URDF XML text, not {type(urdf).__name__}")
+        return cls.from_urdf_file(urdf, base, tip)
+
+    @classmethod
+    def from_urdf_file(cls, path: str | bytes | os.PathLike, base: str, tip: str) -> "Robot":
+        """Load the chain ``base`` → ``tip`` from the URDF file at ``path``. The file is
+        read once: the robot (and its pickles) keep that text, whatever becomes of the file."""
+        _check_links(base, tip)
+        if not isinstance(path, (str, bytes, os.PathLike)):
+            raise InvalidInputError(f"path must be a file path (str or os.PathLike), not "
+                                    f"{type(path).__name__}")
         # bytes: a path that is not valid UTF-8 still reaches the file system as it is
-        core = _core.Robot.from_urdf_file(os.fsencode(urdf), base, tip)
-        with open(urdf, "rb") as fh:
-            return cls(core, fh.read().decode("utf-8", errors="replace"), os.fspath(urdf))
+        raw = os.fsencode(path)
+        shown = os.fsdecode(raw)
+        if b"\0" in raw:  # the C library would stop at it and open another file
+            raise InvalidInputError(f"URDF path {shown!r}: path contains a NUL byte")
+        if not os.path.isfile(raw):  # also keeps a FIFO from blocking the read
+            raise URDFNotFoundError(f"URDF file {shown!r} does not exist or is not a regular file")
+        try:
+            with open(raw, "rb") as fh:
+                xml = fh.read()
+        except OSError as exc:
+            raise URDFNotFoundError(f"URDF file {shown!r} cannot be read: {exc.strerror}") from None
+        try:
+            return cls._parse(xml, base, tip, shown)
+        except URDFError as exc:
+            raise URDFError(f"URDF file {shown!r}: {exc}") from None
+
+    @classmethod
+    def from_urdf_string(cls, xml: str, base: str, tip: str) -> "Robot":
+        """Load the chain ``base`` → ``tip`` from URDF XML text (a leading byte-order
+        mark is dropped)."""
+        _check_links(base, tip)
+        if not isinstance(xml, str):
+            raise InvalidInputError(f"xml must be URDF XML text (str), not {type(xml).__name__}; "
+                                    f"for a file use Robot.from_urdf_file")
+        try:  # surrogateescape: text decoded that way goes back to its own bytes
+            data = xml.encode("utf-8", "surrogateescape")
+        except UnicodeEncodeError as exc:
+            raise InvalidInputError(f"xml is not valid text: {exc}") from None
+        return cls._parse(data, base, tip, None)
+
+    @classmethod
+    def _parse(cls, xml: bytes, base: str, tip: str, source: str | None) -> "Robot":
+        # urdfdom accepts a byte-order mark only at the very start: drop it and what precedes it
+        head = xml.lstrip()
+        if head.startswith(codecs.BOM_UTF8):
+            xml = head[len(codecs.BOM_UTF8):]
+        return cls(_core.Robot.from_urdf_string(xml, base, tip), xml, source)
 
     @property
     def dof(self) -> int:
@@ -112,7 +160,8 @@ class Robot:
 
     @property
     def source(self) -> str | None:
-        """The URDF file path, or None when loaded from an XML string."""
+        """The URDF file path it was loaded from (information only: the robot never
+        reads it again), or None when loaded from an XML string."""
         return self._source
 
     def pose(self, q, backend: str = "onepass") -> np.ndarray:
@@ -145,10 +194,22 @@ class Robot:
         return f"Robot(base={self.base!r}, tip={self.tip!r}, dof={self.dof}{src})"
 
 
-def _rebuild(xml: str, base: str, tip: str, source: str | None) -> Robot:
-    if source and os.path.isfile(source):
-        return Robot.from_urdf(source, base, tip)
-    return Robot(_core.Robot.from_urdf_string(xml, base, tip), xml)
+def _check_links(base, tip) -> None:
+    for value, name in ((base, "base"), (tip, "tip")):
+        if not isinstance(value, str):
+            raise InvalidInputError(f"{name} must be a link name (str), not {type(value).__name__}")
+
+
+def _without_bom(text: str) -> str:
+    """``text`` without leading whitespace and a byte-order mark among it."""
+    head = text.lstrip()
+    return head[1:].lstrip() if head.startswith("\ufeff") else head
+
+
+def _rebuild(xml: bytes | str, base: str, tip: str, source: str | None) -> Robot:
+    # From the pickled text only: the file at ``source`` may hold another arm by now.
+    # (str: a pickle from an older taylorik.)
+    return Robot(_core.Robot.from_urdf_string(xml, base, tip), xml, source)
 
 
 def load_robot(name: str) -> Robot:
@@ -158,4 +219,4 @@ def load_robot(name: str) -> Robot:
             f"robot {name!r} is not bundled; choose one of {', '.join(BUNDLED_ROBOTS)}")
     file, base, tip = BUNDLED_ROBOTS[name]
     path = resources.files("taylorik") / "urdf" / file
-    return Robot.from_urdf(str(path), base, tip)
+    return Robot.from_urdf_file(str(path), base, tip)
