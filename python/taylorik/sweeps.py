@@ -6,7 +6,7 @@ from __future__ import annotations
 import os
 import sys
 import threading
-from concurrent.futures import Executor, ThreadPoolExecutor
+from concurrent.futures import Executor, ThreadPoolExecutor, as_completed
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -59,7 +59,9 @@ class _Progress:
         self.total, self.done, self.enabled = total, 0, enabled
         self.lock = threading.Lock()
 
-    def tick(self, _future=None):
+    def tick(self, future=None):
+        if future is not None and future.cancelled():  # a cancelled case did not run
+            return
         with self.lock:
             self.done += 1
             if self.enabled:
@@ -71,9 +73,29 @@ class _Progress:
                     sys.stderr.write("\n")
                 sys.stderr.flush()
 
+    def stop(self):
+        """End the bar's line when the sweep stops early."""
+        with self.lock:
+            if self.enabled and 0 < self.done < self.total:
+                sys.stderr.write("\n")
+                sys.stderr.flush()
+                self.enabled = False  # cases still running in the background stay quiet
+
+
+def _name_case(exc: BaseException, i: int, case: Case) -> None:
+    if hasattr(exc, "add_note"):  # Python >= 3.11
+        exc.add_note(f"in sweep case {i}: {case.path.name}, {case.scheme}, "
+                     f"sigma = {case.sigma}, h = {case.h}")
+
+
+def _finished(futures) -> list:
+    """Results of the futures that finished without error, None for the others."""
+    return [f.result() if f.done() and not f.cancelled() and f.exception() is None else None
+            for f in futures]
+
 
 def sweep(cases, executor: Executor | None = None, workers: int | None = None,
-          summary: bool = False, progress: bool | None = None) -> list:
+          summary: bool = False, progress: bool | None = None, errors: str = "raise") -> list:
     """Run every :class:`Case` and return their Results (or Summaries with
     ``summary=True``) in the order given.
 
@@ -81,7 +103,20 @@ def sweep(cases, executor: Executor | None = None, workers: int | None = None,
     ``client.get_executor()``, …); by default a thread pool of ``workers``
     threads (default: the number of CPUs). The results are the same whichever
     runs them. progress: show a progress bar on stderr (default: for 20 or
-    more cases). An error in a case is raised here, naming the case.
+    more cases).
+
+    errors: what a case that raises does.
+
+    - ``"raise"`` (default): the sweep stops at the first failure, as soon as it
+      happens: cases not started are cancelled and the exception is raised,
+      with a note naming the case and ``exc.results``, a list in case order of
+      the results finished so far (None for the others). Cases already running
+      cannot be stopped: they finish in the background and are dropped.
+    - ``"keep"``: every case runs; the list holds the exception object in place
+      of each failed case's result.
+
+    A KeyboardInterrupt (Ctrl-C) cancels the cases not started and is raised
+    in either mode.
     """
     cases = list(cases)
     for i, c in enumerate(cases):
@@ -89,25 +124,40 @@ def sweep(cases, executor: Executor | None = None, workers: int | None = None,
             raise InvalidInputError(f"cases[{i}] is a {type(c).__name__}, not a taylorik.Case")
     if workers is not None and (not isinstance(workers, int) or workers < 1):
         raise InvalidInputError(f"workers = {workers!r}: must be an integer >= 1")
+    if errors not in ("raise", "keep"):
+        raise InvalidInputError(f"errors = {errors!r}: accepted are 'raise' and 'keep'")
     if not cases:
         return []
     bar = _Progress(len(cases), len(cases) >= 20 if progress is None else progress)
     own = executor is None
     pool = ThreadPoolExecutor(max_workers=workers or os.cpu_count() or 1) if own else executor
+    futures = []
     try:
-        futures = [pool.submit(_run, c, summary) for c in cases]
-        for f in futures:
-            f.add_done_callback(bar.tick)
-        out = []
-        for i, f in enumerate(futures):
-            try:
-                out.append(f.result())
-            except Exception as exc:
-                if hasattr(exc, "add_note"):  # Python >= 3.11
-                    exc.add_note(f"in sweep case {i}: {cases[i].path.name}, {cases[i].scheme}, "
-                                 f"sigma = {cases[i].sigma}, h = {cases[i].h}")
-                raise
-        return out
-    finally:
+        for c in cases:
+            futures.append(pool.submit(_run, c, summary))
+            futures[-1].add_done_callback(bar.tick)
+        index = {f: i for i, f in enumerate(futures)}
+        out = [None] * len(cases)
+        for f in as_completed(futures):  # in the order they finish: a failure is seen at once
+            i = index[f]
+            exc = f.exception()
+            if exc is None:
+                out[i] = f.result()
+                continue
+            _name_case(exc, i, cases[i])
+            if errors == "keep" and isinstance(exc, Exception):
+                out[i] = exc
+                continue
+            raise exc
         if own:
             pool.shutdown()
+        return out
+    except BaseException as exc:
+        # a failure, or Ctrl-C while waiting: nothing queued may run on, and what finished is kept
+        for f in futures:
+            f.cancel()
+        exc.results = _finished(futures) + [None] * (len(cases) - len(futures))
+        bar.stop()
+        if own:
+            pool.shutdown(wait=False, cancel_futures=True)
+        raise
