@@ -22,7 +22,7 @@ from .planner import formula, plan
 
 __all__ = ["speed", "accuracy", "sweep_scaling", "main"]
 
-# PUMA560 standard DH (DESIGN.md), for the numpy implementation.
+# PUMA560 standard DH (docs/experiments.md), for the numpy implementation.
 DH_A = np.array([0, 0.4318, 0.0203, 0, 0, 0])
 DH_D = np.array([0, 0, 0.15005, 0.4318, 0, 0])
 DH_ALPHA = np.array([np.pi / 2, 0, -np.pi / 2, np.pi / 2, -np.pi / 2, 0])

@@ -34,8 +34,9 @@ def build_parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", required=True)
 
     r = sub.add_parser("reproduce", help="reproduce the paper: figures, Table 1, convergence, report.md",
-                       description="Run the paper's simulations with the DESIGN.md defaults and write "
-                                   "PNG figures, table1.csv, convergence.csv and report.md.")
+                       description="Run the paper's simulations with the defaults of "
+                                   "docs/experiments.md and write PNG figures, table1.csv, "
+                                   "convergence.csv and report.md.")
     r.add_argument("--out", default="results", metavar="DIR", help="output folder (default: results)")
     r.add_argument("--quick", action="store_true",
                    help="a shorter sigma grid for the convergence study (for tests)")

@@ -1,4 +1,5 @@
-"""The paper's set-ups (DESIGN.md defaults) as ready arguments for :func:`taylorik.plan`.
+"""The paper's set-ups (the defaults of docs/experiments.md) as ready arguments for
+:func:`taylorik.plan`.
 
 Each function returns a :class:`Setup`; change one thing with ``setup.replace(sigma=...)``
 and run it with ``setup.run()``.

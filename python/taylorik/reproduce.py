@@ -128,7 +128,7 @@ def _write_report(path: Path, rows, table, conv, quick: bool, elapsed: float) ->
              "Eq. 9, error O(σ⁴)).\n")
     L.append(f"taylorik {__version__}, Python {platform.python_version()}, "
              f"{platform.machine()}; {'quick' if quick else 'full'} run, {elapsed:.1f} s. "
-             "Set-ups as in DESIGN.md: time warp φ(t) = 2π sin²(πt/2T), T = 10 s; paths anchored "
+             "Set-ups as in docs/experiments.md: time warp φ(t) = 2π sin²(πt/2T), T = 10 s; paths anchored "
              "at the tip's start, in the base x-y plane.\n")
     L.append("## Figures 1-5 (and the UR5)\n")
     L.append("| case | scheme | σ (s) | h | max error (m) | paper (m) | ratio | figure |")

@@ -43,7 +43,7 @@ def test_table1_within_a_factor_of_two_of_the_paper(quick_run):
         key = (float(row["sigma_s"]), float(row["h"]))
         ours, paper = float(row["max_error_m"]), experiments.PAPER_TABLE1[key]
         assert paper == pytest.approx(float(row["paper_m"]))
-        # the paper leaves path sizes open (DESIGN.md's choices): agreement to a small factor
+        # the paper leaves path sizes open (docs/experiments.md): agreement to a small factor
         assert 0.5 < ours / paper < 2, key
 
 
