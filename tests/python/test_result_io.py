@@ -197,14 +197,16 @@ def test_every_flipped_byte_and_every_truncation_gives_a_result_or_invalid_input
     path = tmp_path / "damaged.npz"
     kinds = set()
     for i in range(0, len(good), 11):  # every 11th byte: all parts of the file, in seconds
-        for damaged in (good[:i] + bytes([good[i] ^ 0x5A]) + good[i + 1:], good[:i]):
-            path.write_bytes(damaged)
-            try:
-                tk.Result.load(path)
-                kinds.add("loaded")
-            except tk.InvalidInputError as exc:
-                assert "damaged.npz" in str(exc)
-                kinds.add("refused")
+        path.write_bytes(good[:i] + bytes([good[i] ^ 0x5A]) + good[i + 1:])
+        try:
+            tk.Result.load(path)
+            kinds.add("loaded")   # a byte zip ignores, such as a time stamp
+        except tk.InvalidInputError as exc:
+            assert "damaged.npz" in str(exc)
+            kinds.add("refused")
+        path.write_bytes(good[:i])   # truncated: always refused
+        with pytest.raises(tk.InvalidInputError, match="damaged.npz"):
+            tk.Result.load(path)
     assert "refused" in kinds
 
 
