@@ -11,11 +11,13 @@ import numpy as np
 from . import experiments, paths, plots
 from .errors import TaylorIKError
 from .planner import plan
+from .result import atomic_write
 from .robot import BUNDLED_ROBOTS, Robot, load_robot
 
 PATHS = {"tricuspid": paths.tricuspid, "astroid": paths.astroid, "circle": paths.circle}
 #: Default q0 (rad) of the bundled arms: the experiments' set-ups.
-DEFAULT_Q0 = {"planar5": np.full(5, np.pi / 18), "puma560": np.zeros(6), "ur5": experiments.UR5_Q0}
+DEFAULT_Q0 = {"planar5": np.full(5, np.pi / 18), "puma560": np.zeros(6), "ur5": experiments.UR5_Q0,
+              "panda": experiments.PANDA_Q0, "iiwa14": experiments.IIWA14_Q0}
 
 
 def _floats(text: str) -> list[float]:
@@ -33,8 +35,9 @@ def build_parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", required=True)
 
     r = sub.add_parser("reproduce", help="reproduce the paper: figures, Table 1, convergence, report.md",
-                       description="Run the paper's simulations with the DESIGN.md defaults and write "
-                                   "PNG figures, table1.csv, convergence.csv and report.md.")
+                       description="Run the paper's simulations with the defaults of "
+                                   "docs/experiments.md and write PNG figures, table1.csv, "
+                                   "convergence.csv and report.md.")
     r.add_argument("--out", default="results", metavar="DIR", help="output folder (default: results)")
     r.add_argument("--quick", action="store_true",
                    help="a shorter sigma grid for the convergence study (for tests)")
@@ -88,7 +91,7 @@ def _robot(args) -> tuple[Robot, np.ndarray]:
     if args.urdf:
         if not (args.base and args.tip):
             raise SystemExit("taylorik plan: --urdf needs --base LINK and --tip LINK")
-        robot = Robot.from_urdf(args.urdf, args.base, args.tip)
+        robot = Robot.from_urdf_file(args.urdf, args.base, args.tip)  # a path, even one starting with "<"
         q0 = np.zeros(robot.dof)
     else:
         name = args.robot or "planar5"
@@ -108,8 +111,9 @@ def cmd_plan(args) -> int:
     out.mkdir(parents=True, exist_ok=True)
     res.to_csv(out / "trajectory.csv")
     res.save(out / "result.npz")
-    plots.motion(res, robot).savefig(out / "motion.png", dpi=110)
-    plots.error(res).savefig(out / "error.png", dpi=110)
+    for name, fig in (("motion.png", plots.motion(res, robot)), ("error.png", plots.error(res))):
+        with atomic_write(out / name) as fh:
+            fig.savefig(fh, format="png", dpi=110)
     for joint, (first, last, excess) in res.limit_violations.items():
         print(f"warning: joint {joint} leaves its URDF limits from t = {first:g} s to t = {last:g} s "
               f"(by up to {excess:.4g} rad or m)", file=sys.stderr)
@@ -134,6 +138,9 @@ def main(argv=None) -> int:
     except TaylorIKError as exc:
         print(f"taylorik {args.command}: error: {exc}", file=sys.stderr)
         return 2
+    except OSError as exc:  # an output that cannot be written (full disk, no permission, ...)
+        print(f"taylorik {args.command}: error: {exc}", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":

@@ -1,4 +1,5 @@
-"""The paper's set-ups (DESIGN.md defaults) as ready arguments for :func:`taylorik.plan`.
+"""The paper's set-ups (the defaults of docs/experiments.md) as ready arguments for
+:func:`taylorik.plan`.
 
 Each function returns a :class:`Setup`; change one thing with ``setup.replace(sigma=...)``
 and run it with ``setup.run()``.
@@ -56,6 +57,10 @@ def puma560(sigma: float = 0.01, h: float = 0.2, scheme: str = "taylor") -> Setu
 #: UR5 start: turned to +x, elbow up, wrist down; the path then runs towards the base,
 #: inside the reach and away from singular configurations.
 UR5_Q0 = np.array([np.pi, -np.pi / 3, np.pi / 2, -2 * np.pi / 3, -np.pi / 2, 0.0])
+#: Panda: Franka's "ready" pose, flange pointing down at (0.307, 0, 0.590) m.
+PANDA_Q0 = np.array([0.0, -np.pi / 4, 0.0, -3 * np.pi / 4, 0.0, np.pi / 2, np.pi / 4])
+#: iiwa14: shoulder forward 45°, elbow bent 60°, wrist 45° (q = 0, straight up, is singular).
+IIWA14_Q0 = np.array([0.0, np.pi / 4, 0.0, -np.pi / 3, 0.0, np.pi / 4, 0.0])
 
 
 def ur5(sigma: float = 0.01, h: float = 0.2, scheme: str = "taylor") -> Setup:

@@ -2,15 +2,132 @@
 
 from __future__ import annotations
 
+import contextlib
+import csv
 import os
-import zipfile
-from dataclasses import dataclass, field, fields
+import secrets
+import stat
+from dataclasses import MISSING, dataclass, field, fields
 
 import numpy as np
 
-__all__ = ["Result"]
+from .errors import InvalidInputError
+
+__all__ = ["Result", "atomic_write"]
 
 AXIS_NAMES = "xyz"
+
+
+@contextlib.contextmanager
+def atomic_write(path: str | os.PathLike, mode: str = "wb", **open_args):
+    """Open a temporary file beside ``path`` for writing; when the block ends
+    without error, move it over ``path`` in one step (``os.replace``).
+
+    A write that fails (full disk, file-size limit, Ctrl-C) leaves the previous
+    file as it was and removes the temporary one. ``mode`` and ``open_args`` as
+    for :func:`open` (e.g. ``"w", newline=""``). An OSError names ``path``."""
+    target = os.path.realpath(os.fsdecode(os.fspath(path)))  # through a symlink, as open() writes
+    folder, name = os.path.split(target)
+    tmp = os.path.join(folder, f".{name}.{secrets.token_hex(4)}.tmp")
+    try:
+        # 0o666 and O_EXCL as open() does: the umask applies, and no other file is reused
+        fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
+        with os.fdopen(fd, mode, **open_args) as fh:
+            yield fh
+            fh.flush()
+            os.fsync(fh.fileno())  # the data is on disk before the name points at it
+        with contextlib.suppress(FileNotFoundError):  # overwriting keeps the old file's mode
+            os.chmod(tmp, stat.S_IMODE(os.stat(target).st_mode))
+        os.replace(tmp, target)
+    except BaseException as exc:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        if isinstance(exc, OSError) and exc.filename in (None, tmp):  # EFBIG from a write has none
+            exc.filename = os.fsdecode(os.fspath(path))
+        raise
+
+
+#: What a file of :meth:`Result.save` holds: field -> (kind, shape). Shapes are in the
+#: sizes N+1 (rows, set by t), dof (set by q) and m (task axes, set by axes), each set by
+#: the first field that has it, so the order matters. A field with a default in Result
+#: may be absent from a file. A new field is one line here (and one in Result).
+FILE_FIELDS = {
+    "t": ("real", ("N+1",)),
+    "q": ("real", ("N+1", "dof")),
+    "axes": ("int", ("m",)),
+    "desired": ("real", ("N+1", "m")),
+    "velocity": ("real", ("N+1", "m")),
+    "actual": ("real", ("N+1", "m")),
+    "error": ("real", ("N+1", "m+o")),  # m position rows, then orientation_rows
+    "scheme": ("text", ()),
+    "sigma": ("real", ()),
+    "h": ("real", ()),
+    "joint_names": ("text", ("dof",)),  # or empty: a Result made without names
+    "min_singular_value": ("real", ()),
+    "min_singular_time": ("real", ()),
+    "lower": ("real", ("dof",)),
+    "upper": ("real", ("dof",)),
+    "task": ("text", ()),
+    "orientation_rows": ("int", ()),
+}
+_SMALLEST = {"N+1": 1, "m": 1}  # a result has at least row 0 and one task axis
+_KINDS = {"real": "fiu", "int": "iu", "text": "U"}  # numpy dtype kinds each accepts
+_KIND_NAMES = {"real": ("a real number", "real numbers"), "int": ("an integer", "integers"),
+               "text": ("text", "text")}
+
+
+def _check_values(name: str, value) -> None:
+    if name in ("sigma", "h") and not np.isfinite(value):
+        raise InvalidInputError(f"{name} = {value}: must be finite")
+    if name == "axes" and (len(set(value)) != len(value) or not all(0 <= a <= 2 for a in value)):
+        raise InvalidInputError(f"axes = {list(value)}: must be distinct integers 0, 1, 2 (x, y, z)")
+
+
+def _check_rows(out: dict) -> None:
+    rows = out["error"].shape[1] - len(out["axes"])
+    if rows != out.get("orientation_rows", 0) or rows not in (0, 2, 3):
+        raise InvalidInputError(f"error has {out['error'].shape[1]} columns for {len(out['axes'])} "
+                                f"position rows and orientation_rows = "
+                                f"{out.get('orientation_rows', 0)}: they do not add up")
+
+
+def _checked_fields(arrays: dict) -> dict:
+    """The Result arguments from a file's arrays, checked against FILE_FIELDS;
+    InvalidInputError naming the first field that does not fit."""
+    defaults = {f.name for f in fields(Result) if f.init and f.default is not MISSING}
+    sizes: dict[str, int] = {}
+    out = {}
+    for name, (kind, shape) in FILE_FIELDS.items():
+        if name not in arrays:
+            if name in defaults:
+                continue
+            raise InvalidInputError(f"{name} is missing")
+        a = arrays[name]
+        if a.dtype.kind not in _KINDS[kind]:
+            raise InvalidInputError(f"{name} must be {_KIND_NAMES[kind][bool(shape)]}, "
+                                    f"not an array of dtype {a.dtype}")
+        if not (name == "joint_names" and a.shape == (0,)):
+            if a.ndim == len(shape):
+                for symbol, n in zip(shape, a.shape):
+                    if symbol not in sizes:
+                        if n < _SMALLEST.get(symbol, 0):
+                            raise InvalidInputError(f"{name} has shape {a.shape}: {symbol} must be "
+                                                    f"at least {_SMALLEST[symbol]}")
+                        sizes[symbol] = n
+            want = tuple(sizes.get(symbol, symbol) for symbol in shape)
+            if a.shape != want:
+                text = ", ".join(map(str, want)) + ("," if len(want) == 1 else "")
+                raise InvalidInputError(f"{name} has shape {a.shape}; expected ({text})")
+        if not shape:
+            value = a.item() if kind == "text" else int(a) if kind == "int" else float(a)
+        elif kind == "real":
+            value = a.astype(np.float64, copy=False)
+        else:
+            value = tuple(a.tolist())
+        _check_values(name, value)
+        out[name] = value
+    _check_rows(out)
+    return out
 
 
 @dataclass(frozen=True)
@@ -93,47 +210,61 @@ class Result:
         for name in ("lower", "upper"):
             if data[name] is None:
                 del data[name]
-        with open(path, "wb") as fh:  # a file object keeps numpy from appending ".npz"
+        with atomic_write(path) as fh:  # a file object also keeps numpy from appending ".npz"
             np.savez_compressed(fh, **data)
 
     @classmethod
     def load(cls, path: str | os.PathLike) -> "Result":
-        """Read a Result written by :meth:`save`."""
-        from .errors import InvalidInputError
+        """Read a Result written by :meth:`save`. Anything else (a damaged or
+        truncated file, arrays whose shapes or types do not fit together) raises
+        InvalidInputError naming the file and the field. Arrays a newer taylorik
+        may add and this one does not know are ignored."""
+        if not isinstance(path, (str, bytes, os.PathLike)):  # an int would be taken as a descriptor
+            raise InvalidInputError(f"path must be a file path (str or os.PathLike), not "
+                                    f"{type(path).__name__}")
+        shown = os.fsdecode(os.fspath(path))
+
+        def refused(reason: str) -> InvalidInputError:
+            return InvalidInputError(f"{shown!r} is not a readable taylorik result (.npz from "
+                                     f"Result.save): {reason}")
 
         try:
-            with np.load(path, allow_pickle=False) as z:
-                d = {k: z[k] for k in z.files}
-            return cls._from_arrays(d)
-        except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile) as exc:
-            raise InvalidInputError(f"{os.fspath(path)!r} is not a readable taylorik result (.npz "
-                                    f"from Result.save): {exc}") from None
-
-    @classmethod
-    def _from_arrays(cls, d: dict) -> "Result":
-        return cls(
-            t=d["t"], q=d["q"], desired=d["desired"], velocity=d["velocity"], actual=d["actual"],
-            error=d["error"], axes=tuple(int(a) for a in d["axes"]), scheme=str(d["scheme"]),
-            sigma=float(d["sigma"]), h=float(d["h"]),
-            joint_names=tuple(str(n) for n in d["joint_names"]),
-            min_singular_value=float(d["min_singular_value"]),
-            min_singular_time=float(d["min_singular_time"]),
-            lower=d.get("lower"), upper=d.get("upper"), task=str(d.get("task", "")),
-            orientation_rows=int(d.get("orientation_rows", 0)))
+            with open(path, "rb") as fh:  # our own handle: closed even when numpy fails half-way
+                z = np.load(fh, allow_pickle=False)
+                if not isinstance(z, np.lib.npyio.NpzFile):
+                    raise refused("it holds a single array (.npy), not the arrays of a Result")
+                with z:
+                    arrays = {k: z[k] for k in z.files if k in FILE_FIELDS}
+        except InvalidInputError:
+            raise
+        except Exception as exc:  # a damaged file gets OSError, zlib.error, BadZipFile, ValueError, …
+            raise refused(f"{type(exc).__name__}: {exc}") from None
+        try:
+            return cls(**_checked_fields(arrays))
+        except InvalidInputError as exc:
+            raise refused(str(exc)) from None
 
     def csv_header(self) -> list[str]:
         """Column names of :meth:`to_csv`."""
         names = self.joint_names or tuple(f"joint{i + 1}" for i in range(self.q.shape[1]))
         ax = self.axis_names
+        turn = {0: [], 2: ["error_tilt1", "error_tilt2"], 3: ["error_rx", "error_ry", "error_rz"]}
         return (["t"] + [f"q_{n}" for n in names] + [f"desired_{a}" for a in ax]
-                + [f"actual_{a}" for a in ax] + [f"error_{a}" for a in ax] + ["error_norm"])
+                + [f"actual_{a}" for a in ax] + [f"error_{a}" for a in ax]
+                + turn[self.orientation_rows] + ["error_norm"])
 
     def to_csv(self, path: str | os.PathLike) -> None:
-        """Write t (s), q (rad or m), desired, actual, error (m) and the error norm (m), a row per step."""
+        """Write t (s), q (rad or m), desired, actual, error (m) and the error norm (m), a row per
+        step, under a header of :meth:`csv_header` (quoted where a joint name needs it)."""
         table = np.column_stack([self.t, self.q, self.desired, self.actual, self.error, self.error_norm])
-        np.savetxt(path, table, delimiter=",", header=",".join(self.csv_header()), comments="",
-                   fmt="%.17g")
+        with atomic_write(path, "w", newline="", encoding="utf-8") as fh:
+            # the csv module quotes a name holding a comma or a quote; "\n" as savetxt ends rows
+            csv.writer(fh, lineterminator="\n").writerow(self.csv_header())
+            np.savetxt(fh, table, delimiter=",", fmt="%.17g")
 
     def __repr__(self) -> str:
+        turn = ("" if self.max_orientation_error is None
+                else f", max_orientation_error={self.max_orientation_error:.4e} rad")
+        what = f"task={self.task}" if self.task else f"axes={self.axis_names!r}"
         return (f"Result(scheme={self.scheme!r}, sigma={self.sigma:g}, h={self.h:g}, "
-                f"steps={len(self.t) - 1}, axes={self.axis_names!r}, max_error={self.max_error:.4e} m)")
+                f"steps={len(self.t) - 1}, {what}, max_error={self.max_error:.4e} m{turn})")

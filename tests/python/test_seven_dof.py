@@ -135,12 +135,7 @@ def test_urdf_velocity_and_effort_limits_are_the_datasheets(arm):
 
 def test_robot_velocity_limits_are_the_datasheets(arm):
     name, spec, robot = arm
-    # Names a future Robot might use for the URDF's <limit velocity>; none exists yet.
-    attribute = next((a for a in ("velocity_limits", "max_velocity", "velocity_limit")
-                      if hasattr(robot, a)), None)
-    if attribute is None:
-        pytest.skip("taylorik.Robot does not expose velocity limits (yet)")
-    np.testing.assert_array_max_ulp(np.asarray(getattr(robot, attribute), float),
+    np.testing.assert_array_max_ulp(np.asarray(robot.max_velocity, float),
                                     np.asarray(spec["velocity"], float), maxulp=4)
 
 
