@@ -17,7 +17,7 @@ import os
 import pathlib
 
 import numpy as np
-from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import HealthCheck, Phase, assume, given, settings
 from hypothesis import strategies as st
 
 import taylorik as tk
@@ -243,9 +243,11 @@ def deeply_nested_urdf(draw):
     return depth, closed, '<robot name="deep">' + "".join(parts) + "</robot>"
 
 
-# Each example is a child process (and a deep one today takes seconds to crash).
-SUBPROCESS = settings(FUZZ, max_examples=max(5, EXAMPLES // 50))
-NESTING = settings(FUZZ, max_examples=max(5, EXAMPLES // 100))
+# Each example is a child process (and a deep one today takes seconds to crash),
+# so no shrinking: the failure message carries the case (depth, text, links).
+_NO_SHRINK = [Phase.explicit, Phase.reuse, Phase.generate]
+SUBPROCESS = settings(FUZZ, max_examples=max(5, EXAMPLES // 50), phases=_NO_SHRINK)
+NESTING = settings(FUZZ, max_examples=max(5, EXAMPLES // 100), phases=_NO_SHRINK)
 
 
 @NESTING
