@@ -11,8 +11,12 @@ Jacobian rows are of size ≤ the arm's size L (the sum of the joint offsets on 
 chain, in m). So 1e-15 · (1 + L), absolute and per entry, is about 4.5 ulps of
 a unit entry plus 4.5 ulps of L: a few ulps of the positions, and two orders
 of magnitude below the 1e-13..1e-10 m seen when an axis near ±z is
-constructed badly. (Measured on the healthy arms below over 3000 random q:
-from 0.24 to 1.1 of this bound.) The independent numpy implementation rounds
+constructed badly. It is tight, not loose: over 3000 random q the arms that
+load correctly today reach 0.24 to 1.1 of it (1.1: the xArm 6, six joints, in
+rotation entries), and on the 28 fixed q used here at most 0.76 (so100-arm);
+the synthetic one-joint models reach about 0.5 for axes within 105° of +z
+(KDL against the numpy reference: about 0.5 for every axis), and more only as
+the axis nears −z, which is the bug. The independent numpy implementation rounds
 differently again (its own rpy → matrix and Rodrigues formulae), and is held
 to 1e-14 · (1 + L).
 """
