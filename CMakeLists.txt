@@ -60,6 +60,7 @@ if(TAYLORIK_BUILD_PYTHON)
   target_link_libraries(_core PRIVATE taylorik::taylorik)
   pybind11_add_module(_bench MODULE benchmarks/bench_module.cpp)
   target_link_libraries(_bench PRIVATE taylorik::taylorik)
+  target_include_directories(_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpp/src)  # the yardsticks' helpers
   install(TARGETS _core _bench LIBRARY DESTINATION taylorik COMPONENT python)
   install(DIRECTORY urdf/ DESTINATION taylorik/urdf COMPONENT python FILES_MATCHING PATTERN "*.urdf")
 endif()

@@ -7,6 +7,7 @@
 #include <kdl/chainiksolvervel_pinv.hpp>
 
 #include "handwritten_puma.hpp"
+#include "legacy_plan.hpp"
 #include "taylorik/taylorik.hpp"
 
 namespace py = pybind11;
@@ -29,6 +30,51 @@ PYBIND11_MODULE(_bench, m) {
         return py::make_tuple(std::move(r.q), std::move(r.error));
       },
       py::arg("desired"), py::arg("velocity"), py::arg("q0"), py::arg("sigma"), py::arg("h"));
+
+  // taylorik 0.1's planning loop (before the stepper), the yardstick of
+  // "plan() keeps its speed".
+  m.def(
+      "legacy_plan",
+      [](const py::object& robot_obj, const Eigen::Ref<const RowMatrix>& P, const Eigen::Ref<const RowMatrix>& Pdot,
+         const Eigen::VectorXd& q0, double sigma, double h) {
+        const auto& robot = robot_obj.attr("_core").cast<const taylorik::Robot&>();
+        legacy::LegacyOptions o;
+        o.sigma = sigma;
+        o.h = h;
+        legacy::LegacyResult r;
+        {
+          py::gil_scoped_release release;
+          r = legacy::legacy_plan(robot, P, Pdot, q0, o);
+        }
+        return py::make_tuple(std::move(r.q), std::move(r.error));
+      },
+      py::arg("robot"), py::arg("desired"), py::arg("velocity"), py::arg("q0"), py::arg("sigma"), py::arg("h"));
+
+  // The online API from C++: a loop over Stepper::step as a controller would
+  // call it, one sample per tick, over the same samples plan() takes.
+  m.def(
+      "stepper_loop",
+      [](const py::object& robot_obj, const Eigen::Ref<const RowMatrix>& P, const Eigen::Ref<const RowMatrix>& Pdot,
+         const Eigen::VectorXd& q0, const taylorik::PlanOptions& o) {
+        const auto& robot = robot_obj.attr("_core").cast<const taylorik::Robot&>();
+        RowMatrix q(P.rows(), robot.dof());
+        {
+          py::gil_scoped_release release;
+          taylorik::Stepper st(robot, q0, o);
+          taylorik::StepInput in;
+          taylorik::StepOutput out = st.make_output();
+          const Eigen::Index p = P.cols();
+          q.row(0) = q0.transpose();
+          for (Eigen::Index k = 0; k + 1 < P.rows(); ++k) {
+            in.now.p.head(p) = P.row(k).transpose();
+            in.now.pdot.head(p) = Pdot.row(k).transpose();
+            if (st.step(in, out) != taylorik::Status::ok) throw std::runtime_error(st.message());
+            q.row(k + 1) = out.q.transpose();
+          }
+        }
+        return q;
+      },
+      py::arg("robot"), py::arg("desired"), py::arg("velocity"), py::arg("q0"), py::arg("options"));
 
   // Newton position IK at every sample with KDL's ChainIkSolverPos_NR, warm
   // started from the previous sample's solution. NR solves for a full frame:

@@ -61,6 +61,9 @@ void load_reference(const Task& task, const VectorRef& p, const VectorRef& pdot,
                           " entries (the position rows of " + task.name() + "), not " +
                           std::to_string(p.size()) + " and " + std::to_string(pdot.size()));
   }
+  if (!p.allFinite() || !pdot.allFinite()) {
+    throw InvalidArgument(std::string(which) + "p and pdot must be finite");
+  }
   ref.p.head(rows) = p;
   ref.pdot.head(rows) = pdot;
   if (!task.needs_rotation()) {
@@ -70,10 +73,22 @@ void load_reference(const Task& task, const VectorRef& p, const VectorRef& pdot,
     return;
   }
   if (R.is_none() || omega.is_none()) {
-    throw InvalidArgument(task.name() + " needs the desired orientation: step(p, pdot, R, omega)");
+    throw InvalidArgument(std::string(which) + task.name() +
+                          " needs the desired orientation: step(p, pdot, R, omega)" +
+                          (*which ? ", next=(p, pdot, R, omega)" : ""));
   }
-  ref.R = R.cast<Eigen::Matrix3d>();
-  ref.omega = omega.cast<Vector3>();
+  using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+  const Array Ra = Array::ensure(R), wa = Array::ensure(omega);
+  if (!Ra || Ra.ndim() != 2 || Ra.shape(0) != 3 || Ra.shape(1) != 3) {
+    PyErr_Clear();  // ensure() leaves a conversion error set
+    throw InvalidArgument(std::string(which) + "R must be a 3x3 rotation matrix");
+  }
+  if (!wa || wa.ndim() != 1 || wa.shape(0) != 3) {
+    PyErr_Clear();
+    throw InvalidArgument(std::string(which) + "omega must have 3 entries (rad/s)");
+  }
+  ref.R = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(Ra.data());
+  ref.omega = Eigen::Map<const Vector3>(wa.data());
   const double off = (ref.R * ref.R.transpose() - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
   if (!ref.R.allFinite() || !(off <= 1e-9) || !(std::abs(ref.R.determinant() - 1.0) <= 1e-9)) {
     throw InvalidArgument(std::string(which) + "R is not a rotation matrix (orthonormal with determinant 1, to 1e-9)");
@@ -108,6 +123,18 @@ struct PyStepper {
                      t.size() == 4 ? py::object(t[2]) : py::none(), t.size() == 4 ? py::object(t[3]) : py::none(),
                      in.next, "next: ");
     }
+    // out is checked before stepping: a refused out must not cost a step
+    const bool into = !out_array.is_none();
+    if (into) {
+      const bool fits = py::isinstance<py::array>(out_array) &&
+                        py::array(out_array.cast<py::array>()).dtype().is(py::dtype::of<double>());
+      const py::array a = fits ? out_array.cast<py::array>() : py::array();
+      if (!fits || a.ndim() != 1 || a.shape(0) != out.q.size() || !(a.flags() & py::array::c_style) ||
+          !a.writeable()) {
+        throw InvalidArgument("out must be a writeable, contiguous float64 array of shape (" +
+                              std::to_string(out.q.size()) + ",)");
+      }
+    }
     Status status;
     if (q_measured.is_none()) {
       status = stepper.step(in, out);
@@ -115,11 +142,8 @@ struct PyStepper {
       status = stepper.step(in, q_measured.cast<Eigen::VectorXd>(), out);
     }
     if (status != Status::ok) throw_failure();
-    if (out_array.is_none()) return py::cast(out.q);
-    auto a = out_array.cast<py::array_t<double>>();
-    if (a.ndim() != 1 || a.shape(0) != out.q.size() || !(a.flags() & py::array::c_style) || !a.writeable()) {
-      throw InvalidArgument("out must be a writeable float64 array of shape (" + std::to_string(out.q.size()) + ",)");
-    }
+    if (!into) return py::cast(out.q);
+    py::array a = out_array.cast<py::array>();
     std::memcpy(a.mutable_data(), out.q.data(), sizeof(double) * out.q.size());
     return out_array;
   }
@@ -220,6 +244,10 @@ PYBIND11_MODULE(_core, m) {
                       [](const py::tuple& s) { return PositionTask(s[0].cast<std::string>()); }));
   py::class_<PoseTask, Task, std::shared_ptr<PoseTask>>(m, "PoseTask")
       .def(py::init([](const py::object& free_axis) {
+             if (!free_axis.is_none() && !py::isinstance<py::str>(free_axis)) {
+               throw InvalidArgument("free_axis = " + py::repr(free_axis).cast<std::string>() +
+                                     ": accepted are 'x', 'y', 'z' (the tool axis left free) or None");
+             }
              return PoseTask(free_axis.is_none() ? std::string() : free_axis.cast<std::string>());
            }),
            py::arg("free_axis") = py::none())

@@ -108,9 +108,10 @@ PlanResult run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P, const E
       ref.omega = omega->row(k).transpose();
     }
   };
-  auto record = [&](Eigen::Index k, const StepOutput& out) {
-    for (int i = 0; i < p; ++i) r.actual(k, i) = out.position(axes[i]);
-    r.error.row(k) = out.error.transpose();
+  // Row k's tip on the position rows (its error the step writes itself).
+  auto record = [&](Eigen::Index k) {
+    const Eigen::Vector3d& tip = core->position();
+    for (int i = 0; i < p; ++i) r.actual(k, i) = tip(axes[i]);
   };
   // Rows 0 … k of the run so far, with the exact smallest singular value.
   auto head = [&](Eigen::Index k) {
@@ -122,12 +123,12 @@ PlanResult run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P, const E
     partial.min_singular_step = core->min_singular_step();
     return partial;
   };
-  // A step that diverged on q_{k+1}: its row gets q_{k+1} and, if finite, its error.
-  auto bad_row = [&](Eigen::Index k, const StepOutput& out) {
-    r.q.row(k) = out.q.transpose();
-    if (out.q.allFinite()) {
+  // A step that diverged on q_{k+1} (already in row k): its error too, if finite.
+  auto bad_row = [&](Eigen::Index k) {
+    const Eigen::VectorXd qk = r.q.row(k).transpose();
+    if (qk.allFinite()) {
       Workspace ws(robot, o.backend);
-      ws.update(out.q.data(), o.task->needs_rotation());
+      ws.update(qk.data(), o.task->needs_rotation());
       Reference ref;
       load(k, ref);
       Eigen::Matrix<double, kMaxTaskRows, 1> e, v;
@@ -140,30 +141,27 @@ PlanResult run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P, const E
       r.error.row(k).setConstant(std::numeric_limits<double>::quiet_NaN());
     }
   };
-  auto failed = [&](Eigen::Index k, const StepOutput& out) {
+  auto failed = [&](Eigen::Index k) {
     if (core->status() == Status::singular) {
       throw SingularityError(core->message(), k, double(k) * o.sigma, r.q.row(k).transpose(),
                              core->singular_value(), head(k));
     }
     if (core->stepped()) {  // the bad values are q_{k+1}'s
-      bad_row(k + 1, out);
+      bad_row(k + 1);
       throw DivergenceError(core->message(), k + 1, head(k + 1));
     }
     throw DivergenceError(core->message(), k, head(k));
   };
 
   StepInput in;
-  StepOutput out;
-  out.q.resize(robot.dof());
   const bool rk4 = o.startup == Startup::rk4;
   load(0, in.now);
   for (Eigen::Index k = 0; k < N; ++k) {
     const bool lookahead = rk4 && k < s - 1;  // the rk4 start-up reads the next sample
     if (lookahead) load(k + 1, in.next);
-    const Status status = core->step(in, nullptr, out);
-    record(k, out);
-    if (status != Status::ok) failed(k, out);
-    r.q.row(k + 1) = out.q.transpose();
+    const Status status = core->step(in, nullptr, r.q.row(k + 1).data(), r.error.row(k).data());
+    record(k);
+    if (status != Status::ok) failed(k);
     if (interrupt && k % kInterruptInterval == 0 && k > 0 && interrupt()) {
       throw Interrupted("the run was interrupted at step " + std::to_string(k) + " (t = " +
                             str(double(k) * o.sigma) + " s)",
@@ -176,11 +174,9 @@ PlanResult run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P, const E
     }
   }
   // The last sample: its error and the watch, no step from it.
-  if (core->evaluate(in.now, out) != Status::ok) {
-    record(N, out);
-    throw DivergenceError(core->message(), N, head(N));
-  }
-  record(N, out);
+  const Status last = core->evaluate(in.now, r.error.row(N).data());
+  record(N);
+  if (last != Status::ok) throw DivergenceError(core->message(), N, head(N));
   r.min_singular_value = core->exact_min_singular_value();
   r.min_singular_step = core->min_singular_step();
   return r;

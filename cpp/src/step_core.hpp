@@ -16,11 +16,15 @@ class StepCore {
  public:
   StepCore(const Robot& robot, const PlanOptions& o);
   virtual ~StepCore() = default;
+  /// One step from q_k, writing q_{k+1} (dof values) and e_k (rows values)
+  /// straight into the caller's storage: plan() passes its result rows.
   /// \param[in] q_measured dof values replacing q_k, or nullptr
-  virtual Status step(const StepInput& in, const double* q_measured, StepOutput& out) = 0;
-  virtual Status evaluate(const Reference& ref, StepOutput& out) = 0;
+  virtual Status step(const StepInput& in, const double* q_measured, double* q_next, double* error) = 0;
+  /// e_k at q_k without stepping (q_next untouched).
+  virtual Status evaluate(const Reference& ref, double* error) = 0;
   virtual void reset(const Eigen::Ref<const Eigen::VectorXd>& q0) = 0;
-  virtual Eigen::VectorXd q() const = 0;
+  /// The current joints q_k.
+  virtual Eigen::Map<const Eigen::VectorXd> q() const = 0;
   /// SVD at the q of the smallest watched eigenvalue (a kinematics evaluation).
   virtual double exact_min_singular_value() = 0;
 
@@ -34,7 +38,10 @@ class StepCore {
   bool stepped() const { return stepped_; }
   /// The exact value that made a step singular.
   double singular_value() const { return singular_value_; }
-  const Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxTaskRows, 1>& error() const { return error_; }
+  /// e_k of the last step or evaluate().
+  Eigen::Map<const Eigen::VectorXd> error() const { return {e_data_, rows_}; }
+  /// Tip position f(q_k) of the last step or evaluate() (m).
+  const Eigen::Vector3d& position() const { return position_; }
 
  protected:
   const Robot robot_;   // a shared handle: the Workspace references this copy
@@ -52,7 +59,9 @@ class StepCore {
   double singular_value_ = 0.0;
   double error_limit2_ = -1.0;
   bool stepped_ = false;
-  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxTaskRows, 1> error_;
+  Eigen::Vector3d position_ = Eigen::Vector3d::Zero();  // f(q_k): the rk4 stages move ws_
+  const double* e_data_ = nullptr;  // the step's e_k (set by the sized core)
+  Eigen::Index rows_ = 0;
 };
 
 /// The step for robot and options (validated here).

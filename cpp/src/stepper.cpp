@@ -71,9 +71,13 @@ class Core final : public StepCore {
         J_(M, n_),
         Js_(M, n_),
         history_(n_, s_),
-        qnext_(n_) {}
+        qnext_(n_) {
+    e_.setZero();
+    e_data_ = e_.data();
+    rows_ = M;
+  }
 
-  Status step(const StepInput& in, const double* q_measured, StepOutput& out) override {
+  Status step(const StepInput& in, const double* q_measured, double* q_next, double* error) override {
     if (status_ != Status::ok) {
       throw InvalidArgument("step() after a failed step (" + message_ + "): call reset(q0) first");
     }
@@ -82,7 +86,8 @@ class Core final : public StepCore {
     const JointMap qk(history_.col(head_).data(), n_);
     // kinematics → e_k, v_k, J
     task_rows(qk.data(), in.now, e_, v_, J_);
-    write_output(qk, out);
+    position_ = ws_.position();
+    Eigen::Map<TaskVector>(error, M) = e_;
     if (!guard_error()) return status_;
     // J⁺ through the Cholesky factor of J Jᵀ (+ λ² I), watching σ_min
     if (!factor_and_watch(qk, true)) return status_;
@@ -97,7 +102,7 @@ class Core final : public StepCore {
       qnext_.noalias() = J_.transpose() * chol_.solve(o_.formula.b() * o_.sigma * v_ - o_.h * e_);
       for (int j = 0; j < s_; ++j) qnext_ += c[j] * past(j);
     }
-    out.q = qnext_;
+    Eigen::Map<JointVector>(q_next, n_) = qnext_;
     stepped_ = true;
     if (!guard_step(qk)) return status_;
     head_ = head_ + 1 == s_ ? 0 : head_ + 1;
@@ -106,11 +111,11 @@ class Core final : public StepCore {
     return status_;
   }
 
-  Status evaluate(const Reference& ref, StepOutput& out) override {
+  Status evaluate(const Reference& ref, double* error) override {
     const JointMap qk(history_.col(head_).data(), n_);
     task_rows(qk.data(), ref, e_, v_, J_);
-    write_output(qk, out);
-    out.q = qk;
+    position_ = ws_.position();
+    Eigen::Map<TaskVector>(error, M) = e_;
     if (!guard_error()) return status_;
     factor_and_watch(qk, false);
     return status_;
@@ -128,10 +133,10 @@ class Core final : public StepCore {
     q_at_min_ = q0;
     error_limit2_ = -1.0;
     watch_ = MinEigenvalue<M>();
-    error_.resize(0);
+    e_.setZero();
   }
 
-  Eigen::VectorXd q() const override { return history_.col(head_); }
+  Eigen::Map<const Eigen::VectorXd> q() const override { return {history_.col(head_).data(), n_}; }
 
   double exact_min_singular_value() override {
     if (!std::isfinite(min_eigen_)) return std::numeric_limits<double>::infinity();
@@ -148,12 +153,6 @@ class Core final : public StepCore {
   void task_rows(const double* q, const Reference& ref, TaskVector& e, TaskVector& v, TaskJacobian& J) {
     ws_.update(q, task_->needs_rotation());
     task_->evaluate(ws_, ref, e.data(), v.data(), J.data());
-  }
-
-  void write_output(const JointMap&, StepOutput& out) {
-    out.error = e_;
-    out.position = ws_.position();
-    error_ = e_;
   }
 
   bool fail(Status s, std::string why) {
@@ -318,14 +317,36 @@ Stepper::~Stepper() = default;
 Stepper::Stepper(Stepper&&) noexcept = default;
 Stepper& Stepper::operator=(Stepper&&) noexcept = default;
 
-Status Stepper::step(const StepInput& in, StepOutput& out) { return core_->step(in, nullptr, out); }
+namespace {
+// A StepOutput of other sizes (not from make_output) is resized once.
+void fit(StepOutput& out, int dof, int rows) {
+  if (out.q.size() != dof) out.q.resize(dof);
+  if (out.error.size() != rows) out.error.resize(rows);
+}
+}  // namespace
+
+Status Stepper::step(const StepInput& in, StepOutput& out) {
+  fit(out, core_->robot().dof(), core_->options().task->rows());
+  const Status s = core_->step(in, nullptr, out.q.data(), out.error.data());
+  out.position = core_->position();
+  return s;
+}
 
 Status Stepper::step(const StepInput& in, const Eigen::Ref<const Eigen::VectorXd>& q_measured, StepOutput& out) {
   core_->robot().check_configuration(q_measured, "q_measured");
-  return core_->step(in, q_measured.data(), out);
+  fit(out, core_->robot().dof(), core_->options().task->rows());
+  const Status s = core_->step(in, q_measured.data(), out.q.data(), out.error.data());
+  out.position = core_->position();
+  return s;
 }
 
-Status Stepper::evaluate(const Reference& ref, StepOutput& out) { return core_->evaluate(ref, out); }
+Status Stepper::evaluate(const Reference& ref, StepOutput& out) {
+  fit(out, core_->robot().dof(), core_->options().task->rows());
+  const Status s = core_->evaluate(ref, out.error.data());
+  out.q = core_->q();
+  out.position = core_->position();
+  return s;
+}
 void Stepper::reset(const Eigen::Ref<const Eigen::VectorXd>& q0) { core_->reset(q0); }
 
 StepOutput Stepper::make_output() const {
@@ -341,9 +362,7 @@ const std::string& Stepper::message() const { return core_->message(); }
 Eigen::Index Stepper::steps() const { return core_->steps(); }
 bool Stepper::in_startup() const { return core_->steps() < core_->options().formula.steps() - 1; }
 Eigen::VectorXd Stepper::q() const { return core_->q(); }
-const Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxTaskRows, 1>& Stepper::error() const {
-  return core_->error();
-}
+Eigen::Map<const Eigen::VectorXd> Stepper::error() const { return core_->error(); }
 double Stepper::min_singular_value() const { return core_->exact_min_singular_value(); }
 Eigen::Index Stepper::min_singular_step() const { return core_->min_singular_step(); }
 const PlanOptions& Stepper::options() const { return core_->options(); }

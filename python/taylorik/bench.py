@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from . import _bench, _core, experiments
-from .planner import formula, plan
+from .planner import Stepper, formula, make_options, plan
 
 __all__ = ["speed", "accuracy", "sweep_scaling", "main"]
 
@@ -92,15 +92,18 @@ def speed(sigma: float = 1e-4, numpy_sigma: float = 0.01, repeats: int = 5, prog
     setup = experiments.puma560(sigma=sigma, h=0.2)
     ref = setup.run()
     P, V, q0 = ref.desired, ref.velocity, setup.q0
-    f = formula("taylor")
     steps = len(P) - 1
+    options = {b: make_options(setup.robot, sigma, 0.2, backend=b) for b in ("onepass", "kdl")}
 
-    def core(backend):
-        return _core.plan(setup.robot._core, P, V, q0, f, sigma, 0.2, [0, 1, 2], 0.0, 1e-4, True,
-                          1.0, np.pi, backend)
+    def core(backend, interruptible=False):
+        return _core.plan(setup.robot._core, P, V, None, None, q0, options[backend],
+                          interruptible=interruptible)
 
     runs = {"one-pass backend": lambda: core("onepass"), "KDL backend": lambda: core("kdl"),
-            "hand-written C++ loop": lambda: _bench.handwritten_puma560_plan(P, V, q0, sigma, 0.2)}
+            "hand-written C++ loop": lambda: _bench.handwritten_puma560_plan(P, V, q0, sigma, 0.2),
+            "taylorik 0.1 loop": lambda: _bench.legacy_plan(setup.robot, P, V, q0, sigma, 0.2),
+            "C++ Stepper loop": lambda: _bench.stepper_loop(setup.robot, P, V, q0, options["onepass"]),
+            "polled for Ctrl-C": lambda: core("onepass", interruptible=True)}
     best = {name: float("inf") for name in runs}
     outputs = {}
     for _ in range(repeats):  # interleaved, so that load on the machine hits all alike
@@ -120,9 +123,9 @@ def speed(sigma: float = 1e-4, numpy_sigma: float = 0.01, repeats: int = 5, prog
     t1 = experiments.puma560(sigma=0.001, h=0.2)
     r1 = t1.run()
     t_plan, _ = _best(lambda: t1.run(), repeats)
-    t_loop, _ = _best(lambda: _core.plan(t1.robot._core, r1.desired, r1.velocity, t1.q0, f, 0.001,
-                                         0.2, [0, 1, 2], 0.0, 1e-4, True, 1.0, np.pi, "onepass"),
-                      repeats)
+    o1 = make_options(t1.robot, 0.001, 0.2)
+    t_loop, _ = _best(lambda: _core.plan(t1.robot._core, r1.desired, r1.velocity, None, None, t1.q0,
+                                         o1), repeats)
     agree = {
         "one-pass vs KDL backend, max |dq|": float(np.abs(outputs["one-pass backend"]["q"]
                                                            - outputs["KDL backend"]["q"]).max()),
@@ -130,8 +133,35 @@ def speed(sigma: float = 1e-4, numpy_sigma: float = 0.01, repeats: int = 5, prog
                                                             - outputs["hand-written C++ loop"][0]).max()),
         "one-pass vs numpy (sigma = %g), max |dq|" % numpy_sigma:
             float(np.abs(np_setup.q - q_np).max()),
+        "one-pass vs taylorik 0.1 loop, max |dq|": float(np.abs(outputs["one-pass backend"]["q"]
+                                                              - outputs["taylorik 0.1 loop"][0]).max()),
+        "plan() vs C++ Stepper loop, max |dq| (bit for bit: 0)":
+            float(np.abs(outputs["one-pass backend"]["q"] - outputs["C++ Stepper loop"]).max()),
     }
-    return {"rows": rows, "plan_seconds": t_plan, "loop_seconds": t_loop, "agreement": agree}
+    return {"rows": rows, "plan_seconds": t_plan, "loop_seconds": t_loop, "agreement": agree,
+            "python_step": python_step(setup, P, V, repeats)}
+
+
+def python_step(setup, P, V, repeats: int = 5, steps: int = 20_000) -> dict:
+    """Microseconds per ``Stepper.step`` call from Python on the PUMA560 task
+    (numpy rows as inputs, ``out=`` reusing one array, and a fresh array per call)."""
+    n = min(steps, len(P) - 1)
+    rows_p, rows_v = list(P[:n]), list(V[:n])  # row views made before timing
+    out = np.empty(6)
+    best = {"out=": float("inf"), "new array": float("inf")}
+    for _ in range(repeats):
+        for mode in best:
+            st = Stepper(setup.robot, setup.q0, setup.sigma, 0.2)
+            step = st.step
+            t0 = time.perf_counter()
+            if mode == "out=":
+                for p, v in zip(rows_p, rows_v):
+                    step(p, v, out=out)
+            else:
+                for p, v in zip(rows_p, rows_v):
+                    step(p, v)
+            best[mode] = min(best[mode], (time.perf_counter() - t0) / n * 1e6)
+    return best
 
 
 def sweep_scaling(repeats: int = 3, cases: int = 16) -> dict:
@@ -222,6 +252,14 @@ def main(out: str | Path = "bench", quick: bool = False, progress=print) -> dict
         lines.append(f"{r.name:<26} {r.steps:>8} {r.steps_per_second:>12.4g} {r.ns_per_step:>10.1f}")
     one = by["one-pass backend"]
     lines += ["",
+              f"plan() / taylorik 0.1's loop time per step: "
+              f"{one.ns_per_step / by['taylorik 0.1 loop'].ns_per_step:.3f}",
+              f"C++ Stepper::step loop / plan() time per step: "
+              f"{by['C++ Stepper loop'].ns_per_step / one.ns_per_step:.3f}",
+              f"Ctrl-C polling (every 4096 steps) / unpolled: "
+              f"{by['polled for Ctrl-C'].ns_per_step / one.ns_per_step:.3f}",
+              "Python Stepper.step, PUMA560: " + ", ".join(
+                  f"{v:.2f} us/call ({k})" for k, v in sp["python_step"].items()),
               f"one-pass / hand-written time per step: {one.ns_per_step / by['hand-written C++ loop'].ns_per_step:.2f}",
               f"KDL backend / one-pass:                {by['KDL backend'].ns_per_step / one.ns_per_step:.2f}",
               f"numpy / one-pass:                      {by['numpy implementation'].ns_per_step / one.ns_per_step:.0f}",

@@ -159,7 +159,7 @@ def test_reset_reproduces_the_run(case, startup, panda):
     assert st.steps == 7
     st.reset(run.q0)
     assert st.steps == 0 and st.in_startup and st.status == "ok" and st.message == ""
-    assert st.min_singular_value == np.inf and st.error.size == 0
+    assert st.min_singular_value == np.inf and not st.error.any()  # e is zero before a step
     np.testing.assert_array_equal(st.q, run.q0)
     first = replay(run, st)
     st.reset(run.q0)
@@ -172,9 +172,9 @@ def test_reset_reproduces_the_run(case, startup, panda):
 def test_state_before_and_along_a_run(panda):
     run = make_run("panda-pose", "rk4", panda)
     st = run.stepper()
-    # before the first step: no error yet, q_0, nothing watched
+    # before the first step: a zero error, q_0, nothing watched
     assert st.steps == 0 and st.status == "ok" and st.message == "" and st.in_startup
-    assert st.error.shape == (0,) and st.min_singular_value == np.inf
+    assert st.error.shape == (6,) and not st.error.any() and st.min_singular_value == np.inf
     np.testing.assert_array_equal(st.q, PANDA_Q0)
     for k in range(6):
         q = st.step(*run.args(k), **run.keywords(st, k))

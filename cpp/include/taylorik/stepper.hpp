@@ -78,8 +78,8 @@ class Stepper {
   bool in_startup() const;
   /// The current joints q_k.
   Eigen::VectorXd q() const;
-  /// e_k of the last step or evaluate() (task rows; empty before the first).
-  const Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxTaskRows, 1>& error() const;
+  /// e_k of the last step or evaluate() (task rows; zero before the first).
+  Eigen::Map<const Eigen::VectorXd> error() const;
   /// Smallest singular value of the task Jacobian met so far (m/rad; exact,
   /// by an SVD at the step of the smallest watched eigenvalue), and its step.
   double min_singular_value() const;
