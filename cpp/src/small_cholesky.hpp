@@ -6,6 +6,15 @@
 #include <cmath>
 #include <limits>
 
+// GCC keeps compute() and solve() out of line inside the large step function
+// (perf: 11% of a PUMA560 step in the two calls); forced inline they fuse
+// with the fixed-size code around them.
+#if defined(__GNUC__)
+#define TAYLORIK_INLINE inline __attribute__((always_inline))
+#else
+#define TAYLORIK_INLINE inline
+#endif
+
 namespace taylorik {
 
 /// A = L Lᵀ for a symmetric positive definite M×M A, M ≤ 6, fully unrolled.
@@ -24,7 +33,7 @@ class SmallCholesky {
 
   /// Factor A (only its lower triangle is read). ok() is false when a pivot
   /// is not > 0, i.e. A is not numerically positive definite.
-  void compute(const Matrix& A) {
+  TAYLORIK_INLINE void compute(const Matrix& A) {
     ok_ = true;
     for (int j = 0; j < M; ++j) {
       double d = A(j, j);
@@ -67,7 +76,7 @@ class SmallCholesky {
   }
 
   /// x = A⁻¹ b by forward and back substitution.
-  Vector solve(const Vector& b) const {
+  TAYLORIK_INLINE Vector solve(const Vector& b) const {
     Vector y;
     for (int i = 0; i < M; ++i) {
       double s = b(i);

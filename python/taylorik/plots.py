@@ -9,7 +9,7 @@ from matplotlib.figure import Figure
 from .result import Result
 from .robot import Robot
 
-__all__ = ["motion", "error", "figure", "convergence"]
+__all__ = ["motion", "error", "figure", "convergence", "pose_convergence"]
 
 DESIRED = dict(color="tab:red", lw=1.6, ls="--", label="desired path")
 ACTUAL = dict(color="tab:blue", lw=1.0, label="actual path")
@@ -126,6 +126,28 @@ def convergence(studies, title: str = "") -> Figure:
     ax.set_ylabel("maximum error (m)")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(loc="best", fontsize="small")
+    if title:
+        ax.set_title(title)
+    return fig
+
+
+def pose_convergence(studies, title: str = "") -> Figure:
+    """Position (m) and orientation (rad) maximum errors of pose tasks against
+    σ, log-log, with a σ⁴ reference line. ``studies``: PoseConvergence objects."""
+    fig = Figure(figsize=(6.5, 5), layout="constrained")
+    ax = fig.add_subplot()
+    for st, marker in zip(studies, "osD^"):
+        ax.loglog(st.sigmas, st.position_errors, marker=marker, lw=1.2,
+                  label=f"{st.label}: position, m (slope {st.position_slope:.2f})")
+        ax.loglog(st.sigmas, st.orientation_errors, marker=marker, lw=1.2, ls="-.",
+                  label=f"{st.label}: orientation, rad (slope {st.orientation_slope:.2f})")
+    s = np.array([min(st.sigmas.min() for st in studies), max(st.sigmas.max() for st in studies)])
+    anchor = 4 * max(st.position_errors.max() for st in studies)
+    ax.loglog(s, anchor * (s / s[-1]) ** 4, color="grey", ls="--", lw=1, label=r"$\propto\sigma^4$")
+    ax.set_xlabel(r"$\sigma$ (s)")
+    ax.set_ylabel("maximum error (m or rad)")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(loc="lower right", fontsize="small")
     if title:
         ax.set_title(title)
     return fig

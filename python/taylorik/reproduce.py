@@ -12,6 +12,9 @@ from pathlib import Path
 import numpy as np
 
 from . import __version__, experiments, plots, studies
+from . import paths
+from .planner import PoseTask
+from .robot import load_robot
 
 __all__ = ["reproduce", "FULL_SIGMAS", "QUICK_SIGMAS"]
 
@@ -112,14 +115,27 @@ def reproduce(out: str | Path = "results", quick: bool = False, progress=print) 
             for s, e, u in zip(c.sigmas, c.max_errors, c.used):
                 w.writerow([arm, scheme, c.h, f"{s:.8g}", f"{e:.6e}", int(u)])
 
+    # Pose tasks (beyond the paper): the Panda holds the tool's orientation
+    pose = {}
+    panda = load_robot("panda")
+    for key, task in (("pose", PoseTask()), ("free_z", PoseTask(free_axis="z"))):
+        pose[key] = studies.pose_convergence(panda, paths.astroid(a=0.1),
+                                             experiments.PANDA_Q0, task, h=0.3,
+                                             label=f"Panda, {task.name}")
+        c = pose[key]
+        say(f"[pose] {c.label}: position slope {c.position_slope:.3f}, orientation slope "
+            f"{c.orientation_slope:.3f}")
+    _save(plots.pose_convergence(list(pose.values()), "Pose tasks, Panda, astroid a = 0.1 m, "
+                                 "Taylor, h = 0.3"), out / "pose_panda.png")
+
     elapsed = time.perf_counter() - started
-    _write_report(out / "report.md", rows, table, conv, quick, elapsed)
+    _write_report(out / "report.md", rows, table, conv, quick, elapsed, pose)
     _print_summary(rows, table, conv, say)
     say(f"wrote {out}/report.md, figures and tables in {elapsed:.1f} s")
     return {"figures": rows, "table1": table, "convergence": conv, "elapsed": elapsed}
 
 
-def _write_report(path: Path, rows, table, conv, quick: bool, elapsed: float) -> None:
+def _write_report(path: Path, rows, table, conv, quick: bool, elapsed: float, pose=None) -> None:
     L = []
     L.append("# taylorik: reproduction of the paper\n")
     L.append("*Design of High-Precision Motion Planning and Optimization Strategies Based on "
@@ -166,6 +182,21 @@ def _write_report(path: Path, rows, table, conv, quick: bool, elapsed: float) ->
         L.append(f"| {arm} | {scheme} | {c.h:g} | {c.sigmas.max():g} … {c.sigmas.min():.3g} | "
                  f"{c.slope:.3f} | {c.order} | {left or 'none'} | "
                  f"[convergence_{arm}.png](convergence_{arm}.png) |")
+    if pose:
+        L.append("\n## Pose tasks (beyond the paper)\n")
+        L.append("Panda from q0 = Franka's ready pose, astroid a = 0.1 m in the base x-y plane, "
+                 "the tool's orientation at q0 held (`PoseTask()`, 6 rows) or only its z axis's "
+                 "direction (`PoseTask(free_axis='z')`, 5 rows), Taylor, h = 0.3. Both errors "
+                 "should fall as σ⁴.\n")
+        L.append("| task | σ (s) | position error (m) | orientation error (rad) | slopes (position, "
+                 "orientation) | figure |")
+        L.append("|---|---|---|---|---|---|")
+        for c in pose.values():
+            sig = " / ".join(f"{s:g}" for s in c.sigmas)
+            pe = " / ".join(f"{e:.3e}" for e in c.position_errors)
+            oe = " / ".join(f"{e:.3e}" for e in c.orientation_errors)
+            L.append(f"| {c.label} | {sig} | {pe} | {oe} | {c.position_slope:.3f}, "
+                     f"{c.orientation_slope:.3f} | [pose_panda.png](pose_panda.png) |")
     L.append("\nRaw numbers: `table1.csv`, `convergence.csv`; every run of the figures as "
              "`<case>.npz` (load with `taylorik.Result.load`).\n")
     path.write_text("\n".join(L) + "\n")

@@ -9,7 +9,8 @@ import numpy as np
 from .errors import InvalidInputError
 from .planner import formula, plan
 
-__all__ = ["Convergence", "convergence", "DEFAULT_SIGMAS"]
+__all__ = ["Convergence", "convergence", "DEFAULT_SIGMAS", "PoseConvergence", "pose_convergence",
+           "POSE_SIGMAS"]
 
 #: σ grid (s): halvings from 0.02 s, small enough to be in the asymptotic range
 #: and large enough that Taylor's error stays above the rounding floor.
@@ -88,3 +89,35 @@ def convergence(robot, path, q0, sigmas=DEFAULT_SIGMAS, h: float = 0.15, scheme=
         slope = intercept = float("nan")
     return Convergence(label or f.name, f.name, float(h), sigmas, errors, used, float(slope),
                        float(intercept), f.order, floor)
+
+
+#: σ grid (s) of the pose-task study: the range over which the issue asks for slope 4.
+POSE_SIGMAS = (0.02, 0.01, 0.005)
+
+
+@dataclass(frozen=True)
+class PoseConvergence:
+    """Position (m) and orientation (rad) maximum errors of a pose task over
+    ``sigmas`` (s), with their fitted log-log slopes."""
+
+    label: str
+    sigmas: np.ndarray
+    position_errors: np.ndarray
+    orientation_errors: np.ndarray
+    position_slope: float
+    orientation_slope: float
+
+
+def pose_convergence(robot, path, q0, task, sigmas=POSE_SIGMAS, h: float = 0.3, scheme="taylor",
+                     label: str = "", **options) -> PoseConvergence:
+    """Run ``plan(task=task)`` at every σ and fit both errors' slopes (all
+    points: the grid is meant to stay above the rounding floor)."""
+    sigmas = np.array(sorted((float(s) for s in sigmas), reverse=True))
+    pos, rot = [], []
+    for s in sigmas:
+        res = plan(robot, path, q0, sigma=s, h=h, scheme=scheme, task=task, **options)
+        pos.append(res.max_error)
+        rot.append(res.max_orientation_error)
+    pos, rot = np.array(pos), np.array(rot)
+    slope = lambda e: float(np.polyfit(np.log10(sigmas), np.log10(e), 1)[0])  # noqa: E731
+    return PoseConvergence(label or task.name, sigmas, pos, rot, slope(pos), slope(rot))

@@ -29,6 +29,12 @@ void PositionTask::evaluate(const Workspace& ws, const Reference& ref, double* e
   const int m = rows(), n = ws.robot().dof();
   const Eigen::Vector3d& p = ws.position();
   const auto linear = ws.linear();
+  if (m == 3 && axes_[0] == 0 && axes_[1] == 1 && axes_[2] == 2) {  // x, y, z: whole blocks
+    Eigen::Map<Eigen::Vector3d>{e} = p - ref.p;
+    Eigen::Map<Eigen::Vector3d>{v} = ref.pdot;
+    Eigen::Map<Eigen::Matrix<double, 3, Eigen::Dynamic>>(J, 3, n) = linear;
+    return;
+  }
   for (int i = 0; i < m; ++i) {
     e[i] = p(axes_[i]) - ref.p(i);
     v[i] = ref.pdot(i);
