@@ -8,6 +8,7 @@ add_executable(taylorik_tests
   test_min_eigenvalue.cpp
   test_planner.cpp
   test_seven_dof.cpp
+  test_stepper.cpp
   test_tasks.cpp
   test_urdf.cpp)
 find_package(Threads REQUIRED)
