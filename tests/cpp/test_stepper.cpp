@@ -461,6 +461,49 @@ TEST_P(StepperRun, ResetReproducesTheFirstRun) {
   expect_identical(first, again);
 }
 
+TEST_P(StepperRun, MinSingularValueIsThatOfTheTaskJacobianMet) {
+  // min_singular_value(): "smallest singular value of the task Jacobian met
+  // so far (exact, by an SVD at the step of the smallest watched eigenvalue)".
+  // The task Jacobian at step k is the one the step used: J(q_k; reference_k)
+  // (for an orientation task it depends on R_d: J_l⁻¹(e_R) J_ω, or the rows
+  // (u × b_i)ᵀ J_ω). Recomputed here by SVD at every sample, its minimum must
+  // be the reported value: the same SVD of the same matrix at the reported
+  // step, and the watch picks that step by λ_min(J Jᵀ) to ~100 ε·tr(J Jᵀ),
+  // i.e. σ_min to ~100·2.2e-16·5/(2·0.1) ≈ 1e-12 (tr ≲ 5, σ_min ≳ 0.1 here).
+  const RunCase& c = GetParam();
+  const Robot r = c.robot();
+  const Samples smp = c.samples(r);
+  const PlanOptions o = c.options();
+  Stepper s(r, c.q0(), o);
+  const Trace run = step_through(s, smp, c.pose);
+  taylorik::Workspace ws(r);
+  auto sigma_min = [&](Eigen::Index k) {
+    const Eigen::VectorXd q = run.q.row(k).transpose();
+    ws.update(q.data(), o.task->needs_rotation());
+    Eigen::VectorXd e(o.task->rows()), v(o.task->rows());
+    Eigen::MatrixXd J(o.task->rows(), r.dof());
+    o.task->evaluate(ws, reference(smp, k, c.pose), e.data(), v.data(), J.data());
+    return Eigen::JacobiSVD<Eigen::MatrixXd>(J).singularValues().minCoeff();
+  };
+  double lowest = std::numeric_limits<double>::infinity();
+  Eigen::Index at = -1;
+  for (Eigen::Index k = 0; k < smp.rows(); ++k) {
+    const double v = sigma_min(k);
+    if (v < lowest) {
+      lowest = v;
+      at = k;
+    }
+  }
+  const double reported = s.min_singular_value();
+  EXPECT_NEAR(reported, sigma_min(s.min_singular_step()), 1e-12)
+      << "at the reported step " << s.min_singular_step();
+  EXPECT_NEAR(reported, lowest, 1e-12) << "lowest at step " << at << ", reported step " << s.min_singular_step();
+  std::printf("[ info     ] %s: reported min singular value %.6g at step %ld; SVD of the task Jacobian there "
+              "%.6g, lowest over the run %.6g at step %ld\n",
+              c.label.c_str(), reported, long(s.min_singular_step()), sigma_min(s.min_singular_step()), lowest,
+              long(at));
+}
+
 TEST_P(StepperRun, OnlyTheRk4StartupReadsNext) {
   // StepInput::next is "read only by the rk4 start-up": poisoned (NaN) during
   // the start-up, an rk4 run must notice and an Euler run must not.
@@ -490,6 +533,56 @@ INSTANTIATE_TEST_SUITE_P(Astroid, StepperRun,
                                            RunCase{"panda_PoseTask_free_x_euler", true, Startup::euler, "x"},
                                            RunCase{"panda_PoseTask_free_z_euler", true, Startup::euler, "z"}),
                          [](const ::testing::TestParamInfo<RunCase>& info) { return info.param.label; });
+
+TEST(StepperSingularValue, FreeToolAxisAlongABaseAxisIsNotReportedSingular) {
+  // The panda in its ready pose but q7 = π/2: the tool x axis is −y of the
+  // base. PoseTask("x") holds it with the rows (u × b_i)ᵀ J_ω, b_1, b_2 the
+  // desired frame's y and z axes, here R_d = R(q0): b_1 = −x, b_2 = −z of the
+  // base, so u × b_i = −z, x and the task Jacobian is far from singular. Were
+  // it formed with R_d = I instead, b_1 = y ∥ u and row 3 would vanish.
+  const Robot r = panda();
+  Eigen::VectorXd q0 = panda_ready();
+  q0(6) = M_PI / 2;
+  const Eigen::Matrix4d T0 = r.pose(q0);
+  ASSERT_LT((T0.block<3, 1>(0, 0) - Eigen::Vector3d(0, -1, 0)).norm(), 1e-12);  // tool x = −y
+  PlanOptions o;
+  o.sigma = 0.01;
+  o.h = 0.2;
+  o.task = std::make_shared<PoseTask>("x");
+  Reference ref;
+  ref.p = T0.topRightCorner<3, 1>();
+  ref.R = T0.topLeftCorner<3, 3>();
+  // the task Jacobian the step uses, and its smallest singular value
+  taylorik::Workspace ws(r);
+  ws.update(q0.data(), true);
+  Eigen::VectorXd e(5), v(5);
+  Eigen::MatrixXd J(5, 7);
+  o.task->evaluate(ws, ref, e.data(), v.data(), J.data());
+  const double truth = Eigen::JacobiSVD<Eigen::MatrixXd>(J).singularValues().minCoeff();
+  ASSERT_GT(truth, 0.1);
+  // Stepper: evaluate() watches q_0; the reported minimum is an SVD of the same J
+  // (1e-12: the same SVD of the same matrix, to rounding).
+  Stepper s(r, q0, o);
+  StepOutput out = s.make_output();
+  ASSERT_EQ(s.evaluate(ref, out), Status::ok) << s.message();
+  EXPECT_NEAR(s.min_singular_value(), truth, 1e-12) << "Stepper::min_singular_value()";
+  // plan(): the tip held still at q0's pose for 10 samples
+  const Eigen::Index rows = 11;
+  RowMatrix p(rows, 3), pdot = RowMatrix::Zero(rows, 3), R(rows, 9), omega = RowMatrix::Zero(rows, 3);
+  const Eigen::Matrix<double, 3, 3, Eigen::RowMajor> Rrow = ref.R;
+  for (Eigen::Index k = 0; k < rows; ++k) {
+    p.row(k) = ref.p.transpose();
+    R.row(k) = Eigen::Map<const Eigen::Matrix<double, 1, 9>>(Rrow.data());
+  }
+  const PlanResult res = taylorik::plan(r, p, pdot, R, omega, q0, o);
+  EXPECT_NEAR(res.min_singular_value, truth, 1e-12) << "PlanResult::min_singular_value";
+  // for the diagnosis: the same J formed with a default Reference (R_d = I)
+  o.task->evaluate(ws, Reference(), e.data(), v.data(), J.data());
+  const double with_identity = Eigen::JacobiSVD<Eigen::MatrixXd>(J).singularValues().minCoeff();
+  std::printf("[ info     ] smallest singular value of PoseTask('x')'s Jacobian %.6g (%.6g with R_d = I); "
+              "Stepper reports %.6g, plan() %.6g\n",
+              truth, with_identity, s.min_singular_value(), res.min_singular_value);
+}
 
 // ---- failures ----
 
@@ -687,5 +780,10 @@ INSTANTIATE_TEST_SUITE_P(
                                 Backend::onepass},
                       AllocCase{"panda_PoseTask_full_closed_loop", true, Startup::euler, true, Backend::onepass},
                       AllocCase{"puma560_PositionTask_xyz_kdl", false, Startup::euler, false, Backend::kdl},
-                      AllocCase{"panda_PoseTask_full_kdl", true, Startup::euler, false, Backend::kdl}),
+                      AllocCase{"panda_PoseTask_full_kdl", true, Startup::euler, false, Backend::kdl},
+                      // The puma560's smallest singular value on this path is 0.146 (at t = 5 s):
+                      // with singular_threshold = 0.1 the run carries on (0.146 > 0.1) but every
+                      // step with σ_min < 2·0.1 takes the exact-SVD branch.
+                      AllocCase{"puma560_PositionTask_xyz_near_threshold", false, Startup::euler, false,
+                                Backend::onepass, 0.1}),
     [](const ::testing::TestParamInfo<AllocCase>& info) { return info.param.label; });
