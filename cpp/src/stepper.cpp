@@ -70,6 +70,9 @@ class Core final : public StepCore {
         s_(o.formula.steps()),
         J_(M, n_),
         Js_(M, n_),
+        J_at_min_(M, n_),
+        Jd_(M, n_),
+        svd_(M, n_),
         history_(n_, s_),
         qnext_(n_) {
     e_.setZero();
@@ -131,6 +134,7 @@ class Core final : public StepCore {
     min_eigen_ = std::numeric_limits<double>::infinity();
     min_step_ = 0;
     q_at_min_ = q0;
+    J_at_min_.setZero();
     error_limit2_ = -1.0;
     watch_ = MinEigenvalue<M>();
     e_.setZero();
@@ -140,8 +144,7 @@ class Core final : public StepCore {
 
   double exact_min_singular_value() override {
     if (!std::isfinite(min_eigen_)) return std::numeric_limits<double>::infinity();
-    task_rows(q_at_min_.data(), Reference(), es_, vs_, Js_);  // J does not depend on the reference
-    return exact_singular_value(Js_);
+    return exact_singular_value(J_at_min_);  // the J the step used (it depends on R_d for pose tasks)
   }
 
  private:
@@ -204,6 +207,7 @@ class Core final : public StepCore {
         min_eigen_ = lmin;
         min_step_ = k_;
         q_at_min_ = qk;
+        J_at_min_ = J_;
       }
       // Near the threshold the decision is taken on the exact value ("near":
       // within twice the threshold plus the eigenvalue's noise, ~1e-8·σ_max).
@@ -228,12 +232,14 @@ class Core final : public StepCore {
 
   // The exact smallest singular value of a task Jacobian, by SVD: the
   // eigenvalue of J Jᵀ carries an absolute error of about ε·σ_max², which is
-  // noise for σ_min below √ε·σ_max. Dynamic-size: called rarely, and one SVD
-  // instantiation instead of one per size keeps the compile time sane.
-  double exact_singular_value(const TaskJacobian& Jq) const {
+  // noise for σ_min below √ε·σ_max. Dynamic-size (called rarely, and one SVD
+  // instantiation instead of one per size keeps the compile time sane), on
+  // storage sized at construction: no allocation in a step.
+  double exact_singular_value(const TaskJacobian& Jq) {
     if (n_ < M) return 0.0;
-    const Eigen::MatrixXd Jd = Jq;
-    return Eigen::JacobiSVD<Eigen::MatrixXd>(Jd).singularValues().minCoeff();
+    Jd_ = Jq;
+    svd_.compute(Jd_);
+    return svd_.singularValues().minCoeff();
   }
 
   // rk4 start-up: Eq. 4, q̇ = J⁺(q)(v − μ e) with Eq. 9's gain μ = h/σ, by the
@@ -259,7 +265,9 @@ class Core final : public StepCore {
   }
 
   const int n_, s_;
-  TaskJacobian J_, Js_;
+  TaskJacobian J_, Js_, J_at_min_;
+  Eigen::MatrixXd Jd_;
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd_;
   TaskMatrix A_;
   TaskVector e_, v_, es_, vs_;
   SmallCholesky<M> chol_, chol_s_;
