@@ -22,6 +22,7 @@ py::dict to_dict(PlanResult&& r) {
   d["q"] = py::cast(std::move(r.q));
   d["actual"] = py::cast(std::move(r.actual));
   d["error"] = py::cast(std::move(r.error));
+  d["qdot"] = py::cast(std::move(r.qdot));
   d["min_singular_value"] = r.min_singular_value;
   d["min_singular_step"] = r.min_singular_step;
   return d;
@@ -340,6 +341,8 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("in_startup", [](const PyStepper& s) { return s.stepper.in_startup(); })
       .def_property_readonly("q", [](const PyStepper& s) { return s.stepper.q(); })
       .def_property_readonly("position", [](const PyStepper& s) { return Eigen::Vector3d(s.out.position); })
+      .def_property_readonly("qdot", [](const PyStepper& s) { return Eigen::VectorXd(s.out.qdot); },
+                             "q̇_k of the last step: J⁺(v_k − (h/σ) e_k) (rad/s or m/s)")
       .def_property_readonly("min_singular_value", [](const PyStepper& s) { return s.stepper.min_singular_value(); })
       .def_property_readonly("min_singular_time", [](const PyStepper& s) {
         return double(s.stepper.min_singular_step()) * s.stepper.options().sigma;

@@ -98,6 +98,7 @@ PlanResult run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P, const E
   r.q.resize(N + 1, robot.dof());
   r.actual.resize(N + 1, p);
   r.error.resize(N + 1, m);
+  r.qdot.resize(N + 1, robot.dof());
   r.q.row(0) = q0.transpose();
 
   auto load = [&](Eigen::Index k, Reference& ref) {
@@ -119,6 +120,7 @@ PlanResult run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P, const E
     partial.q = r.q.topRows(k + 1);
     partial.actual = r.actual.topRows(k + 1);
     partial.error = r.error.topRows(k + 1);
+    partial.qdot = r.qdot.topRows(k + 1);  // a failed row's is NaN
     partial.min_singular_value = core->exact_min_singular_value();
     partial.min_singular_step = core->min_singular_step();
     return partial;
@@ -142,6 +144,8 @@ PlanResult run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P, const E
     }
   };
   auto failed = [&](Eigen::Index k) {
+    if (!core->stepped()) r.qdot.row(k).setConstant(std::numeric_limits<double>::quiet_NaN());
+    if (core->stepped()) r.qdot.row(k + 1).setConstant(std::numeric_limits<double>::quiet_NaN());
     if (core->status() == Status::singular) {
       throw SingularityError(core->message(), k, double(k) * o.sigma, r.q.row(k).transpose(),
                              core->singular_value(), head(k));
@@ -159,7 +163,8 @@ PlanResult run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P, const E
   for (Eigen::Index k = 0; k < N; ++k) {
     const bool lookahead = rk4 && k < s - 1;  // the rk4 start-up reads the next sample
     if (lookahead) load(k + 1, in.next);
-    const Status status = core->step(in, nullptr, r.q.row(k + 1).data(), r.error.row(k).data());
+    const Status status =
+        core->step(in, nullptr, r.q.row(k + 1).data(), r.error.row(k).data(), r.qdot.row(k).data());
     record(k);
     if (status != Status::ok) failed(k);
     if (interrupt && k % kInterruptInterval == 0 && k > 0 && interrupt()) {
@@ -174,7 +179,7 @@ PlanResult run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P, const E
     }
   }
   // The last sample: its error and the watch, no step from it.
-  const Status last = core->evaluate(in.now, r.error.row(N).data());
+  const Status last = core->evaluate(in.now, r.error.row(N).data(), r.qdot.row(N).data());
   record(N);
   if (last != Status::ok) throw DivergenceError(core->message(), N, head(N));
   r.min_singular_value = core->exact_min_singular_value();
@@ -185,7 +190,7 @@ PlanResult run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P, const E
 }  // namespace
 
 double plan_result_bytes(Eigen::Index rows, int dof, int p, int m) {
-  return double(rows) * double(dof + p + m) * double(sizeof(double));
+  return double(rows) * double(2 * dof + p + m) * double(sizeof(double));
 }
 
 PlanResult plan(const Robot& robot, const Eigen::Ref<const RowMatrix>& desired,

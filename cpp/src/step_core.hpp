@@ -16,12 +16,14 @@ class StepCore {
  public:
   StepCore(const Robot& robot, const PlanOptions& o);
   virtual ~StepCore() = default;
-  /// One step from q_k, writing q_{k+1} (dof values) and e_k (rows values)
-  /// straight into the caller's storage: plan() passes its result rows.
+  /// One step from q_k, writing q_{k+1} (dof values), e_k (rows values) and,
+  /// unless nullptr, q̇_k (dof values) straight into the caller's storage:
+  /// plan() passes its result rows.
   /// \param[in] q_measured dof values replacing q_k, or nullptr
-  virtual Status step(const StepInput& in, const double* q_measured, double* q_next, double* error) = 0;
-  /// e_k at q_k without stepping (q_next untouched).
-  virtual Status evaluate(const Reference& ref, double* error) = 0;
+  virtual Status step(const StepInput& in, const double* q_measured, double* q_next, double* error,
+                      double* qdot) = 0;
+  /// e_k (and q̇_k unless nullptr) at q_k without stepping.
+  virtual Status evaluate(const Reference& ref, double* error, double* qdot) = 0;
   virtual void reset(const Eigen::Ref<const Eigen::VectorXd>& q0) = 0;
   /// The current joints q_k.
   virtual Eigen::Map<const Eigen::VectorXd> q() const = 0;

@@ -80,7 +80,8 @@ class Core final : public StepCore {
     rows_ = M;
   }
 
-  Status step(const StepInput& in, const double* q_measured, double* q_next, double* error) override {
+  Status step(const StepInput& in, const double* q_measured, double* q_next, double* error,
+              double* qdot) override {
     if (status_ != Status::ok) {
       throw InvalidArgument("step() after a failed step (" + message_ + "): call reset(q0) first");
     }
@@ -106,6 +107,8 @@ class Core final : public StepCore {
       for (int j = 0; j < s_; ++j) qnext_ += c[j] * past(j);
     }
     Eigen::Map<JointVector>(q_next, n_) = qnext_;
+    // The scheme's own joint velocity at q_k: Eq. 4, q̇_k = J⁺(v_k − (h/σ) e_k).
+    if (qdot) Eigen::Map<JointVector>(qdot, n_).noalias() = J_.transpose() * chol_.solve(v_ - (o_.h / o_.sigma) * e_);
     stepped_ = true;
     if (!guard_step(qk)) return status_;
     head_ = head_ + 1 == s_ ? 0 : head_ + 1;
@@ -114,13 +117,15 @@ class Core final : public StepCore {
     return status_;
   }
 
-  Status evaluate(const Reference& ref, double* error) override {
+  Status evaluate(const Reference& ref, double* error, double* qdot) override {
     const JointMap qk(history_.col(head_).data(), n_);
     task_rows(qk.data(), ref, e_, v_, J_);
     position_ = ws_.position();
     Eigen::Map<TaskVector>(error, M) = e_;
+    if (qdot) Eigen::Map<JointVector>(qdot, n_).setConstant(std::numeric_limits<double>::quiet_NaN());
     if (!guard_error()) return status_;
     factor_and_watch(qk, false);
+    if (qdot) Eigen::Map<JointVector>(qdot, n_).noalias() = J_.transpose() * chol_.solve(v_ - (o_.h / o_.sigma) * e_);
     return status_;
   }
 
@@ -329,13 +334,14 @@ namespace {
 // A StepOutput of other sizes (not from make_output) is resized once.
 void fit(StepOutput& out, int dof, int rows) {
   if (out.q.size() != dof) out.q.resize(dof);
+  if (out.qdot.size() != dof) out.qdot.resize(dof);
   if (out.error.size() != rows) out.error.resize(rows);
 }
 }  // namespace
 
 Status Stepper::step(const StepInput& in, StepOutput& out) {
   fit(out, core_->robot().dof(), core_->options().task->rows());
-  const Status s = core_->step(in, nullptr, out.q.data(), out.error.data());
+  const Status s = core_->step(in, nullptr, out.q.data(), out.error.data(), out.qdot.data());
   out.position = core_->position();
   return s;
 }
@@ -343,14 +349,14 @@ Status Stepper::step(const StepInput& in, StepOutput& out) {
 Status Stepper::step(const StepInput& in, const Eigen::Ref<const Eigen::VectorXd>& q_measured, StepOutput& out) {
   core_->robot().check_configuration(q_measured, "q_measured");
   fit(out, core_->robot().dof(), core_->options().task->rows());
-  const Status s = core_->step(in, q_measured.data(), out.q.data(), out.error.data());
+  const Status s = core_->step(in, q_measured.data(), out.q.data(), out.error.data(), out.qdot.data());
   out.position = core_->position();
   return s;
 }
 
 Status Stepper::evaluate(const Reference& ref, StepOutput& out) {
   fit(out, core_->robot().dof(), core_->options().task->rows());
-  const Status s = core_->evaluate(ref, out.error.data());
+  const Status s = core_->evaluate(ref, out.error.data(), out.qdot.data());
   out.q = core_->q();
   out.position = core_->position();
   return s;
@@ -360,6 +366,7 @@ void Stepper::reset(const Eigen::Ref<const Eigen::VectorXd>& q0) { core_->reset(
 StepOutput Stepper::make_output() const {
   StepOutput out;
   out.q = Eigen::VectorXd::Zero(core_->robot().dof());
+  out.qdot = Eigen::VectorXd::Zero(core_->robot().dof());
   out.error = Eigen::VectorXd::Zero(core_->options().task->rows());
   out.position.setZero();
   return out;

@@ -90,10 +90,10 @@ def _available_bytes() -> float:
 
 #: Peak bytes per sample of plan(), in doubles: t and the error norm (2), the
 #: path's positions and velocities with their anchored and task-axis copies
-#: (4 × 3 + 2m), the core's q, actual and error (dof + 2m), and the path
-#: evaluation's temporaries (about 5). PUMA560, 3 axes: 37 doubles, 296 B.
+#: (4 × 3 + 2m), the core's q, q̇, actual and error (2 dof + 2m), and the path
+#: evaluation's temporaries (about 5). PUMA560, 3 axes: 43 doubles, 344 B.
 def _peak_doubles_per_sample(dof: int, m: int) -> int:
-    return 2 + 12 + 2 * m + dof + 2 * m + 5  # m: task rows (an upper bound for pose tasks)
+    return 2 + 12 + 2 * m + 2 * dof + 2 * m + 5  # m: task rows (an upper bound for pose tasks)
 
 
 def _check_memory(rows: float, dof: int, m: int, what: str) -> None:
@@ -221,7 +221,7 @@ def plan_samples(robot: Robot, desired, velocity, q0, sigma: float, h: float = 0
             min_singular_value=float(arrays["min_singular_value"]),
             min_singular_time=float(arrays["min_singular_step"]) * o.sigma,
             lower=robot.lower, upper=robot.upper, task=task.name,
-            orientation_rows=task.rows - p)
+            orientation_rows=task.rows - p, qdot=arrays["qdot"])
 
     try:
         arrays = _core.plan(robot._core, desired, velocity, rotation, omega, q0, o,

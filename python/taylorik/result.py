@@ -69,6 +69,7 @@ FILE_FIELDS = {
     "upper": ("real", ("dof",)),
     "task": ("text", ()),
     "orientation_rows": ("int", ()),
+    "qdot": ("real", ("N+1", "dof")),
 }
 _SMALLEST = {"N+1": 1, "m": 1}  # a result has at least row 0 and one task axis
 _KINDS = {"real": "fiu", "int": "iu", "text": "U"}  # numpy dtype kinds each accepts
@@ -142,6 +143,8 @@ class Result:
       orientation (rad: a PoseTask's rotation vector, or for a free-axis task the
       sines of the tool axis's tilt), and ``max_orientation_error`` (rad) their
       largest angle (None for position tasks);
+    - ``qdot`` (N+1, dof): the scheme's own joint velocity at each sample,
+      q̇_k = J⁺(v_k − (h/σ) e_k) at q_k (Eq. 4; rad/s or m/s; NaN in a failed row);
     - ``min_singular_value`` (m/rad) of the task Jacobian met, at ``min_singular_time`` (s);
     - ``lower``, ``upper`` (dof,): the robot's joint limits, for :attr:`limit_violations`.
     """
@@ -163,6 +166,7 @@ class Result:
     upper: np.ndarray | None = None
     task: str = ""
     orientation_rows: int = 0
+    qdot: np.ndarray | None = None
     error_norm: np.ndarray = field(init=False, repr=False)
     max_error: float = field(init=False)
     max_orientation_error: float | None = field(init=False)
@@ -207,7 +211,7 @@ class Result:
         data = {f.name: getattr(self, f.name) for f in fields(self) if f.init}
         data["axes"] = np.asarray(self.axes, dtype=np.int64)
         data["joint_names"] = np.asarray(self.joint_names, dtype=str)
-        for name in ("lower", "upper"):
+        for name in ("lower", "upper", "qdot"):
             if data[name] is None:
                 del data[name]
         with atomic_write(path) as fh:  # a file object also keeps numpy from appending ".npz"

@@ -66,12 +66,15 @@ TEST_P(BundledArm, JacobianMatchesCentralDifferencesOfPose) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(All, BundledArm, ::testing::Values("planar5", "puma560", "ur5"));
+INSTANTIATE_TEST_SUITE_P(All, BundledArm, ::testing::Values("planar5", "puma560", "ur5"),
+                         [](const ::testing::TestParamInfo<const char*>& info) { return std::string(info.param); });
 
 struct DH {
   const char* arm;
   double a[6], d[6], alpha[6];
 };
+
+void PrintTo(const DH& p, std::ostream* os) { *os << p.arm << " (standard DH)"; }
 
 class StandardDH : public ::testing::TestWithParam<DH> {};
 
@@ -93,7 +96,8 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(DH{"puma560", {0, 0.4318, 0.0203, 0, 0, 0}, {0, 0, 0.15005, 0.4318, 0, 0},
                          {M_PI / 2, 0, -M_PI / 2, M_PI / 2, -M_PI / 2, 0}},
                       DH{"ur5", {0, -0.425, -0.39225, 0, 0, 0}, {0.089159, 0, 0, 0.10915, 0.09465, 0.0823},
-                         {M_PI / 2, 0, 0, M_PI / 2, -M_PI / 2, 0}}));
+                         {M_PI / 2, 0, 0, M_PI / 2, -M_PI / 2, 0}}),
+    [](const ::testing::TestParamInfo<DH>& info) { return std::string(info.param.arm); });
 
 TEST(Kinematics, PlanarArmTipIsTheSumOfLinks) {
   const Robot r = bundled("planar5");
@@ -113,24 +117,46 @@ TEST(Kinematics, PlanarArmTipIsTheSumOfLinks) {
   }
 }
 
-class EveryUrdf : public ::testing::TestWithParam<std::tuple<const char*, const char*, const char*>> {};
+struct Chain {
+  const char *name, *file, *base, *tip;
+};
+
+void PrintTo(const Chain& c, std::ostream* os) { *os << c.name << " (" << c.base << " -> " << c.tip << ")"; }
+
+class EveryUrdf : public ::testing::TestWithParam<Chain> {};
 
 TEST_P(EveryUrdf, OnePassEqualsKdl) {
-  const auto [file, base, tip] = GetParam();
-  const Robot r = Robot::from_urdf_file(file, base, tip);
+  const Chain& c = GetParam();
+  const Robot r = Robot::from_urdf_file(c.file, c.base, c.tip);
   std::mt19937 gen(5);
   for (int trial = 0; trial < 50; ++trial) {
     const Eigen::VectorXd q = random_q(r, gen);
-    // Same products in another order: rounding only, far below 1e-12 for metre-sized arms.
-    EXPECT_LT((r.pose(q, taylorik::Backend::onepass) - r.pose(q, taylorik::Backend::kdl)).cwiseAbs().maxCoeff(), 1e-12);
-    EXPECT_LT((r.jacobian(q, taylorik::Backend::onepass) - r.jacobian(q, taylorik::Backend::kdl)).cwiseAbs().maxCoeff(), 1e-12);
+    // The same products in another order: a few ulps of the positions. 1e-15 m
+    // per metre of chain (the tip's reach at q = 0 bounds the lever arms within
+    // a factor of a few); the public arms below include axes near −z (SO-100,
+    // Kinova) that once cost 1e-10.
+    const double tol = 1e-15 * (2.0 + 2.0 * r.pose(Eigen::VectorXd::Zero(r.dof())).topRightCorner<3, 1>().norm());
+    EXPECT_LE((r.pose(q, taylorik::Backend::onepass) - r.pose(q, taylorik::Backend::kdl)).cwiseAbs().maxCoeff(), tol);
+    EXPECT_LE((r.jacobian(q, taylorik::Backend::onepass) - r.jacobian(q, taylorik::Backend::kdl)).cwiseAbs().maxCoeff(), tol);
   }
 }
 
+#define PUBLIC(file) TAYLORIK_TEST_DATA_DIR "/public/" file
 INSTANTIATE_TEST_SUITE_P(
     All, EveryUrdf,
-    ::testing::Values(std::make_tuple(TAYLORIK_URDF_DIR "/planar5.urdf", "base_link", "tool0"),
-                      std::make_tuple(TAYLORIK_URDF_DIR "/puma560.urdf", "base_link", "tool0"),
-                      std::make_tuple(TAYLORIK_URDF_DIR "/ur5.urdf", "base_link", "tool0"),
-                      std::make_tuple(TAYLORIK_TEST_DATA_DIR "/features.urdf", "world", "tool0"),
-                      std::make_tuple(TAYLORIK_TEST_DATA_DIR "/features.urdf", "l2", "tool0")));
+    ::testing::Values(Chain{"planar5", TAYLORIK_URDF_DIR "/planar5.urdf", "base_link", "tool0"},
+                      Chain{"puma560", TAYLORIK_URDF_DIR "/puma560.urdf", "base_link", "tool0"},
+                      Chain{"ur5", TAYLORIK_URDF_DIR "/ur5.urdf", "base_link", "tool0"},
+                      Chain{"panda", TAYLORIK_URDF_DIR "/panda.urdf", "panda_link0", "panda_link8"},
+                      Chain{"iiwa14", TAYLORIK_URDF_DIR "/iiwa14.urdf", "iiwa_link_0", "iiwa_link_ee"},
+                      Chain{"features", TAYLORIK_TEST_DATA_DIR "/features.urdf", "world", "tool0"},
+                      Chain{"features_from_l2", TAYLORIK_TEST_DATA_DIR "/features.urdf", "l2", "tool0"},
+                      Chain{"public_so100", PUBLIC("so100.urdf"), "base", "jaw"},
+                      Chain{"public_panda", PUBLIC("panda.urdf"), "panda_link0", "panda_link8"},
+                      Chain{"public_iiwa14", PUBLIC("iiwa14.urdf"), "base", "iiwa_link_ee"},
+                      Chain{"public_ur3e", PUBLIC("ur3e.urdf"), "ur_base_link", "ur_tool0"},
+                      Chain{"public_ur10", PUBLIC("ur10.urdf"), "world", "tool0"},
+                      Chain{"public_gen3", PUBLIC("gen3.urdf"), "base_link", "end_effector_link"},
+                      Chain{"public_j2n6s300", PUBLIC("j2n6s300.urdf"), "base", "j2n6s300_end_effector"},
+                      Chain{"public_xarm6", PUBLIC("xarm6.urdf"), "world", "link_tcp"}),
+    [](const ::testing::TestParamInfo<Chain>& info) { return std::string(info.param.name); });

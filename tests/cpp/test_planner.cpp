@@ -19,7 +19,7 @@ Robot planar5() {
   return Robot::from_urdf_file(std::string(TAYLORIK_URDF_DIR) + "/planar5.urdf", "base_link", "tool0");
 }
 
-// DESIGN.md's planar task: tricuspid a = 0.5 m, warp φ = 2π sin²(πt/2T), T = 10 s,
+// docs/experiments.md's planar task: tricuspid a = 0.5 m, warp φ = 2π sin²(πt/2T), T = 10 s,
 // anchored at the tip's start, task axes x, y.
 struct Task {
   RowMatrix p, pdot;
@@ -104,7 +104,7 @@ TEST(Planner, EulerErrorFallsFourfoldWhenSigmaHalves) {
 
 TEST(Planner, PaperMagnitudesOnThePlanarArm) {
   const Robot r = planar5();
-  // The paper leaves path sizes open (DESIGN.md's choices): agreement to a small factor.
+  // The paper leaves path sizes open (docs/experiments.md's choices): agreement to a small factor.
   EXPECT_NEAR(std::log2(max_error(r, "taylor", 0.01) / 4.85427e-7), 0.0, 1.0);  // paper Fig. 2
   EXPECT_NEAR(std::log2(max_error(r, "euler", 0.01) / 8.32672e-4), 0.0, 1.0);   // paper Fig. 1
 }

@@ -22,6 +22,9 @@ struct PlanResult {
   RowMatrix q;       ///< (N+1)×dof joint trajectory, row k at time kσ (rad or m)
   RowMatrix actual;  ///< (N+1)×p tip position f(q_k) on the task's position rows (m)
   RowMatrix error;   ///< (N+1)×m task error e_k (position rows m, orientation rows rad)
+  /// (N+1)×dof the scheme's joint velocity q̇_k = J⁺(v_k − (h/σ) e_k) at q_k
+  /// (rad/s or m/s; the last row at q_N, where no step is taken)
+  RowMatrix qdot;
   /// Smallest singular value of the task Jacobian met (m/rad) and the step it was met at.
   double min_singular_value = std::numeric_limits<double>::infinity();
   Eigen::Index min_singular_step = 0;
@@ -66,7 +69,7 @@ using Interrupt = std::function<bool()>;
 /// solvers), so a stop comes well within 0.1 s at a cost below 0.1%.
 constexpr Eigen::Index kInterruptInterval = 4096;
 
-/// Bytes plan() allocates for its result: (N+1)·(dof + p + m) doubles.
+/// Bytes plan() allocates for its result: (N+1)·(2 dof + p + m) doubles.
 /// \param[in] rows N+1 \param[in] dof joints \param[in] p position rows \param[in] m task rows
 double plan_result_bytes(Eigen::Index rows, int dof, int p, int m);
 

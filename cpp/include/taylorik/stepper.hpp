@@ -27,6 +27,8 @@ struct StepInput {
 /// What a step writes. Sized by the Stepper (Stepper::make_output()).
 struct StepOutput {
   Eigen::VectorXd q;  ///< q_{k+1} (rad or m)
+  /// q̇_k, the scheme's joint velocity at q_k: J⁺(v_k − (h/σ) e_k) (rad/s or m/s)
+  Eigen::VectorXd qdot;
   /// e_k at q_k (the task's rows: position m, orientation rad)
   Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxTaskRows, 1> error;
   Eigen::Vector3d position;  ///< tip position f(q_k) in the base frame (m)
