@@ -29,6 +29,7 @@ find_package(urdfdom REQUIRED)      # ships no version file: ask for none
 add_library(taylorik
   cpp/src/flat_chain.cpp
   cpp/src/formula.cpp
+  cpp/src/objectives/objectives.cpp
   cpp/src/options.cpp
   cpp/src/plan.cpp
   cpp/src/robot.cpp

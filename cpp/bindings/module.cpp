@@ -10,6 +10,10 @@
 #include <cstring>
 #include <optional>
 
+#include "taylorik/objectives/joint_limits.hpp"
+#include "taylorik/objectives/manipulability.hpp"
+#include "taylorik/objectives/obstacles.hpp"
+#include "taylorik/objectives/repetitive_motion.hpp"
 #include "taylorik/taylorik.hpp"
 
 namespace py = pybind11;
@@ -154,7 +158,9 @@ struct PyStepper {
     a["step"] = stepper.steps();
     a["time"] = double(stepper.steps()) * stepper.options().sigma;
     a["q"] = py::cast(stepper.q());
-    const char* cls = stepper.status() == Status::singular ? "SingularityError" : "DivergenceError";
+    const char* cls = stepper.status() == Status::singular ? "SingularityError"
+                      : stepper.status() == Status::limits ? "JointLimitError"
+                                                           : "DivergenceError";
     raise(cls, stepper.message().c_str(), a);
     throw py::error_already_set();
   }
@@ -182,6 +188,11 @@ PYBIND11_MODULE(_core, m) {
       a["value"] = e.value;
       a["partial_arrays"] = to_dict(std::move(e.partial));
       raise("SingularityError", e.what(), a);
+    } catch (JointLimitError& e) {
+      py::dict a;
+      a["step"] = e.step;
+      a["partial_arrays"] = to_dict(std::move(e.partial));
+      raise("JointLimitError", e.what(), a);
     } catch (DivergenceError& e) {
       py::dict a;
       a["step"] = e.step;
@@ -262,6 +273,78 @@ PYBIND11_MODULE(_core, m) {
           },
           [](const py::tuple& s) { return PoseTask(s[0].cast<std::string>()); }));
 
+  namespace ob = taylorik::objectives;
+  py::class_<Objective, std::shared_ptr<Objective>>(m, "Objective")
+      .def_property_readonly("name", &Objective::name)
+      .def("__repr__", &Objective::name);
+  py::class_<ob::RepetitiveMotion, Objective, std::shared_ptr<ob::RepetitiveMotion>>(m, "RepetitiveMotion")
+      .def(py::init<double, std::optional<Eigen::VectorXd>>(), py::arg("gain") = 5.0, py::arg("q_home") = py::none())
+      .def_property_readonly("gain", &ob::RepetitiveMotion::gain)
+      .def_property_readonly("q_home", &ob::RepetitiveMotion::q_home);
+  py::enum_<ob::JointLimits::Infeasible>(m, "Infeasible")
+      .value("stop", ob::JointLimits::Infeasible::stop)
+      .value("relax", ob::JointLimits::Infeasible::relax);
+  py::class_<ob::JointLimits, Objective, std::shared_ptr<ob::JointLimits>>(m, "JointLimits")
+      .def(py::init<double, double, bool, ob::JointLimits::Infeasible>(), py::arg("margin") = 0.2,
+           py::arg("gain") = 20.0, py::arg("hard") = true, py::arg("infeasible") = ob::JointLimits::Infeasible::stop)
+      .def_property_readonly("margin", &ob::JointLimits::margin)
+      .def_property_readonly("gain", &ob::JointLimits::gain)
+      .def_property_readonly("hard", &ob::JointLimits::hard);
+  py::class_<ob::Obstacles, Objective, std::shared_ptr<ob::Obstacles>>(m, "Obstacles")
+      .def(py::init([](const std::vector<std::pair<Eigen::Vector3d, double>>& spheres, double margin, double gain,
+                       double link_radius) {
+             std::vector<ob::Sphere> s;
+             for (const auto& [c, r] : spheres) s.push_back({c, r});
+             return ob::Obstacles(std::move(s), margin, gain, link_radius);
+           }),
+           py::arg("spheres"), py::arg("margin") = 0.05, py::arg("gain") = 1.0, py::arg("link_radius") = 0.0)
+      .def("clearance",
+           [](const ob::Obstacles& o, const py::object& robot, const VectorRef& q) {
+             const auto& r = robot.attr("_core").cast<const Robot&>();
+             r.check_configuration(q, "q");
+             return o.clearance(r, q.data());
+           },
+           py::arg("robot"), py::arg("q"), "Smallest clearance (m) between the links and the spheres at q.")
+      .def("clearances",
+           [](const ob::Obstacles& o, const py::object& robot, const Eigen::Ref<const RowMatrix>& Q) {
+             const auto& r = robot.attr("_core").cast<const Robot&>();
+             if (Q.cols() != r.dof()) throw InvalidArgument("q must have a column per joint");
+             Eigen::VectorXd out(Q.rows());
+             for (Eigen::Index k = 0; k < Q.rows(); ++k) {
+               out(k) = Q.row(k).allFinite() ? o.clearance(r, Q.row(k).data())
+                                             : std::numeric_limits<double>::quiet_NaN();
+             }
+             return out;
+           },
+           py::arg("robot"), py::arg("q"), "The clearance (m) at every row of q.")
+      .def_property_readonly("spheres", [](const ob::Obstacles& o) {
+        py::list out;
+        for (const auto& s : o.spheres()) out.append(py::make_tuple(s.center, s.radius));
+        return out;
+      })
+      .def_property_readonly("margin", &ob::Obstacles::margin)
+      .def_property_readonly("link_radius", &ob::Obstacles::link_radius);
+  py::class_<ob::Manipulability, Objective, std::shared_ptr<ob::Manipulability>>(m, "Manipulability")
+      .def(py::init<double, bool>(), py::arg("gain") = 1.0, py::arg("orientation") = false)
+      .def("value",
+           [](const ob::Manipulability& o, const py::object& robot, const VectorRef& q) {
+             const auto& r = robot.attr("_core").cast<const Robot&>();
+             r.check_configuration(q, "q");
+             return o.value(r, q.data());
+           },
+           py::arg("robot"), py::arg("q"), "√det(J Jᵀ) at q.");
+  py::class_<ob::Custom, Objective, std::shared_ptr<ob::Custom>>(m, "CustomObjective")
+      .def(py::init([](const std::string& name, py::function fn, int dof) {
+             // called with the GIL released (inside plan): take it for the Python call
+             return ob::Custom(name, [fn, dof](const double* q, double t, double* u) {
+               py::gil_scoped_acquire gil;
+               py::array_t<double> qa(dof, q);
+               const py::array_t<double> r = fn(qa, t).cast<py::array_t<double>>();
+               for (int i = 0; i < dof; ++i) u[i] += r.data()[i];
+             });
+           }),
+           py::arg("name"), py::arg("fn"), py::arg("dof"));
+
   py::class_<PlanOptions>(m, "PlanOptions")
       .def(py::init<>())
       .def_readwrite("sigma", &PlanOptions::sigma)
@@ -277,6 +360,16 @@ PYBIND11_MODULE(_core, m) {
       .def_readwrite("max_joint_step", &PlanOptions::max_joint_step)
       .def_readwrite("backend", &PlanOptions::backend)
       .def_readwrite("startup", &PlanOptions::startup)
+      .def_property(
+          "objectives",
+          [](const PlanOptions& o) {
+            std::vector<std::shared_ptr<Objective>> out;
+            for (const auto& p : o.objectives) out.push_back(std::const_pointer_cast<Objective>(p));
+            return out;
+          },
+          [](PlanOptions& o, const std::vector<std::shared_ptr<Objective>>& v) {
+            o.objectives.assign(v.begin(), v.end());
+          })
       .def("validate", &PlanOptions::validate, py::arg("robot"));
 
   m.def(
@@ -334,7 +427,10 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("error", [](const PyStepper& s) { return Eigen::VectorXd(s.stepper.error()); })
       .def_property_readonly("status", [](const PyStepper& s) {
         const Status st = s.stepper.status();
-        return st == Status::ok ? "ok" : st == Status::singular ? "singular" : "diverged";
+        return st == Status::ok         ? "ok"
+               : st == Status::singular ? "singular"
+               : st == Status::limits   ? "limits"
+                                        : "diverged";
       })
       .def_property_readonly("message", [](const PyStepper& s) { return s.stepper.message(); })
       .def_property_readonly("steps", [](const PyStepper& s) { return s.stepper.steps(); })

@@ -168,6 +168,28 @@ void FlatChain::pass(const double* q, Eigen::Vector3d& p, Eigen::Matrix3d* R, do
   }
 }
 
+void FlatChain::joint_frames(const double* q, double* origins, double* axes) const {
+  // Plain and not fused: link models call it once per step, not per row.
+  const int n = dof();
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d o = Eigen::Vector3d::Zero();
+  Eigen::Map<Eigen::Matrix<double, 3, Eigen::Dynamic>> O(origins, 3, n + 2), Z(axes, 3, n);
+  O.col(0) = o;
+  for (int j = 0; j < n; ++j) {
+    const Joint& c = joints_[j];
+    o += R * c.p;
+    R = R * c.R;
+    O.col(j + 1) = o;
+    Z.col(j) = R.col(2);
+    if (c.revolute) {
+      R = R * Eigen::AngleAxisd(q[j], Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    } else {
+      o += q[j] * R.col(2);
+    }
+  }
+  O.col(n + 1) = o + R * tip_p_;
+}
+
 void FlatChain::evaluate(const double* q, Eigen::Vector3d& p, Eigen::Matrix3d& R, double* J) const {
   pass<true>(q, p, &R, J);
 }

@@ -146,6 +146,7 @@ PlanResult run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P, const E
   auto failed = [&](Eigen::Index k) {
     if (!core->stepped()) r.qdot.row(k).setConstant(std::numeric_limits<double>::quiet_NaN());
     if (core->stepped()) r.qdot.row(k + 1).setConstant(std::numeric_limits<double>::quiet_NaN());
+    if (core->status() == Status::limits) throw JointLimitError(core->message(), k, head(k));
     if (core->status() == Status::singular) {
       throw SingularityError(core->message(), k, double(k) * o.sigma, r.q.row(k).transpose(),
                              core->singular_value(), head(k));

@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 
+#include "taylorik/objectives/joint_limits.hpp"
 #include "taylorik/stepper.hpp"
 #include "taylorik/workspace.hpp"
 
@@ -51,6 +52,8 @@ class StepCore {
   std::shared_ptr<const Task> task_;
   Workspace ws_;
   const double lambda2_, threshold2_;
+  const objectives::JointLimits* limits_ = nullptr;  // the hard limits, if an objective asks for them
+  Eigen::VectorXd q0_;                                // the run's start (objectives read it)
   Eigen::Index k_ = 0;
   int head_ = 0;
   Status status_ = Status::ok;

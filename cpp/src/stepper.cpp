@@ -1,6 +1,7 @@
 #include "taylorik/stepper.hpp"
 
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -74,7 +75,17 @@ class Core final : public StepCore {
         Jd_(M, n_),
         svd_(M, n_),
         history_(n_, s_),
-        qnext_(n_) {
+        qnext_(n_),
+        u_(n_),
+        null_(n_),
+        dtask_(n_),
+        d_(n_),
+        dN_(n_),
+        lo_(n_),
+        hi_(n_),
+        free_(n_),
+        base_(n_),
+        Jw_(M, n_) {
     e_.setZero();
     e_data_ = e_.data();
     rows_ = M;
@@ -86,6 +97,7 @@ class Core final : public StepCore {
       throw InvalidArgument("step() after a failed step (" + message_ + "): call reset(q0) first");
     }
     stepped_ = false;
+    saturated_ = false;
     if (q_measured) history_.col(head_) = JointMap(q_measured, n_);
     const JointMap qk(history_.col(head_).data(), n_);
     // kinematics → e_k, v_k, J
@@ -95,20 +107,45 @@ class Core final : public StepCore {
     if (!guard_error()) return status_;
     // J⁺ through the Cholesky factor of J Jᵀ (+ λ² I), watching σ_min
     if (!factor_and_watch(qk, true)) return status_;
-    // Eq. 9 (or rk4) for the first s−1 steps, then Eq. 8 (or the formula's own)
+    // Eq. 3's null-space velocity u_k from the objectives (none: u = 0, Eq. 4)
+    if (!objectives_velocity(qk.data(), double(k_) * o_.sigma)) return status_;
+    // Eq. 9 (or rk4) for the first s−1 steps, then Eq. 8 (or the formula's own):
+    // q_{k+1} = base + J⁺ r + bσ (I − J⁺J) u_k
     const std::vector<double>& c = o_.formula.c();
-    if (k_ < s_ - 1 && o_.startup == Startup::rk4) {
+    const bool startup = k_ < s_ - 1;
+    const double b = startup ? 1.0 : o_.formula.b();
+    const TaskVector r = b * o_.sigma * v_ - o_.h * e_;
+    if (startup && o_.startup == Startup::rk4) {
       qnext_ = rk4_step(qk, in.now, in.next);
-    } else if (k_ < s_ - 1) {
-      qnext_.noalias() = J_.transpose() * chol_.solve(o_.sigma * v_ - o_.h * e_);
-      qnext_ += qk;
+      base_ = qk;
+      d_ = qnext_ - qk;
+      dtask_.noalias() = J_.transpose() * chol_.solve(r);  // Euler's, should the saturation re-solve
     } else {
-      qnext_.noalias() = J_.transpose() * chol_.solve(o_.formula.b() * o_.sigma * v_ - o_.h * e_);
-      for (int j = 0; j < s_; ++j) qnext_ += c[j] * past(j);
+      if (startup) {
+        base_ = qk;
+      } else {
+        base_ = c[0] * past(0);
+        for (int j = 1; j < s_; ++j) base_ += c[j] * past(j);
+      }
+      dtask_.noalias() = J_.transpose() * chol_.solve(r);
+      d_ = dtask_;
+      if (has_u_) d_ += b * o_.sigma * null_;
+      qnext_ = base_ + d_;
     }
+    if (limits_ && !within_limits(qnext_) && !saturate(r, b * o_.sigma, qk)) return status_;
+    if (limits_) qnext_ = base_ + d_;
     Eigen::Map<JointVector>(q_next, n_) = qnext_;
-    // The scheme's own joint velocity at q_k: Eq. 4, q̇_k = J⁺(v_k − (h/σ) e_k).
-    if (qdot) Eigen::Map<JointVector>(qdot, n_).noalias() = J_.transpose() * chol_.solve(v_ - (o_.h / o_.sigma) * e_);
+    // The scheme's own joint velocity at q_k: Eq. 3, q̇_k = J⁺(v_k − (h/σ) e_k) + (I − J⁺J) u_k,
+    // or with saturated joints the velocity the saturated step takes.
+    if (qdot) {
+      Eigen::Map<JointVector> qd(qdot, n_);
+      qd.noalias() = J_.transpose() * chol_.solve(v_ - (o_.h / o_.sigma) * e_);
+      if (saturated_) {
+        qd += (d_ - dtask_) / (b * o_.sigma);
+      } else if (has_u_) {
+        qd += null_;
+      }
+    }
     stepped_ = true;
     if (!guard_step(qk)) return status_;
     head_ = head_ + 1 == s_ ? 0 : head_ + 1;
@@ -125,12 +162,19 @@ class Core final : public StepCore {
     if (qdot) Eigen::Map<JointVector>(qdot, n_).setConstant(std::numeric_limits<double>::quiet_NaN());
     if (!guard_error()) return status_;
     factor_and_watch(qk, false);
-    if (qdot) Eigen::Map<JointVector>(qdot, n_).noalias() = J_.transpose() * chol_.solve(v_ - (o_.h / o_.sigma) * e_);
+    if (!objectives_velocity(qk.data(), double(k_) * o_.sigma)) return status_;
+    if (qdot) {
+      Eigen::Map<JointVector> qd(qdot, n_);
+      qd.noalias() = J_.transpose() * chol_.solve(v_ - (o_.h / o_.sigma) * e_);
+      if (has_u_) qd += null_;
+    }
     return status_;
   }
 
   void reset(const Eigen::Ref<const Eigen::VectorXd>& q0) override {
     robot_.check_configuration(q0, "q0");
+    for (const auto& obj : o_.objectives) obj->check(robot_, q0);
+    q0_ = q0;
     head_ = 0;
     history_.col(0) = q0;
     k_ = 0;
@@ -247,25 +291,110 @@ class Core final : public StepCore {
     return svd_.singularValues().minCoeff();
   }
 
+  // u_k = Σ objectives' velocities at q_k, and its null-space part (I − J⁺J) u_k
+  // through the step's factor of J Jᵀ (+ λ² I: with damping the matching
+  // damped projector I − Jᵀ(JJᵀ + λ²I)⁻¹J).
+  bool objectives_velocity(const double* q, double t) {
+    has_u_ = !o_.objectives.empty();
+    if (!has_u_) return true;
+    u_.setZero();
+    const ObjectiveContext ctx{robot_, q, q0_.data(), t};
+    for (const auto& obj : o_.objectives) {
+      obj->add_velocity(ctx, u_.data());
+      if (!u_.allFinite()) {
+        return fail(Status::diverged, "objective " + obj->name() + " gave a non-finite velocity at " + at());
+      }
+    }
+    null_ = u_;
+    null_.noalias() -= J_.transpose() * chol_.solve(J_ * u_);
+    return true;
+  }
+
+  bool within_limits(const JointVector& q) const {
+    for (int i = 0; i < n_; ++i) {
+      if (q(i) < robot_.lower()(i) || q(i) > robot_.upper()(i)) return false;
+    }
+    return true;
+  }
+
+  // Saturation in the null space (SNS; Flacco, De Luca and Khatib 2015), on
+  // the step's increment d = q_{k+1} − base: the joint that oversteps its
+  // limit most is put on the limit and left out (W), and the task is solved
+  // again with the others, d = d_N + (JW)⁺(r − J d_N) + bσ (I − (JW)⁺J) W u,
+  // until every joint is inside; (JW)⁺ = W Jᵀ(J W Jᵀ + λ²I)⁻¹ has zero rows at
+  // the saturated joints, so J d = r still holds while J W keeps full rank.
+  bool saturate(const TaskVector& r, double bsigma, const JointMap& qk) {
+    saturated_ = true;
+    lo_ = robot_.lower() - base_;
+    hi_ = robot_.upper() - base_;
+    free_.setOnes();
+    dN_.setZero();
+    for (int round = 0; round <= n_; ++round) {
+      int worst = -1;
+      double excess = 0.0;
+      for (int i = 0; i < n_; ++i) {
+        const double over = std::max(lo_(i) - d_(i), d_(i) - hi_(i));
+        if (free_(i) > 0.0 && over > excess) {
+          excess = over;
+          worst = i;
+        }
+      }
+      if (worst < 0) return true;
+      free_(worst) = 0.0;
+      dN_(worst) = std::clamp(d_(worst), lo_(worst), hi_(worst));
+      // (J W)(J W)ᵀ + λ² I and the re-solve
+      Jw_ = J_ * free_.asDiagonal();
+      Aw_.noalias() = Jw_ * Jw_.transpose();
+      Aw_.diagonal().array() += lambda2_;
+      cholw_.compute(Aw_);
+      const double scale = Aw_.trace() / M;
+      if (!cholw_.ok() || !(cholw_.determinant() > 1e-12 * std::pow(scale, M))) {
+        if (limits_->infeasible() == objectives::JointLimits::Infeasible::relax) {
+          d_ = d_.cwiseMax(lo_).cwiseMin(hi_);  // the limits win; the task gives way this step
+          return true;
+        }
+        return fail(Status::limits, "joint '" + robot_.joint_names()[worst] + "' reaches its limit at " + at() +
+                                        " (q = " + vec_str(qk) +
+                                        ") where the task cannot be held with the other joints; "
+                                        "JointLimits(infeasible='relax') gives up task accuracy instead");
+      }
+      d_ = dN_;
+      d_.noalias() += Jw_.transpose() * cholw_.solve(r - J_ * dN_);
+      if (has_u_) {
+        const JointVector wu = free_.cwiseProduct(u_);
+        d_ += bsigma * (wu - Jw_.transpose() * cholw_.solve(J_ * wu));
+      }
+    }
+    return true;
+  }
+
   // rk4 start-up: Eq. 4, q̇ = J⁺(q)(v − μ e) with Eq. 9's gain μ = h/σ, by the
   // classical Runge-Kutta method over [t_k, t_{k+1}], the desired motion
   // between the samples from midpoint().
-  JointVector rate(const JointVector& q, const Reference& ref) {
+  JointVector rate(const JointVector& q, const Reference& ref, double t) {
     task_rows(q.data(), ref, es_, vs_, Js_);
     TaskMatrix As = Js_ * Js_.transpose();
     As.diagonal().array() += lambda2_;
     chol_s_.compute(As);
-    return Js_.transpose() * chol_s_.solve(vs_ - (o_.h / o_.sigma) * es_);
+    JointVector qd = Js_.transpose() * chol_s_.solve(vs_ - (o_.h / o_.sigma) * es_);
+    if (!o_.objectives.empty()) {  // + (I − J⁺J) u at this stage
+      JointVector u = JointVector::Zero(n_);
+      const ObjectiveContext ctx{robot_, q.data(), q0_.data(), t};
+      for (const auto& obj : o_.objectives) obj->add_velocity(ctx, u.data());
+      qd += u - Js_.transpose() * chol_s_.solve(Js_ * u);
+    }
+    return qd;
   }
 
   JointVector rk4_step(const JointMap& q, const Reference& a, const Reference& b) {
     const double dt = o_.sigma;
     const Reference m = midpoint(a, b, dt, task_->needs_rotation());
     const JointVector q0 = q;
-    const JointVector k1 = rate(q0, a);
-    const JointVector k2 = rate(q0 + dt / 2 * k1, m);
-    const JointVector k3 = rate(q0 + dt / 2 * k2, m);
-    const JointVector k4 = rate(q0 + dt * k3, b);
+    const double t = double(k_) * dt;
+    const JointVector k1 = rate(q0, a, t);
+    const JointVector k2 = rate(q0 + dt / 2 * k1, m, t + dt / 2);
+    const JointVector k3 = rate(q0 + dt / 2 * k2, m, t + dt / 2);
+    const JointVector k4 = rate(q0 + dt * k3, b, t + dt);
     return q0 + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
   }
 
@@ -279,6 +408,12 @@ class Core final : public StepCore {
   MinEigenvalue<M> watch_;
   Eigen::Matrix<double, N, Eigen::Dynamic> history_;  // column per past q, head_ newest
   JointVector qnext_;
+  // Eq. 3 and the saturation: u_k, (I − J⁺J)u_k, the increments over base
+  JointVector u_, null_, dtask_, d_, dN_, lo_, hi_, free_, base_;
+  TaskJacobian Jw_;
+  TaskMatrix Aw_;
+  SmallCholesky<M> cholw_;
+  bool has_u_ = false, saturated_ = false;
 };
 
 template <int M>
@@ -304,7 +439,13 @@ StepCore::StepCore(const Robot& robot, const PlanOptions& o)
       task_(o.task),
       ws_(robot_, o.backend),
       lambda2_(o.damping * o.damping),
-      threshold2_(o.singular_threshold * o.singular_threshold) {}
+      threshold2_(o.singular_threshold * o.singular_threshold) {
+  for (const auto& obj : o.objectives) {
+    if (!obj) throw InvalidArgument("objectives holds an empty entry");
+    const auto* limits = dynamic_cast<const objectives::JointLimits*>(obj.get());
+    if (limits && limits->hard()) limits_ = limits;
+  }
+}
 
 std::unique_ptr<StepCore> make_step_core(const Robot& robot, const PlanOptions& o) {
   o.validate(robot);

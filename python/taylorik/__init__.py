@@ -4,9 +4,9 @@ The pseudo-inverse scheme discretised by Euler (error O(σ²)) and by the
 5-step Taylor-type formula (error O(σ⁴)), on a C++ core (Eigen, KDL, urdfdom).
 """
 
-from . import paths
-from .errors import (DivergenceError, InvalidInputError, SingularityError, TaylorIKError,
-                     URDFError, URDFNotFoundError)
+from . import objectives, paths
+from .errors import (DivergenceError, InvalidInputError, JointLimitError, SingularityError,
+                     TaylorIKError, URDFError, URDFNotFoundError)
 from .planner import Formula, PoseTask, PositionTask, Stepper, formula, plan, plan_samples
 from .result import Result
 from .robot import BUNDLED_ROBOTS, Robot, load_robot
@@ -20,6 +20,7 @@ __all__ = [
     "DivergenceError",
     "Formula",
     "InvalidInputError",
+    "JointLimitError",
     "PoseTask",
     "PositionTask",
     "Result",
@@ -32,6 +33,7 @@ __all__ = [
     "URDFNotFoundError",
     "formula",
     "load_robot",
+    "objectives",
     "paths",
     "plan",
     "plan_samples",

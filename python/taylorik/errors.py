@@ -8,6 +8,7 @@ __all__ = [
     "URDFNotFoundError",
     "SingularityError",
     "DivergenceError",
+    "JointLimitError",
 ]
 
 
@@ -37,3 +38,9 @@ class SingularityError(TaylorIKError):
 class DivergenceError(TaylorIKError):
     """The recurrence blew up. ``step`` is the first bad step and ``partial``
     the :class:`taylorik.Result` of rows 0 … step."""
+
+
+class JointLimitError(TaylorIKError):
+    """A joint limit and the task could not both hold (``JointLimits()`` with
+    ``infeasible="stop"``): the message names the joint and the time; ``step``
+    is the step and ``partial`` the :class:`taylorik.Result` of rows 0 … step."""

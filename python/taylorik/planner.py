@@ -8,7 +8,7 @@ import threading
 import numpy as np
 
 from . import _core
-from .errors import DivergenceError, InvalidInputError, SingularityError
+from .errors import DivergenceError, InvalidInputError, JointLimitError, SingularityError
 from .paths import Path
 from .result import Result
 from .robot import Robot, as_vector, check_backend
@@ -122,7 +122,8 @@ def _samples(array, name: str, rows: int | None, m: int) -> np.ndarray:
 def make_options(robot: Robot, sigma, h, scheme="taylor", task=None, *, damping: float = 0.0,
                  singular_threshold: float = 1e-4, check_h: bool = True,
                  max_error_growth: float = 1.0, max_joint_step: float = np.pi,
-                 backend: str = "onepass", startup: str = "euler") -> _core.PlanOptions:
+                 backend: str = "onepass", startup: str = "euler",
+                 objectives=()) -> _core.PlanOptions:
     """The core's option struct for these settings, validated by the core
     (ranges: PlanOptions::validate); here only what Python alone sees (types)."""
     o = _core.PlanOptions()
@@ -139,8 +140,25 @@ def make_options(robot: Robot, sigma, h, scheme="taylor", task=None, *, damping:
     if startup not in ("euler", "rk4"):
         raise InvalidInputError(f"startup = {startup!r}: accepted are 'euler' (Eq. 9) and 'rk4'")
     o.startup = _core.Startup.__members__[startup]
+    o.objectives = _objectives(objectives, robot.dof)
     o.validate(robot._core)
     return o
+
+
+def _objectives(objectives, dof: int) -> list:
+    from .objectives import Custom
+
+    if isinstance(objectives, (_core.Objective, Custom)):
+        objectives = [objectives]
+    out = []
+    for i, obj in enumerate(objectives):
+        if isinstance(obj, Custom):
+            out.append(obj._bind(dof))
+        elif isinstance(obj, _core.Objective):
+            out.append(obj)
+        else:
+            raise InvalidInputError(f"objectives[{i}] is {obj!r}, not a taylorik.objectives objective")
+    return out
 
 
 def _task(task) -> _core.Task:
@@ -168,7 +186,7 @@ def plan_samples(robot: Robot, desired, velocity, q0, sigma: float, h: float = 0
                  scheme="taylor", *, axes=None, task=None, orientation=None, angular_velocity=None,
                  damping: float = 0.0, singular_threshold: float = 1e-4, check_h: bool = True,
                  max_error_growth: float = 1.0, max_joint_step: float = np.pi,
-                 backend: str = "onepass", startup: str = "euler") -> Result:
+                 backend: str = "onepass", startup: str = "euler", objectives=()) -> Result:
     """Run the recurrence on a sampled path: ``desired`` p_k (m) and ``velocity``
     ṗ_k (m/s), both (N+1, p) with row k at time kσ and a column per position
     row of the task (a PositionTask's axes; x, y, z for a PoseTask).
@@ -179,6 +197,8 @@ def plan_samples(robot: Robot, desired, velocity, q0, sigma: float, h: float = 0
     ``startup``: the first s−1 steps by "euler" (Eq. 9, default) or "rk4"
     (Runge-Kutta on Eq. 4: keeps O(σ⁴) for paths that start with a non-zero
     acceleration, where Eq. 9 leaves an O(σ²) error near t = 0).
+    ``objectives``: Eq. 3's null-space objectives (taylorik.objectives), whose
+    velocities u add up: q_{k+1} = Σ c_j q_{k−j} + J⁺(bσṗ_k − h e_k) + bσ(I − J⁺J)u_k.
     Other arguments as in :func:`plan`."""
     if not isinstance(robot, Robot):
         raise InvalidInputError(f"robot must be a taylorik.Robot, not {type(robot).__name__}")
@@ -190,7 +210,7 @@ def plan_samples(robot: Robot, desired, velocity, q0, sigma: float, h: float = 0
     o = make_options(robot, sigma, h, scheme, task, damping=damping,
                      singular_threshold=singular_threshold, check_h=check_h,
                      max_error_growth=max_error_growth, max_joint_step=max_joint_step,
-                     backend=backend, startup=startup)
+                     backend=backend, startup=startup, objectives=objectives)
     p = task.position_rows
     desired = _samples(desired, "desired", None, p)
     velocity = _samples(velocity, "velocity", desired.shape[0], p)
@@ -212,8 +232,22 @@ def plan_samples(robot: Robot, desired, velocity, q0, sigma: float, h: float = 0
     axes_used = tuple(task.position_axes)
     f = o.formula
 
+    from .objectives import Custom, Obstacles
+
+    obstacles = [obj for obj in o.objectives if isinstance(obj, _core.Obstacles)]
+    customs = [obj for obj in ([objectives] if isinstance(objectives, Custom) else objectives)
+               if isinstance(obj, Custom)]
+
+    def clearance(q):
+        if not obstacles:
+            return None, None
+        c = np.min([obs.clearances(robot, q) for obs in obstacles], axis=0)
+        k = int(np.nanargmin(c)) if np.isfinite(c).any() else 0
+        return float(c[k]), float(t[k])
+
     def wrap(arrays) -> Result:
         n = arrays["q"].shape[0]
+        min_clearance, min_clearance_time = clearance(arrays["q"])
         return Result(
             t=t[:n], q=arrays["q"], desired=desired[:n], velocity=velocity[:n],
             actual=arrays["actual"], error=arrays["error"], axes=axes_used, scheme=f.name,
@@ -221,16 +255,21 @@ def plan_samples(robot: Robot, desired, velocity, q0, sigma: float, h: float = 0
             min_singular_value=float(arrays["min_singular_value"]),
             min_singular_time=float(arrays["min_singular_step"]) * o.sigma,
             lower=robot.lower, upper=robot.upper, task=task.name,
-            orientation_rows=task.rows - p, qdot=arrays["qdot"])
+            orientation_rows=task.rows - p, qdot=arrays["qdot"],
+            objectives=tuple(obj.name for obj in o.objectives), min_clearance=min_clearance,
+            min_clearance_time=min_clearance_time)
 
     try:
         arrays = _core.plan(robot._core, desired, velocity, rotation, omega, q0, o,
                             interruptible=threading.current_thread() is threading.main_thread())
-    except (DivergenceError, SingularityError, KeyboardInterrupt) as exc:
+    except (DivergenceError, SingularityError, JointLimitError, KeyboardInterrupt) as exc:
         # the rows computed before the run stopped, as a Result
         if hasattr(exc, "partial_arrays"):
             exc.partial = wrap(exc.partial_arrays)
             del exc.partial_arrays
+        for c in customs:
+            if c.problem and hasattr(exc, "add_note"):
+                exc.add_note(f"objective {c.name}: {c.problem}")
         raise
     return wrap(arrays)
 

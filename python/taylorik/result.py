@@ -70,6 +70,9 @@ FILE_FIELDS = {
     "task": ("text", ()),
     "orientation_rows": ("int", ()),
     "qdot": ("real", ("N+1", "dof")),
+    "objectives": ("text", ("n_objectives",)),
+    "min_clearance": ("real", ()),
+    "min_clearance_time": ("real", ()),
 }
 _SMALLEST = {"N+1": 1, "m": 1}  # a result has at least row 0 and one task axis
 _KINDS = {"real": "fiu", "int": "iu", "text": "U"}  # numpy dtype kinds each accepts
@@ -145,6 +148,9 @@ class Result:
       largest angle (None for position tasks);
     - ``qdot`` (N+1, dof): the scheme's own joint velocity at each sample,
       q̇_k = J⁺(v_k − (h/σ) e_k) at q_k (Eq. 4; rad/s or m/s; NaN in a failed row);
+    - ``objectives``: the names of Eq. 3's null-space objectives of the run;
+      ``min_clearance`` (m) to the obstacles of an Obstacles objective, at
+      ``min_clearance_time`` (s) (None without obstacles);
     - ``min_singular_value`` (m/rad) of the task Jacobian met, at ``min_singular_time`` (s);
     - ``lower``, ``upper`` (dof,): the robot's joint limits, for :attr:`limit_violations`.
     """
@@ -167,6 +173,9 @@ class Result:
     task: str = ""
     orientation_rows: int = 0
     qdot: np.ndarray | None = None
+    objectives: tuple[str, ...] = ()
+    min_clearance: float | None = None
+    min_clearance_time: float | None = None
     error_norm: np.ndarray = field(init=False, repr=False)
     max_error: float = field(init=False)
     max_orientation_error: float | None = field(init=False)
@@ -211,7 +220,8 @@ class Result:
         data = {f.name: getattr(self, f.name) for f in fields(self) if f.init}
         data["axes"] = np.asarray(self.axes, dtype=np.int64)
         data["joint_names"] = np.asarray(self.joint_names, dtype=str)
-        for name in ("lower", "upper", "qdot"):
+        data["objectives"] = np.asarray(self.objectives, dtype=str)
+        for name in ("lower", "upper", "qdot", "min_clearance", "min_clearance_time"):
             if data[name] is None:
                 del data[name]
         with atomic_write(path) as fh:  # a file object also keeps numpy from appending ".npz"

@@ -42,6 +42,16 @@ class FlatChain {
   /// \param[out] Jv 3×dof column-major storage
   void position_jacobian(const double* q, Eigen::Vector3d& p, double* Jv) const;
 
+  /// The arm as points, for link models: the base origin, each joint's
+  /// origin (a point on its axis) and the tip, 3×(dof+2) column-major (m),
+  /// and each joint's axis, 3×dof (unit vectors), all in the base frame.
+  /// \param[in]  q       joint values (size dof)
+  /// \param[out] origins 3×(dof+2) storage
+  /// \param[out] axes    3×dof storage
+  void joint_frames(const double* q, double* origins, double* axes) const;
+  /// Whether joint j is revolute (else prismatic).
+  bool revolute(int j) const { return joints_[j].revolute; }
+
  private:
   template <bool Full>
   void pass(const double* q, Eigen::Vector3d& p, Eigen::Matrix3d* R, double* J) const;

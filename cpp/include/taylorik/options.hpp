@@ -2,8 +2,10 @@
 #pragma once
 
 #include <memory>
+#include <vector>
 
 #include "taylorik/formula.hpp"
+#include "taylorik/objective.hpp"
 #include "taylorik/robot.hpp"
 #include "taylorik/task.hpp"
 
@@ -39,6 +41,8 @@ struct PlanOptions {
   Backend backend = Backend::onepass;
   /// Start-up of the first s−1 steps (see Startup).
   Startup startup = Startup::euler;
+  /// Eq. 3's null-space objectives; their velocities add up (empty: u = 0, Eq. 4).
+  std::vector<std::shared_ptr<const Objective>> objectives;
 
   /// Throws InvalidArgument naming the first option out of range.
   /// \param[in] robot the arm the options are for (task rows ≤ dof)

@@ -53,6 +53,15 @@ class DivergenceError : public Error {
   PlanResult partial;   ///< rows 0 … step of the run (the last one holds the bad values)
 };
 
+/// A joint limit and the task could not both hold (JointLimits, infeasible = stop).
+class JointLimitError : public Error {
+ public:
+  JointLimitError(const std::string& what, Eigen::Index step, PlanResult partial)
+      : Error(what), step(step), partial(std::move(partial)) {}
+  Eigen::Index step;    ///< the step that could not keep both
+  PlanResult partial;   ///< rows 0 … step of the run
+};
+
 /// The caller asked the run to stop (Interrupt returned true).
 class Interrupted : public Error {
  public:

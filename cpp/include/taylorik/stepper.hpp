@@ -16,6 +16,7 @@ enum class Status {
   ok,        ///< q_{k+1} computed
   singular,  ///< undamped and the task Jacobian's smallest singular value fell below the threshold
   diverged,  ///< the error or the joint step exceeded its guard, or a value was not finite
+  limits,    ///< a joint limit and the task could not both hold (JointLimits, infeasible = stop)
 };
 
 /// The desired motion a step reads.
@@ -27,7 +28,8 @@ struct StepInput {
 /// What a step writes. Sized by the Stepper (Stepper::make_output()).
 struct StepOutput {
   Eigen::VectorXd q;  ///< q_{k+1} (rad or m)
-  /// q̇_k, the scheme's joint velocity at q_k: J⁺(v_k − (h/σ) e_k) (rad/s or m/s)
+  /// q̇_k, the scheme's joint velocity at q_k: J⁺(v_k − (h/σ) e_k) + (I − J⁺J) u_k
+  /// (rad/s or m/s; with saturated joints, the velocity the saturated step takes)
   Eigen::VectorXd qdot;
   /// e_k at q_k (the task's rows: position m, orientation rad)
   Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxTaskRows, 1> error;

@@ -1,0 +1,109 @@
+"""The paper's Eq. 3 null-space objectives: q̇ = J⁺(ṗ − μ(f(q) − p)) + (I − J⁺J) u.
+
+Pass a list to ``plan(..., objectives=[...])`` or ``Stepper(..., objectives=[...])``;
+their velocities u add up. All but :class:`Custom` run in C++ with no Python
+in the loop. Units: joints in rad (or m), gains in 1/s, lengths in m.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import _core
+from .errors import InvalidInputError
+
+__all__ = ["RepetitiveMotion", "JointLimits", "Obstacles", "Manipulability", "Custom", "Objective"]
+
+Objective = _core.Objective
+
+
+class RepetitiveMotion(_core.RepetitiveMotion):
+    """u = −κ (q − q_home): a closed path brings the joints back home.
+    ``q_home`` (rad or m) defaults to the run's q0; ``gain`` κ ≥ 0 (1/s)."""
+
+    def __init__(self, q_home=None, gain: float = 5.0):
+        home = None if q_home is None else np.asarray(q_home, dtype=np.float64)
+        if home is not None and home.ndim != 1:
+            raise InvalidInputError(f"q_home must be a vector of joint values, not shape {home.shape}")
+        super().__init__(float(gain), home)
+
+
+class JointLimits(_core.JointLimits):
+    """Keep every joint inside its URDF limits: a smooth push back within
+    ``margin`` (rad or m) of a limit, of strength ``gain`` (1/s), and with
+    ``hard=True`` (default) saturation in the null space (SNS), so that a limit
+    is never crossed while the task can be held. When it cannot,
+    ``infeasible="stop"`` ends the run with JointLimitError naming the joint
+    and the time; ``"relax"`` keeps the limits and gives up task accuracy for
+    those steps. Joints without limits (continuous) are ignored."""
+
+    def __init__(self, margin: float = 0.2, gain: float = 20.0, hard: bool = True,
+                 infeasible: str = "stop"):
+        if infeasible not in ("stop", "relax"):
+            raise InvalidInputError(f"infeasible = {infeasible!r}: accepted are 'stop' and 'relax'")
+        super().__init__(float(margin), float(gain), bool(hard), _core.Infeasible.__members__[infeasible])
+
+
+class Obstacles(_core.Obstacles):
+    """Keep the arm away from spheres ``[(center (3,) m, radius m), …]``. The
+    links are the segments between consecutive joint origins, base to tip, of
+    radius ``link_radius``; within ``margin`` (m) of a sphere a repulsion of
+    up to ``gain`` (m/s) acts at the closest point through its Jacobian.
+    ``res.min_clearance`` reports the smallest clearance met."""
+
+    def __init__(self, spheres, margin: float = 0.05, gain: float = 1.0, link_radius: float = 0.0):
+        parsed = []
+        for i, item in enumerate(spheres):
+            try:
+                center, radius = item
+                c = np.asarray(center, dtype=np.float64)
+                r = float(radius)
+            except (TypeError, ValueError):
+                raise InvalidInputError(f"spheres[{i}] must be (center, radius), not {item!r}") from None
+            if c.shape != (3,):
+                raise InvalidInputError(f"spheres[{i}] has a centre of shape {c.shape}; expected (3,)")
+            parsed.append((c, r))
+        super().__init__(parsed, float(margin), float(gain), float(link_radius))
+
+
+class Manipulability(_core.Manipulability):
+    """Ascend the manipulability √det(J Jᵀ) of the tip's position rows (and
+    angular rows with ``orientation=True``), by central differences: 2·dof
+    kinematics evaluations per step. ``gain`` ≥ 0 (1/s per unit)."""
+
+    def __init__(self, gain: float = 1.0, orientation: bool = False):
+        super().__init__(float(gain), bool(orientation))
+
+
+class Custom:
+    """An objective from Python, ``fn(q, t) -> u`` (q rad or m, t s, u (dof,)
+    rad/s or m/s), for prototyping. It holds the GIL at every step (the loop
+    calls back into Python: a few µs a step, see ``taylorik bench``). A
+    wrong shape or a non-finite u stops the run with DivergenceError naming
+    the objective (the partial result is kept)."""
+
+    def __init__(self, fn, name: str | None = None):
+        if not callable(fn):
+            raise InvalidInputError(f"Custom needs a callable fn(q, t) -> u, not {fn!r}")
+        self.fn = fn
+        self.name = name or f"Custom({getattr(fn, '__name__', 'fn')})"
+        self.problem = ""
+
+    def _bind(self, dof: int) -> _core.CustomObjective:
+        def checked(q, t):
+            try:
+                u = np.asarray(self.fn(q, t), dtype=np.float64)
+            except Exception as exc:  # the run stops with a DivergenceError that says why
+                self.problem = f"it raised {type(exc).__name__}: {exc}"
+                return np.full(dof, np.nan)
+            if u.shape != (dof,):
+                self.problem = f"it returned shape {u.shape}, expected ({dof},)"
+                return np.full(dof, np.nan)
+            if not np.all(np.isfinite(u)):
+                self.problem = "it returned a non-finite value"
+            return u
+
+        return _core.CustomObjective(self.name, checked, dof)
+
+    def __repr__(self) -> str:
+        return self.name
