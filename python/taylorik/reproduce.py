@@ -128,14 +128,25 @@ def reproduce(out: str | Path = "results", quick: bool = False, progress=print) 
     _save(plots.pose_convergence(list(pose.values()), "Pose tasks, Panda, astroid a = 0.1 m, "
                                  "Taylor, h = 0.3"), out / "pose_panda.png")
 
+    # Eq. 3: null-space objectives
+    from . import eq3
+
+    drift = eq3.drift_runs()
+    limits = eq3.joint_limit_runs()
+    obstacle = eq3.obstacle_runs(gain=20.0)
+    _save(plots.eq3(drift, limits, obstacle), out / "eq3.png")
+    say(f"[eq. 3] drift, joint limits and obstacle runs done")
+
     elapsed = time.perf_counter() - started
-    _write_report(out / "report.md", rows, table, conv, quick, elapsed, pose)
+    _write_report(out / "report.md", rows, table, conv, quick, elapsed, pose,
+                  (drift, limits, obstacle))
     _print_summary(rows, table, conv, say)
     say(f"wrote {out}/report.md, figures and tables in {elapsed:.1f} s")
     return {"figures": rows, "table1": table, "convergence": conv, "elapsed": elapsed}
 
 
-def _write_report(path: Path, rows, table, conv, quick: bool, elapsed: float, pose=None) -> None:
+def _write_report(path: Path, rows, table, conv, quick: bool, elapsed: float, pose=None,
+                  eq3=None) -> None:
     L = []
     L.append("# taylorik: reproduction of the paper\n")
     L.append("*Design of High-Precision Motion Planning and Optimization Strategies Based on "
@@ -197,6 +208,27 @@ def _write_report(path: Path, rows, table, conv, quick: bool, elapsed: float, po
             oe = " / ".join(f"{e:.3e}" for e in c.orientation_errors)
             L.append(f"| {c.label} | {sig} | {pe} | {oe} | {c.position_slope:.3f}, "
                      f"{c.orientation_slope:.3f} | [pose_panda.png](pose_panda.png) |")
+    if eq3:
+        drift, limits, obstacle = eq3
+        L.append("\n## Eq. 3: objectives in the null space (figure [eq3.png](eq3.png))\n")
+        L.append("| run | u = 0 | with the objective |")
+        L.append("|---|---|---|")
+        for key, (free, rep) in drift.items():
+            d0, d1 = (float(np.linalg.norm(r.q[-1] - r.q[0])) for r in (free, rep))
+            L.append(f"| {key}: final drift ‖q_N − q_0‖ (rad), RepetitiveMotion(gain=5) | {d0:.3e} | "
+                     f"{d1:.3e} |")
+            L.append(f"| {key}: max tracking error (m) | {free.max_error:.3e} | {rep.max_error:.3e} |")
+        j = limits.robot.joint_names[limits.joint]
+        L.append(f"| Panda circle, {j} lower limit raised to {limits.robot.lower[limits.joint]:.4f} rad: "
+                 f"joints leaving their limits, JointLimits() | {', '.join(limits.free.limit_violations) or 'none'} "
+                 f"| {', '.join(limits.limited.limit_violations) or 'none'} |")
+        L.append(f"| the same: max tracking error (m) | {limits.free.max_error:.3e} | "
+                 f"{limits.limited.max_error:.3e} |")
+        L.append(f"| Panda circle, sphere r = {obstacle.sphere[1]:.3f} m at the elbow's mid-run position: "
+                 f"smallest clearance (m), Obstacles(margin=0.05, gain=20) | {np.nanmin(obstacle.free_clearance):.4f} | "
+                 f"{obstacle.avoided.min_clearance:.4f} at t = {obstacle.avoided.min_clearance_time:.2f} s |")
+        L.append(f"| the same: max tracking error (m) | {obstacle.free.max_error:.3e} | "
+                 f"{obstacle.avoided.max_error:.3e} |")
     L.append("\nRaw numbers: `table1.csv`, `convergence.csv`; every run of the figures as "
              "`<case>.npz` (load with `taylorik.Result.load`).\n")
     path.write_text("\n".join(L) + "\n")

@@ -1,0 +1,93 @@
+"""The paper's Eq. 3 shown: null-space objectives on closed paths, joint
+limits and an obstacle (the set-ups of ``taylorik reproduce``'s Eq. 3 part)."""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import experiments, objectives, paths
+from .planner import plan
+from .result import Result
+from .robot import Robot, load_robot
+
+__all__ = ["drift_runs", "tightened_panda", "joint_limit_runs", "obstacle_runs"]
+
+
+def drift_runs() -> dict[str, tuple[Result, Result]]:
+    """(u = 0, RepetitiveMotion(gain=5)) on the paper's closed paths: the planar
+    five-link tricuspid (σ = 0.01 s, h = 0.15) and the PUMA560 astroid (h = 0.2),
+    and a 0.1 m circle on the Panda (σ = 0.01 s, h = 0.2, rk4 start-up)."""
+    out = {}
+    for key, setup in (("planar5", experiments.five_link(sigma=0.01, h=0.15)),
+                       ("puma560", experiments.puma560(sigma=0.01, h=0.2))):
+        out[key] = (setup.run(), setup.run(objectives=[objectives.RepetitiveMotion(gain=5.0)]))
+    panda = load_robot("panda")
+    run = dict(sigma=0.01, h=0.2, startup="rk4")
+    circle = paths.circle(0.1)
+    out["panda"] = (plan(panda, circle, experiments.PANDA_Q0, **run),
+                    plan(panda, circle, experiments.PANDA_Q0, objectives=[objectives.RepetitiveMotion(gain=5.0)],
+                         **run))
+    return out
+
+
+def tightened_panda(joint: str = "panda_joint2", lower: float | None = None) -> Robot:
+    """The bundled Panda with one joint's lower limit raised to ``lower`` (rad):
+    by default half way between q0 and where the u = 0 circle run takes it."""
+    panda = load_robot("panda")
+    j = panda.joint_names.index(joint)
+    if lower is None:
+        free = plan(panda, paths.circle(0.1), experiments.PANDA_Q0, sigma=0.01, h=0.2, startup="rk4")
+        lower = float(experiments.PANDA_Q0[j] - 0.5 * (experiments.PANDA_Q0[j] - free.q[:, j].min()))
+    xml = open(panda.source, encoding="utf-8").read()
+    block = re.search(rf'<joint name="{joint}".*?</joint>', xml, re.S).group(0)
+    return Robot.from_urdf_string(xml.replace(block, re.sub(r'lower="[^"]*"', f'lower="{lower!r}"', block)),
+                                  panda.base, panda.tip)
+
+
+@dataclass
+class LimitRuns:
+    robot: Robot
+    joint: int
+    free: Result
+    limited: Result
+
+
+def joint_limit_runs(sigma: float = 0.01) -> LimitRuns:
+    """The Panda circle with panda_joint2's range cut: u = 0 crosses the limit,
+    JointLimits() keeps it."""
+    robot = tightened_panda()
+    run = dict(sigma=sigma, h=0.2, startup="rk4")
+    free = plan(robot, paths.circle(0.1), experiments.PANDA_Q0, **run)
+    limited = plan(robot, paths.circle(0.1), experiments.PANDA_Q0, objectives=[objectives.JointLimits()], **run)
+    return LimitRuns(robot, robot.joint_names.index("panda_joint2"), free, limited)
+
+
+@dataclass
+class ObstacleRuns:
+    robot: Robot
+    sphere: tuple[np.ndarray, float]
+    free: Result
+    avoided: Result
+    free_clearance: np.ndarray
+    avoided_clearance: np.ndarray
+
+
+def obstacle_runs(sigma: float = 0.01, margin: float = 0.05, gain: float = 2.0) -> ObstacleRuns:
+    """A sphere where the Panda's u = 0 circle run puts its elbow at mid-run
+    (the point of the arm that moved farthest from its start), hit with u = 0
+    and cleared with Obstacles()."""
+    panda = load_robot("panda")
+    run = dict(sigma=sigma, h=0.2, startup="rk4")
+    free = plan(panda, paths.circle(0.1), experiments.PANDA_Q0, **run)
+    start = panda.link_positions(experiments.PANDA_Q0)
+    moved = [np.linalg.norm(panda.link_positions(q) - start, axis=1) for q in free.q[:: max(1, len(free.q) // 50)]]
+    k, i = np.unravel_index(np.argmax(moved), np.shape(moved))
+    center = panda.link_positions(free.q[k * max(1, len(free.q) // 50)])[i]
+    radius = 0.4 * float(np.max(moved))
+    obstacle = objectives.Obstacles([(center, radius)], margin=margin, gain=gain)
+    avoided = plan(panda, paths.circle(0.1), experiments.PANDA_Q0, objectives=[obstacle], **run)
+    return ObstacleRuns(panda, (center, radius), free, avoided, obstacle.clearances(panda, free.q),
+                        obstacle.clearances(panda, avoided.q))
