@@ -1,3 +1,4 @@
+#include "format.hpp"
 #include "taylorik/options.hpp"
 
 #include <cmath>
@@ -9,12 +10,8 @@
 namespace taylorik {
 namespace {
 
-std::string str(double v) {
-  std::ostringstream os;
-  os.precision(6);
-  os << v;
-  return os.str();
-}
+using detail::str;
+using detail::vec_str;
 
 }  // namespace
 

@@ -1,3 +1,4 @@
+#include "format.hpp"
 #include "taylorik/plan.hpp"
 
 #include <unistd.h>
@@ -12,12 +13,8 @@
 namespace taylorik {
 namespace {
 
-std::string str(double v) {
-  std::ostringstream os;
-  os.precision(6);
-  os << v;
-  return os.str();
-}
+using detail::str;
+using detail::vec_str;
 
 // Shapes, finiteness, length and memory of the samples (the options are
 // checked by PlanOptions::validate when the step is made).

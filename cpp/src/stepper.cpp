@@ -1,3 +1,4 @@
+#include "format.hpp"
 #include "taylorik/stepper.hpp"
 
 #include <Eigen/SVD>
@@ -16,22 +17,6 @@
 namespace taylorik {
 namespace detail {
 namespace {
-
-std::string str(double v) {
-  std::ostringstream os;
-  os.precision(6);
-  os << v;
-  return os.str();
-}
-
-std::string vec_str(const Eigen::VectorXd& v) {
-  std::ostringstream os;
-  os.precision(6);
-  os << "[";
-  for (Eigen::Index i = 0; i < v.size(); ++i) os << (i ? ", " : "") << v(i);
-  os << "]";
-  return os.str();
-}
 
 // The desired motion halfway between two samples, σ apart, for the rk4
 // start-up: the cubic Hermite interpolant of (p, ṗ), whose midpoint value

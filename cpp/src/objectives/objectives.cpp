@@ -6,6 +6,7 @@
 #include <limits>
 #include <sstream>
 
+#include "../format.hpp"
 #include "taylorik/errors.hpp"
 #include "taylorik/objectives/joint_limits.hpp"
 #include "taylorik/objectives/manipulability.hpp"
@@ -15,12 +16,8 @@
 namespace taylorik::objectives {
 namespace {
 
-std::string str(double v) {
-  std::ostringstream os;
-  os.precision(6);
-  os << v;
-  return os.str();
-}
+using detail::str;
+using detail::vec_str;
 
 void check_gain(const std::string& who, const char* name, double v, const char* unit) {
   if (!(v >= 0.0) || !std::isfinite(v)) {
