@@ -292,12 +292,13 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("hard", &ob::JointLimits::hard);
   py::class_<ob::Obstacles, Objective, std::shared_ptr<ob::Obstacles>>(m, "Obstacles")
       .def(py::init([](const std::vector<std::pair<Eigen::Vector3d, double>>& spheres, double margin, double gain,
-                       double link_radius) {
+                       double link_radius, double influence) {
              std::vector<ob::Sphere> s;
              for (const auto& [c, r] : spheres) s.push_back({c, r});
-             return ob::Obstacles(std::move(s), margin, gain, link_radius);
+             return ob::Obstacles(std::move(s), margin, gain, link_radius, influence);
            }),
-           py::arg("spheres"), py::arg("margin") = 0.05, py::arg("gain") = 1.0, py::arg("link_radius") = 0.0)
+           py::arg("spheres"), py::arg("margin") = 0.05, py::arg("gain") = 1.0, py::arg("link_radius") = 0.0,
+           py::arg("influence") = 0.1)
       .def("clearance",
            [](const ob::Obstacles& o, const py::object& robot, const VectorRef& q) {
              const auto& r = robot.attr("_core").cast<const Robot&>();

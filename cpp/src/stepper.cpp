@@ -330,10 +330,16 @@ class Core final : public StepCore {
       // (J W)(J W)ᵀ + λ² I and the re-solve
       Jw_ = J_ * free_.asDiagonal();
       Aw_.noalias() = Jw_ * Jw_.transpose();
-      Aw_.diagonal().array() += lambda2_;
+      // feasible while the free joints keep J W of full rank: judged before
+      // damping, whose λ²I would pass any rank test on its own
       cholw_.compute(Aw_);
-      const double scale = Aw_.trace() / M;
-      if (!cholw_.ok() || !(cholw_.determinant() > 1e-12 * std::pow(scale, M))) {
+      const double scale = J_.squaredNorm() / M;
+      const bool feasible = cholw_.ok() && cholw_.determinant() > 1e-12 * std::pow(scale, M);
+      if (feasible && lambda2_ > 0.0) {
+        Aw_.diagonal().array() += lambda2_;
+        cholw_.compute(Aw_);
+      }
+      if (!feasible) {
         if (limits_->infeasible() == objectives::JointLimits::Infeasible::relax) {
           d_ = d_.cwiseMax(lo_).cwiseMin(hi_);  // the limits win; the task gives way this step
           return true;

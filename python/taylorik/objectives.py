@@ -24,7 +24,8 @@ class RepetitiveMotion(_core.RepetitiveMotion):
     def __init__(self, q_home=None, gain: float = 5.0):
         home = None if q_home is None else np.asarray(q_home, dtype=np.float64)
         if home is not None and home.ndim != 1:
-            raise InvalidInputError(f"q_home must be a vector of joint values, not shape {home.shape}")
+            hint = " (the gain is the second argument: RepetitiveMotion(gain=5.0))" if home.ndim == 0 else ""
+            raise InvalidInputError(f"q_home must be a vector of joint values, not shape {home.shape}{hint}")
         super().__init__(float(gain), home)
 
 
@@ -45,13 +46,16 @@ class JointLimits(_core.JointLimits):
 
 
 class Obstacles(_core.Obstacles):
-    """Keep the arm away from spheres ``[(center (3,) m, radius m), …]``. The
-    links are the segments between consecutive joint origins, base to tip, of
-    radius ``link_radius``; within ``margin`` (m) of a sphere a repulsion of
-    up to ``gain`` (m/s) acts at the closest point through its Jacobian.
+    """Keep the arm at least ``margin`` (m) away from spheres ``[(center (3,) m,
+    radius m), …]``. The links are the segments between consecutive joint
+    origins, base to tip, of radius ``link_radius``. Within ``influence`` (m)
+    beyond the margin a repulsion acts at each segment's closest point
+    through its Jacobian, rising smoothly from 0 and growing without bound
+    (a barrier, scaled by ``gain``, m/s) as the clearance nears the margin.
     ``res.min_clearance`` reports the smallest clearance met."""
 
-    def __init__(self, spheres, margin: float = 0.05, gain: float = 1.0, link_radius: float = 0.0):
+    def __init__(self, spheres, margin: float = 0.05, gain: float = 1.0, link_radius: float = 0.0,
+                 influence: float = 0.1):
         parsed = []
         for i, item in enumerate(spheres):
             try:
@@ -63,7 +67,7 @@ class Obstacles(_core.Obstacles):
             if c.shape != (3,):
                 raise InvalidInputError(f"spheres[{i}] has a centre of shape {c.shape}; expected (3,)")
             parsed.append((c, r))
-        super().__init__(parsed, float(margin), float(gain), float(link_radius))
+        super().__init__(parsed, float(margin), float(gain), float(link_radius), float(influence))
 
 
 class Manipulability(_core.Manipulability):
@@ -90,6 +94,8 @@ class Custom:
         self.problem = ""
 
     def _bind(self, dof: int) -> _core.CustomObjective:
+        self.problem = ""  # a new run: an earlier run's problem is not this one's
+
         def checked(q, t):
             try:
                 u = np.asarray(self.fn(q, t), dtype=np.float64)

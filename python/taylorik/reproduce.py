@@ -133,7 +133,7 @@ def reproduce(out: str | Path = "results", quick: bool = False, progress=print) 
 
     drift = eq3.drift_runs()
     limits = eq3.joint_limit_runs()
-    obstacle = eq3.obstacle_runs(gain=20.0)
+    obstacle = eq3.obstacle_runs()
     _save(plots.eq3(drift, limits, obstacle), out / "eq3.png")
     say(f"[eq. 3] drift, joint limits and obstacle runs done")
 

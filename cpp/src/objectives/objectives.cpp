@@ -96,8 +96,9 @@ void JointLimits::check(const Robot& robot, const Eigen::VectorXd& q0) const {
 
 // ---- Obstacles -------------------------------------------------------------
 
-Obstacles::Obstacles(std::vector<Sphere> spheres, double margin, double gain, double link_radius)
-    : spheres_(std::move(spheres)), margin_(margin), gain_(gain), link_radius_(link_radius) {
+Obstacles::Obstacles(std::vector<Sphere> spheres, double margin, double gain, double link_radius,
+                     double influence)
+    : spheres_(std::move(spheres)), margin_(margin), gain_(gain), link_radius_(link_radius), influence_(influence) {
   for (std::size_t i = 0; i < spheres_.size(); ++i) {
     if (!spheres_[i].center.allFinite()) {
       throw InvalidArgument("Obstacles: spheres[" + std::to_string(i) + "] has a non-finite centre");
@@ -107,8 +108,9 @@ Obstacles::Obstacles(std::vector<Sphere> spheres, double margin, double gain, do
                             str(spheres_[i].radius) + " m: must be finite and > 0");
     }
   }
-  if (!(margin > 0.0) || !std::isfinite(margin)) {
-    throw InvalidArgument("Obstacles: margin = " + str(margin) + " m: must be finite and > 0");
+  check_gain("Obstacles", "margin", margin, "m");
+  if (!(influence > 0.0) || !std::isfinite(influence)) {
+    throw InvalidArgument("Obstacles: influence = " + str(influence) + " m: must be finite and > 0");
   }
   check_gain("Obstacles", "gain", gain, "m/s");
   check_gain("Obstacles", "link_radius", link_radius, "m");
@@ -119,11 +121,13 @@ std::string Obstacles::name() const {
 }
 
 namespace {
-// The point of segment [a, b] closest to c.
-Eigen::Vector3d closest_on_segment(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+// The point of segment [a, b] closest to c, and its fraction s along the segment.
+Eigen::Vector3d closest_on_segment(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+                                   double* fraction = nullptr) {
   const Eigen::Vector3d d = b - a;
   const double len2 = d.squaredNorm();
   const double s = len2 > 0.0 ? std::clamp((c - a).dot(d) / len2, 0.0, 1.0) : 0.0;
+  if (fraction) *fraction = s;
   return a + s * d;
 }
 }  // namespace
@@ -137,15 +141,22 @@ void Obstacles::add_velocity(const ObjectiveContext& c, double* u) const {
   for (const Sphere& s : spheres_) {
     // segment i runs from point i to point i+1 and moves with joints 0 … i−1
     for (int i = 0; i <= n; ++i) {
-      const Eigen::Vector3d x = closest_on_segment(O.col(i), O.col(i + 1), s.center);
+      double along = 0.0;
+      const Eigen::Vector3d x = closest_on_segment(O.col(i), O.col(i + 1), s.center, &along);
       const Eigen::Vector3d away = x - s.center;
       const double dist = away.norm();
       const double clearance = dist - s.radius - link_radius_;
-      if (clearance >= margin_ || dist == 0.0) continue;
-      const Eigen::Vector3d push = gain_ * ramp((margin_ - clearance) / margin_) / dist * away;
+      if (clearance >= margin_ + influence_ || dist == 0.0) continue;
+      // x: 0 at the band's outer edge, 1 at the margin; the barrier x³/(1 − x)
+      // is capped past the margin (1 − x ≥ 1e-3) so that u stays finite there
+      const double depth = (margin_ + influence_ - clearance) / influence_;
+      const double w = gain_ * ramp(depth) / std::max(1.0 - depth, 1e-3);
+      const Eigen::Vector3d push = w / dist * away;
       for (int j = 0; j < i; ++j) {
+        // a prismatic joint just before the segment stretches it: its point moves by the fraction along
+        const double slide = j == i - 1 ? along : 1.0;
         const Eigen::Vector3d column =
-            chain.revolute(j) ? Eigen::Vector3d(Z.col(j).cross(x - O.col(j + 1))) : Eigen::Vector3d(Z.col(j));
+            chain.revolute(j) ? Eigen::Vector3d(Z.col(j).cross(x - O.col(j + 1))) : Eigen::Vector3d(slide * Z.col(j));
         u[j] += column.dot(push);
       }
     }
