@@ -201,6 +201,17 @@ def test_infeasible_limits_relaxed_complete_inside(caged_planar5):
     assert res.max_error > 0.1  # measured 2.51 m: the task was indeed given up
 
 
+@pytest.mark.parametrize("damping", [1e-3, 1e-2])
+def test_infeasible_limits_stop_also_when_damped(caged_planar5, damping):
+    """LIBRARY BUG (fails): with damping λ > 0, infeasible="stop" never stops. saturate()
+    (cpp/src/stepper.cpp) tests the rank of J W through det(J W Jᵀ + λ² I) > 1e-12·scale^M,
+    after λ² I is added: λ² I alone passes it, so a task that cannot be held is given up
+    silently, as with "relax" (measured: the run completes with max error 2.51 m, the error
+    passing 1 mm at 0.84 s, where the undamped run stops at 0.88 s)."""
+    with pytest.raises(tk.JointLimitError, match="reaches its limit"):
+        caged_planar5.run(objectives=[JointLimits()], damping=damping, max_error_growth=10.0)
+
+
 # ---- 3. Obstacles ----------------------------------------------------------------------------
 
 RADIUS = 0.05
@@ -328,6 +339,28 @@ def test_custom_gone_wrong_is_a_divergence_naming_it(panda, fn, problem):
     assert isinstance(exc.partial, tk.Result)
     assert exc.partial.q.shape[0] == exc.step + 1
     assert np.all(np.isfinite(exc.partial.q))
+
+
+def test_custom_problem_is_not_carried_into_a_later_run(caged_planar5):
+    """LIBRARY BUG (fails): Custom.problem is set when fn misbehaves and never cleared
+    (python/taylorik/objectives.py, Custom.__init__ sets it, _bind does not reset it), so a
+    later run with the same Custom that fails for another reason gets the old note
+    "objective probe: it raised RuntimeError: boom" added by plan_samples (planner.py)."""
+    bad = {"now": True}
+
+    def fn(q, t):
+        if bad["now"]:
+            raise RuntimeError("boom")
+        return np.zeros(5)
+
+    probe = Custom(fn, name="probe")
+    with pytest.raises(tk.DivergenceError):
+        caged_planar5.run(objectives=[probe])
+    bad["now"] = False
+    with pytest.raises(tk.JointLimitError) as info:
+        caged_planar5.run(objectives=[probe, JointLimits()])
+    assert not any("probe" in note for note in getattr(info.value, "__notes__", [])), \
+        info.value.__notes__
 
 
 def test_custom_cost_per_step(panda):
