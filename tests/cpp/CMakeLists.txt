@@ -6,6 +6,7 @@ add_executable(taylorik_tests
   test_formula.cpp
   test_kinematics.cpp
   test_min_eigenvalue.cpp
+  test_objectives.cpp
   test_planner.cpp
   test_seven_dof.cpp
   test_stepper.cpp
