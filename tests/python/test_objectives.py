@@ -238,7 +238,7 @@ def test_obstacle_is_cleared_and_the_order_kept(panda, sphere):
     errors = []
     for s in SIGMAS:
         res = circle(panda, s, objectives=[Obstacles([(sphere, RADIUS)], margin=0.1, gain=5.0)])
-        # measured min clearance 0.0373 m (at 3.72 s) for every σ. Not radius + margin: the
+        # measured min clearance 0.0373 m (at 3.58 s) for every σ. Not radius + margin: the
         # repulsion is zero at the margin and rises as a cubic inside it, so the arm must enter
         # the margin to be pushed (gain 20: 0.0568 m; margin 0.05, gain 5: 0.0191 m)
         assert res.min_clearance > 0.03, s
