@@ -298,7 +298,7 @@ PYBIND11_MODULE(_core, m) {
              return ob::Obstacles(std::move(s), margin, gain, link_radius, influence);
            }),
            py::arg("spheres"), py::arg("margin") = 0.05, py::arg("gain") = 1.0, py::arg("link_radius") = 0.0,
-           py::arg("influence") = 0.1)
+           py::arg("influence") = 0.2)
       .def("clearance",
            [](const ob::Obstacles& o, const py::object& robot, const VectorRef& q) {
              const auto& r = robot.attr("_core").cast<const Robot&>();

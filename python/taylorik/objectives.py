@@ -55,7 +55,7 @@ class Obstacles(_core.Obstacles):
     ``res.min_clearance`` reports the smallest clearance met."""
 
     def __init__(self, spheres, margin: float = 0.05, gain: float = 1.0, link_radius: float = 0.0,
-                 influence: float = 0.1):
+                 influence: float = 0.2):
         parsed = []
         for i, item in enumerate(spheres):
             try:

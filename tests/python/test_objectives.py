@@ -237,17 +237,16 @@ def test_sphere_is_hit_without_the_objective(panda, panda_free, sphere):
 def test_obstacle_is_cleared_and_the_order_kept(panda, sphere):
     errors = []
     for s in SIGMAS:
-        res = circle(panda, s, objectives=[Obstacles([(sphere, RADIUS)], margin=0.1, gain=5.0)])
-        # measured min clearance 0.0373 m (at 3.58 s) for every σ. Not radius + margin: the
-        # repulsion is zero at the margin and rises as a cubic inside it, so the arm must enter
-        # the margin to be pushed (gain 20: 0.0568 m; margin 0.05, gain 5: 0.0191 m)
-        assert res.min_clearance > 0.03, s
+        res = circle(panda, s, objectives=[Obstacles([(sphere, RADIUS)], margin=0.05, gain=1.0)])
+        # the criterion: distance ≥ radius + margin at every sample. The push rises
+        # from 0 at margin + influence and grows without bound at the margin (a barrier)
+        assert res.min_clearance >= 0.05, (s, res.min_clearance)
         assert res.min_clearance == pytest.approx(np.min(
             Obstacles([(sphere, RADIUS)]).clearances(panda, res.q)), abs=1e-15)
         assert res.limit_violations == {}
         errors.append(res.max_error)
-    # measured 3.731 (pairwise 3.63, 3.84, and 3.95 on to σ = 0.0025: pre-asymptotic, the
-    # repulsion switches on within the run)
+    # measured 3.85 (pairwise 3.78, 3.92, and 3.97 on to σ = 0.0025: pre-asymptotic, the
+    # repulsion switches on within the run); min clearance 0.095 m >= the 0.05 m margin
     assert slope(errors) == pytest.approx(4.0, abs=0.3), errors
 
 
@@ -265,8 +264,8 @@ def test_obstacles_bad_spheres(spheres, match):
 
 
 @pytest.mark.parametrize("kwargs, match", [
-    ({"margin": 0.0}, "margin = 0"), ({"gain": -1.0}, "gain = -1"),
-    ({"link_radius": -0.01}, "link_radius = -0.01"),
+    ({"margin": -0.01}, "margin = -0.01"), ({"gain": -1.0}, "gain = -1"),
+    ({"link_radius": -0.01}, "link_radius = -0.01"), ({"influence": 0.0}, "influence = 0"),
 ])
 def test_obstacles_bad_parameters(kwargs, match):
     with pytest.raises(tk.InvalidInputError, match=match):

@@ -185,6 +185,10 @@ void Obstacles::check(const Robot& robot, const Eigen::VectorXd& q0) const {
     throw InvalidArgument("Obstacles: the arm at q0 is inside an obstacle (clearance " + str(c) +
                           " m): start it clear of every sphere");
   }
+  if (c < margin_) {
+    throw InvalidArgument("Obstacles: the arm at q0 is " + str(c) + " m from an obstacle, closer than margin = " +
+                          str(margin_) + " m: start it farther away or lower the margin");
+  }
 }
 
 // ---- Manipulability ----------------------------------------------------------

@@ -27,7 +27,7 @@ class Obstacles final : public Objective {
   /// \param[in] link_radius the links' radius (m) ≥ 0
   /// \param[in] influence   width (m) > 0 of the band beyond the margin where the push acts
   explicit Obstacles(std::vector<Sphere> spheres, double margin = 0.05, double gain = 1.0,
-                     double link_radius = 0.0, double influence = 0.1);
+                     double link_radius = 0.0, double influence = 0.2);
   std::string name() const override;
   void add_velocity(const ObjectiveContext& c, double* u) const override;
   /// The arm at q0 must be clear of every sphere.
