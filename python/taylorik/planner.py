@@ -246,13 +246,18 @@ def plan(robot: Robot, path: Path, q0, sigma: float = 0.01, h: float = 0.2,
     robot: the arm. path: desired tip path (m). q0: initial joints (rad or m).
     sigma: sampling time σ (s). h: step length (Euler 0 < h < 2, Taylor 0 < h < 2/3).
     task: what the tip must do: ``PositionTask(axes)`` or ``PoseTask()`` (the
-    full pose; the orientation is held at the tool's orientation at q0) or
-    ``PoseTask(free_axis="z")`` (position and the tool z axis's direction).
+    full pose: the path's orientation when it has one, else the tool's
+    orientation at q0, held) or ``PoseTask(free_axis="z")`` (position and the
+    tool z axis's direction).
     axes: shorthand for ``PositionTask(axes)``, e.g. "xy" (default "xy" for a
-    planar arm, else "xyz").
+    planar arm, else "xyz"). Axes that leave out a coordinate in which the path
+    moves are refused (``path.projected(axes)`` holds it on purpose), and so is
+    a path with a point beyond the arm's reach bound (the sum of its link lengths).
     duration: time span (s), default the path's period; when it is not a whole
     number of σ the run goes on to the next sample after it. anchor: shift the path
-    so it starts at the tip's position at q0 (else the path's own coordinates).
+    so it starts at the tip's position at q0, and turn a path's orientation so
+    it starts at the tool's (R(t) R(0)ᵀ R_tool; its angular velocity is kept);
+    else the path's own coordinates and orientations.
     options (see :func:`plan_samples`): damping λ (m) > 0 for damped least
     squares through singularities; singular_threshold (m/rad) at which an
     undamped run stops; check_h=False to allow a non-convergent h;
@@ -268,7 +273,7 @@ def plan(robot: Robot, path: Path, q0, sigma: float = 0.01, h: float = 0.2,
         raise InvalidInputError("give task or axes, not both (axes is shorthand for PositionTask(axes))")
     q0 = as_vector(q0, robot.dof, "q0")
     sigma = _number(sigma, "sigma", "s", positive=True)
-    duration = path.period if duration is None else _number(duration, "duration", "s", positive=True)
+    duration = path.duration if duration is None else _number(duration, "duration", "s", positive=True)
     if task is None:
         planar = axes is None and robot.is_planar(q0)
         task = PositionTask(_letters(("x", "y") if planar else ("x", "y", "z")) if axes is None
@@ -285,22 +290,132 @@ def plan(robot: Robot, path: Path, q0, sigma: float = 0.01, h: float = 0.2,
 
     t = np.arange(int(steps) + 1, dtype=np.float64) * sigma
     with np.errstate(all="ignore"):  # an overflowing path shows up as non-finite samples below
-        position, velocity = path.position(t), path.velocity(t)
+        s = path.sample(t, orientation=task.needs_rotation)  # fresh arrays: written in place below
+    position, velocity = s.position, s.velocity
     for name, a in (("position", position), ("velocity", velocity)):
         if not (isinstance(a, np.ndarray) and a.shape == (t.size, 3)):
             raise InvalidInputError(f"path {path.name!r}: its {name} gave shape "
                                     f"{getattr(a, 'shape', type(a).__name__)}, expected ({t.size}, 3)")
     if anchor:
         with np.errstate(all="ignore"):
-            position = position + (robot.position(q0) - path.shape(np.zeros(1))[0])
+            position += robot.position(q0) - position[0]  # row 0 is t = 0: the path's start
     orientation = omega = None
     if task.needs_rotation:
-        # paths carry no orientation yet: hold the tool's orientation at q0
-        orientation = np.broadcast_to(robot.pose(q0)[:3, :3], (t.size, 3, 3))
-        omega = np.zeros((t.size, 3))
+        tool = robot.pose(q0)[:3, :3]
+        if s.orientation is not None:
+            orientation, omega = s.orientation, s.angular_velocity
+            if anchor:  # the path's rotation from its start, applied from the tool's orientation at
+                # q0: R_d(t) = R(t) R(0)ᵀ R_tool; ω_d = Ṙ_d R_dᵀ = ω unchanged
+                orientation = orientation @ (orientation[0].T @ tool)
+        else:  # a path without orientation: hold the tool's orientation at q0
+            orientation = np.broadcast_to(tool, (t.size, 3, 3))
+            omega = np.zeros((t.size, 3))
     cols = list(task.position_axes)
-    return plan_samples(robot, position[:, cols], velocity[:, cols], q0, sigma, h, f, task=task,
-                        orientation=orientation, angular_velocity=omega, **options)
+    _check_axes(path, position, cols)
+    reach = _reach(robot)
+    far = _check_reach(path, position, cols, t, reach)
+    if cols != [0, 1, 2]:
+        position, velocity = position[:, cols], velocity[:, cols]
+    try:
+        return plan_samples(robot, position, velocity, q0, sigma, h, f, task=task,
+                            orientation=orientation, angular_velocity=omega, **options)
+    except DivergenceError as exc:  # the core's message says what blew up; add why it may have
+        exc.args = (f"{exc.args[0] if exc.args else exc}{_divergence_hint(robot, q0, task, far, reach, sigma, h)}",) \
+            + exc.args[1:]
+        raise
+
+
+#: A coordinate the task leaves out may vary by this much (m): rounding in placed paths.
+AXIS_MOTION_TOL = 1e-9
+
+
+def _check_axes(path: Path, position: np.ndarray, cols: list[int]) -> None:
+    """Refuse a task that leaves out a base coordinate in which the path moves."""
+    for a in (a for a in range(3) if a not in cols):
+        column = position[:, a]
+        column = column[np.isfinite(column)]  # non-finite rows: the core's check names them
+        lo, hi = (column.min(), column.max()) if column.size else (0.0, 0.0)
+        if hi - lo > AXIS_MOTION_TOL:
+            letters, name = "".join("xyz"[c] for c in cols), "xyz"[a]
+            raise InvalidInputError(
+                f"axes = {letters!r} leaves out {name}, in which path {path.name!r} moves by "
+                f"{hi - lo:.4g} m (from {lo:.6g} to {hi:.6g} m): the plan would ignore that motion. "
+                f"Add {name} to the axes, or hold it on purpose with path.projected({letters!r})")
+
+
+_FACTS: dict = {}
+
+
+def _chain_facts(robot: Robot) -> tuple[float, tuple[str, ...]]:
+    """(reach bound in m, each joint's unit "rad" or "m"), cached per URDF text and chain.
+
+    The reach bound is the sum of the distances between consecutive frame origins
+    along the chain (robot.link_positions) at q = 0, plus each prismatic joint's
+    largest |limit|: no tip position is farther from the base origin (triangle
+    inequality; a revolute joint keeps the distance between its frames). A joint is
+    prismatic when moving it by 1 changes one of those distances."""
+    key = (robot._xml, robot.base, robot.tip)
+    if key not in _FACTS:
+        if len(_FACTS) > 64:
+            _FACTS.clear()
+        q = np.zeros(robot.dof)
+        lengths = np.linalg.norm(np.diff(robot.link_positions(q), axis=0), axis=1)
+        reach, units = float(lengths.sum()), []
+        for j in range(robot.dof):
+            q[j] = 1.0
+            moved = np.linalg.norm(np.diff(robot.link_positions(q), axis=0), axis=1)
+            q[j] = 0.0
+            prismatic = bool(np.abs(moved - lengths).max() > 1e-9)
+            units.append("m" if prismatic else "rad")
+            if prismatic:
+                reach += max(abs(robot.lower[j]), abs(robot.upper[j]))
+        _FACTS[key] = (reach, tuple(units))
+    return _FACTS[key]
+
+
+def _reach(robot: Robot) -> float:
+    return _chain_facts(robot)[0]
+
+
+def _check_reach(path: Path, position: np.ndarray, cols: list[int], t: np.ndarray,
+                 reach: float) -> float:
+    """The largest distance (m) of a path point from the base origin on the task axes;
+    InvalidInputError when it is beyond the reach bound. Non-finite points are left to
+    the core's check, which names the row."""
+    sub = position if len(cols) == 3 else position[:, cols]
+    with np.errstate(all="ignore"):
+        d2 = np.einsum("ij,ij->i", sub, sub)
+        k = int(np.nanargmax(np.where(np.isfinite(d2), d2, -1.0)))
+    far = float(np.sqrt(d2[k])) if np.isfinite(d2[k]) else float("nan")
+    if far > reach:
+        point = ", ".join(f"{v:.4g}" for v in position[k])
+        raise InvalidInputError(
+            f"path {path.name!r} is out of reach: its point at t = {t[k]:g} s, ({point}) m, is "
+            f"{far:.4g} m from the base origin, beyond the arm's reach of {reach:.4g} m (the sum of "
+            f"its link lengths): make the path smaller or move it towards the base")
+    return far
+
+
+def _divergence_hint(robot: Robot, q0: np.ndarray, task, far: float, reach: float,
+                     sigma: float, h: float) -> str:
+    lines = []
+    if np.isfinite(far) and np.isfinite(reach) and reach > 0:
+        lines.append(f"the path comes to {far:.4g} m from the base, {100 * far / reach:.0f}% of the "
+                     f"arm's reach bound {reach:.4g} m: near the edge of the workspace the arm "
+                     f"stretches into a singular pose (make the path smaller or move it inwards)")
+    try:
+        J = robot.jacobian(q0)
+        rows = list(task.position_axes) + ([3, 4, 5] if task.needs_rotation else [])
+        smallest = float(np.linalg.svd(J[rows], compute_uv=False).min())
+        lines.append(f"the start: the task Jacobian's smallest singular value at q0 is "
+                     f"{smallest:.3g} m/rad (near 0: a singular start; bend the arm, or damping=)")
+    except Exception:  # a hint must never hide the error it explains
+        pass
+    big = np.abs(q0).max() if q0.size else 0.0
+    if big > 2 * np.pi:
+        lines.append(f"q0 has values up to {big:.4g} rad: given in degrees? (np.radians(q0))")
+    lines.append(f"sigma = {sigma:g} s, h = {h:g}: a fast path may need a smaller sigma")
+    return "\nLikely causes:\n" + "\n".join(f"  - {line}" for line in lines)
 
 
 class Stepper(_core.Stepper):

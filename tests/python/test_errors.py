@@ -218,7 +218,9 @@ def test_damping_carries_on_through_the_singularity(planar5):
 @pytest.mark.parametrize("arm, axes, path", [
     ("puma560", "xyz", tk.paths.astroid(0.15)), ("ur5", "xyz", tk.paths.astroid(0.15)),
     ("puma560", "xy", tk.paths.astroid(0.15)), ("planar5", "xy", tk.paths.circle(0.3)),
-    ("puma560", "y", tk.paths.astroid(0.15)), ("planar5", "y", tk.paths.astroid(0.15))])
+    # a one-axis task on a path that moves in x too: held in x on purpose (plan() refuses to drop it)
+    ("puma560", "y", tk.paths.astroid(0.15).projected("y")),
+    ("planar5", "y", tk.paths.astroid(0.15).projected("y"))])
 def test_min_singular_value_is_recorded(arm, axes, path):
     # every task size (1 to 3 rows), each with its minimum inside the run
     # (steps 194 to 768 of 1000): the loop's division-free gate and its λ_min
