@@ -221,7 +221,8 @@ def plan_samples(robot: Robot, desired, velocity, q0, sigma: float, h: float = 0
             min_singular_value=float(arrays["min_singular_value"]),
             min_singular_time=float(arrays["min_singular_step"]) * o.sigma,
             lower=robot.lower, upper=robot.upper, task=task.name,
-            orientation_rows=task.rows - p, qdot=arrays["qdot"])
+            orientation_rows=task.rows - p, qdot=arrays["qdot"],
+            max_velocity=robot.max_velocity, joint_units=_chain_facts(robot)[1])
 
     try:
         arrays = _core.plan(robot._core, desired, velocity, rotation, omega, q0, o,

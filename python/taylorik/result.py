@@ -70,6 +70,8 @@ FILE_FIELDS = {
     "task": ("text", ()),
     "orientation_rows": ("int", ()),
     "qdot": ("real", ("N+1", "dof")),
+    "max_velocity": ("real", ("dof",)),  # URDF speed limits, inf where none
+    "joint_units": ("text", ("dof",)),   # or empty: "rad" or "m" per joint
 }
 _SMALLEST = {"N+1": 1, "m": 1}  # a result has at least row 0 and one task axis
 _KINDS = {"real": "fiu", "int": "iu", "text": "U"}  # numpy dtype kinds each accepts
@@ -82,6 +84,10 @@ def _check_values(name: str, value) -> None:
         raise InvalidInputError(f"{name} = {value}: must be finite")
     if name == "axes" and (len(set(value)) != len(value) or not all(0 <= a <= 2 for a in value)):
         raise InvalidInputError(f"axes = {list(value)}: must be distinct integers 0, 1, 2 (x, y, z)")
+    if name == "joint_units" and not set(value) <= {"rad", "m"}:
+        raise InvalidInputError(f"joint_units = {list(value)}: each must be 'rad' or 'm'")
+    if name == "max_velocity" and not np.all(value > 0):  # NaN and ≤ 0 alike
+        raise InvalidInputError(f"max_velocity = {value.tolist()}: must be > 0 (inf: no limit)")
 
 
 def _check_rows(out: dict) -> None:
@@ -107,7 +113,7 @@ def _checked_fields(arrays: dict) -> dict:
         if a.dtype.kind not in _KINDS[kind]:
             raise InvalidInputError(f"{name} must be {_KIND_NAMES[kind][bool(shape)]}, "
                                     f"not an array of dtype {a.dtype}")
-        if not (name == "joint_names" and a.shape == (0,)):
+        if not (name in ("joint_names", "joint_units") and a.shape == (0,)):
             if a.ndim == len(shape):
                 for symbol, n in zip(shape, a.shape):
                     if symbol not in sizes:
@@ -145,8 +151,14 @@ class Result:
       largest angle (None for position tasks);
     - ``qdot`` (N+1, dof): the scheme's own joint velocity at each sample,
       q̇_k = J⁺(v_k − (h/σ) e_k) at q_k (Eq. 4; rad/s or m/s; NaN in a failed row);
+    - :attr:`qddot` (N+1, dof): joint accelerations, central differences of ``qdot``;
     - ``min_singular_value`` (m/rad) of the task Jacobian met, at ``min_singular_time`` (s);
-    - ``lower``, ``upper`` (dof,): the robot's joint limits, for :attr:`limit_violations`.
+    - ``lower``, ``upper`` (dof,): the robot's joint limits, for :attr:`limit_violations`;
+      ``max_velocity`` (dof,): its speed limits (inf: none), for :attr:`velocity_violations`;
+    - ``joint_units`` (dof,): "rad" or "m" per joint (empty when not known).
+
+    For a controller: :meth:`to_csv`, :meth:`to_joint_trajectory` (ROS 2
+    trajectory_msgs/JointTrajectory as a dict) and :meth:`to_ros_yaml`.
     """
 
     t: np.ndarray
@@ -167,6 +179,8 @@ class Result:
     task: str = ""
     orientation_rows: int = 0
     qdot: np.ndarray | None = None
+    max_velocity: np.ndarray | None = None
+    joint_units: tuple[str, ...] = ()
     error_norm: np.ndarray = field(init=False, repr=False)
     max_error: float = field(init=False)
     max_orientation_error: float | None = field(init=False)
@@ -193,13 +207,46 @@ class Result:
         if self.lower is None or self.upper is None:
             return {}
         excess = np.maximum(self.lower - self.q, self.q - self.upper)
+        return self._violations(excess)
+
+    @property
+    def qddot(self) -> np.ndarray | None:
+        """Joint accelerations (N+1, dof), rad/s² or m/s²: ``np.gradient`` of :attr:`qdot`
+        over t, second-order central differences inside and one-sided second-order ones
+        at the two ends (error O(σ²) |q⁽⁴⁾|; the scheme gives q̇ at the samples only).
+        None without qdot; NaN next to a failed row."""
+        if self.qdot is None:
+            return None
+        if len(self.t) < 3:
+            return np.zeros_like(self.qdot) if len(self.t) < 2 else \
+                np.repeat(np.diff(self.qdot, axis=0) / self.sigma, 2, axis=0)
+        return np.gradient(self.qdot, self.sigma, axis=0, edge_order=2)
+
+    @property
+    def velocity_violations(self) -> dict[str, tuple[float, float, float]]:
+        """Joints whose speed |q̇| exceeds the URDF's velocity limit: name -> (first time
+        (s), last time (s), largest excess (rad/s or m/s)). Empty when all stay inside,
+        when the URDF gives no limits, or without qdot."""
+        if self.qdot is None or self.max_velocity is None:
+            return {}
+        with np.errstate(invalid="ignore"):
+            excess = np.abs(self.qdot) - self.max_velocity
+        return self._violations(excess)
+
+    def _violations(self, excess: np.ndarray) -> dict[str, tuple[float, float, float]]:
         out = {}
-        names = self.joint_names or tuple(f"joint{i + 1}" for i in range(self.q.shape[1]))
-        for j, name in enumerate(names):
-            bad = np.flatnonzero(excess[:, j] > 0)
+        for j, name in enumerate(self._names()):
+            with np.errstate(invalid="ignore"):
+                bad = np.flatnonzero(excess[:, j] > 0)
             if bad.size:
                 out[name] = (float(self.t[bad[0]]), float(self.t[bad[-1]]), float(excess[bad, j].max()))
         return out
+
+    def _names(self) -> tuple[str, ...]:
+        return self.joint_names or tuple(f"joint{i + 1}" for i in range(self.q.shape[1]))
+
+    def _units(self) -> tuple[str, ...]:
+        return self.joint_units or ("rad or m",) * self.q.shape[1]
 
     @property
     def axis_names(self) -> str:
@@ -211,7 +258,8 @@ class Result:
         data = {f.name: getattr(self, f.name) for f in fields(self) if f.init}
         data["axes"] = np.asarray(self.axes, dtype=np.int64)
         data["joint_names"] = np.asarray(self.joint_names, dtype=str)
-        for name in ("lower", "upper", "qdot"):
+        data["joint_units"] = np.asarray(self.joint_units, dtype=str)
+        for name in ("lower", "upper", "qdot", "max_velocity"):
             if data[name] is None:
                 del data[name]
         with atomic_write(path) as fh:  # a file object also keeps numpy from appending ".npz"
@@ -249,22 +297,46 @@ class Result:
             raise refused(str(exc)) from None
 
     def csv_header(self) -> list[str]:
-        """Column names of :meth:`to_csv`."""
-        names = self.joint_names or tuple(f"joint{i + 1}" for i in range(self.q.shape[1]))
+        """Column names of :meth:`to_csv`, each with its unit in brackets."""
+        names, units = self._names(), self._units()
         ax = self.axis_names
-        turn = {0: [], 2: ["error_tilt1", "error_tilt2"], 3: ["error_rx", "error_ry", "error_rz"]}
-        return (["t"] + [f"q_{n}" for n in names] + [f"desired_{a}" for a in ax]
-                + [f"actual_{a}" for a in ax] + [f"error_{a}" for a in ax]
-                + turn[self.orientation_rows] + ["error_norm"])
+        turn = {0: [], 2: ["error_tilt1 [1]", "error_tilt2 [1]"],   # sines of the tilt
+                3: ["error_rx [rad]", "error_ry [rad]", "error_rz [rad]"]}
+        speeds = [] if self.qdot is None else [f"qdot_{n} [{u}/s]" for n, u in zip(names, units)]
+        return (["t [s]"] + [f"q_{n} [{u}]" for n, u in zip(names, units)] + speeds
+                + [f"desired_{a} [m]" for a in ax] + [f"actual_{a} [m]" for a in ax]
+                + [f"error_{a} [m]" for a in ax] + turn[self.orientation_rows] + ["error_norm [m]"])
 
     def to_csv(self, path: str | os.PathLike) -> None:
-        """Write t (s), q (rad or m), desired, actual, error (m) and the error norm (m), a row per
-        step, under a header of :meth:`csv_header` (quoted where a joint name needs it)."""
-        table = np.column_stack([self.t, self.q, self.desired, self.actual, self.error, self.error_norm])
+        """Write t (s), q (rad or m), q̇ (rad/s or m/s; when the result has it), desired,
+        actual, error (m; orientation error columns in rad) and the error norm (m), a
+        row per step, under one header line of :meth:`csv_header` (names with units,
+        quoted where a joint name needs it). Doubles as %.17g: they read back exactly."""
+        speeds = [] if self.qdot is None else [self.qdot]
+        table = np.column_stack([self.t, self.q, *speeds, self.desired, self.actual, self.error,
+                                 self.error_norm])
         with atomic_write(path, "w", newline="", encoding="utf-8") as fh:
             # the csv module quotes a name holding a comma or a quote; "\n" as savetxt ends rows
             csv.writer(fh, lineterminator="\n").writerow(self.csv_header())
             np.savetxt(fh, table, delimiter=",", fmt="%.17g")
+
+    def to_joint_trajectory(self, *, stride: int = 1, accelerations: bool = False) -> dict:
+        """The trajectory as a ROS 2 ``trajectory_msgs/msg/JointTrajectory`` in dict form:
+        ``header`` (stamp 0: start on receipt; frame_id ""), ``joint_names`` and
+        ``points``, each with ``positions`` (rad or m), ``velocities`` (q̇) and
+        ``time_from_start`` {``sec``, ``nanosec``}; ``accelerations`` (q̈, central
+        differences) too when asked. ``stride``: every stride-th sample (the last one
+        always). A result with non-finite rows (a failed run's) is refused."""
+        from .export import joint_trajectory
+        return joint_trajectory(self, stride=stride, accelerations=accelerations)
+
+    def to_ros_yaml(self, path: str | os.PathLike, *, stride: int = 1,
+                    accelerations: bool = False) -> None:
+        """Write :meth:`to_joint_trajectory` as YAML (for ``ros2 topic pub`` or a
+        FollowJointTrajectory goal's ``trajectory``), atomically."""
+        from .export import write_yaml
+        write_yaml(path, self.to_joint_trajectory(stride=stride, accelerations=accelerations),
+                   comment=f"trajectory_msgs/msg/JointTrajectory from taylorik: {self!r}")
 
     def __repr__(self) -> str:
         turn = ("" if self.max_orientation_error is None

@@ -240,6 +240,6 @@ def test_csv_header_quotes_joint_names_with_commas_and_quotes(tmp_path):
     with open(tmp_path / "r.csv", newline="", encoding="utf-8") as fh:
         rows = list(csv.reader(fh))
     assert rows[0] == res.csv_header()
-    assert rows[0][1:4] == [f"q_{n}" for n in names]
+    assert rows[0][1:4] == [f"q_{n} [rad or m]" for n in names]   # units in the header; unknown here
     assert all(len(row) == len(rows[0]) for row in rows[1:]) and len(rows) == 5
     np.testing.assert_array_equal(np.array(rows[1:], dtype=float)[:, 1:4], res.q)
