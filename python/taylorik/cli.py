@@ -3,18 +3,29 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
+import os
+import re
 import sys
+import tempfile
 from pathlib import Path
 
 import numpy as np
 
 from . import experiments, paths, plots
-from .errors import TaylorIKError
-from .planner import plan
+from .errors import InvalidInputError, TaylorIKError
+from .planner import PoseTask, _reach, plan
 from .result import atomic_write
 from .robot import BUNDLED_ROBOTS, Robot, load_robot
 
 PATHS = {"tricuspid": paths.tricuspid, "astroid": paths.astroid, "circle": paths.circle}
+#: Default path size as a fraction of the arm's reach bound (the sum of its link lengths):
+#: the tricuspid spans 4.5 a, the astroid 2 a, the circle 2 r, so each spans about a fifth of
+#: the reach (planar5, reach 5 m: a = 0.25 m, 0.5 m, r = 0.5 m; PUMA560, 1.015 m: 0.051, 0.10, 0.10).
+SIZE_OF_REACH = {"tricuspid": 1 / 20, "astroid": 1 / 10, "circle": 1 / 10}
+#: Options whose value is a list of numbers that may start with a minus sign.
+NUMBER_LISTS = ("--q0", "--start", "--end")
+_NUMBERS = re.compile(r"^\s*[-+]?(\d|\.\d)[\d.eE+\-,\s]*$")
 #: Default q0 (rad) of the bundled arms: the experiments' set-ups.
 DEFAULT_Q0 = {"planar5": np.full(5, np.pi / 18), "puma560": np.zeros(6), "ur5": experiments.UR5_Q0,
               "panda": experiments.PANDA_Q0, "iiwa14": experiments.IIWA14_Q0}
@@ -59,12 +70,19 @@ def build_parser() -> argparse.ArgumentParser:
     arm.add_argument("--urdf", metavar="FILE", help="a URDF file (with --base and --tip)")
     q.add_argument("--base", metavar="LINK", help="base link of the chain (with --urdf)")
     q.add_argument("--tip", metavar="LINK", help="tip link of the chain (with --urdf)")
-    q.add_argument("--path", choices=sorted(PATHS), default="tricuspid", help="path shape (default: tricuspid)")
+    q.add_argument("--path", choices=sorted(PATHS) + ["line"], default=None,
+                   help="path shape (default: tricuspid); line needs --end (and --start)")
+    q.add_argument("--path-file", metavar="CSV",
+                   help="waypoints t,x,y,z[,qx,qy,qz,qw] (s, m, unit quaternion) instead of a shape: "
+                        "a quintic spline through them, at rest at both ends")
+    q.add_argument("--start", type=_floats, default=None, metavar="X,Y,Z",
+                   help="line start in metres (default: the tip at q0)")
+    q.add_argument("--end", type=_floats, default=None, metavar="X,Y,Z", help="line end in metres")
     q.add_argument("--size", type=float, default=None, metavar="M",
                    help="path size in metres: a of tricuspid/astroid, radius of circle "
-                        "(default: 0.5, 0.15, 0.1)")
+                        "(default: the arm's reach bound / 20 for the tricuspid, / 10 otherwise)")
     q.add_argument("--period", type=float, default=10.0, metavar="S",
-                   help="period T of the path in seconds (default: 10)")
+                   help="period T of the path in seconds, the duration of a line (default: 10)")
     q.add_argument("--scheme", choices=["taylor", "euler"], default="taylor",
                    help="taylor: Eq. 8, O(sigma^4); euler: Eq. 6, O(sigma^2) (default: taylor)")
     q.add_argument("--sigma", type=float, default=0.01, metavar="S", help="sampling time in seconds (default: 0.01)")
@@ -73,9 +91,17 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("--duration", type=float, default=None, metavar="S",
                    help="time span in seconds (default: the path's period)")
     q.add_argument("--q0", type=_floats, default=None, metavar="Q1,Q2,...",
-                   help="initial joint values in radians (metres for prismatic joints); default: "
-                        "the paper's for bundled arms, zeros otherwise")
+                   help="initial joint values in radians (metres for prismatic joints), e.g. "
+                        "--q0 -0.1,0.2,... or --q0=-0.1,0.2,...; default: the paper's for bundled arms, "
+                        "otherwise zeros moved 10%% inside the joint limits, or, when that is "
+                        "near-singular or stretched out, the best-conditioned of 256 seeded poses "
+                        "inside them")
     q.add_argument("--axes", default=None, help="task axes, e.g. xy or xyz (default: xy for a planar arm, else xyz)")
+    q.add_argument("--task", choices=["position", "pose"], default="position",
+                   help="position: the tip position on --axes; pose: position and tool orientation "
+                        "(the path file's quaternions, else the orientation at q0, held)")
+    q.add_argument("--free-axis", choices=["x", "y", "z"], default=None,
+                   help="with --task pose: hold only this tool axis's direction (rotation about it free)")
     q.add_argument("--no-anchor", action="store_true",
                    help="use the path's own coordinates instead of starting it at the tip")
     q.add_argument("--damping", type=float, default=0.0, metavar="M",
@@ -84,7 +110,56 @@ def build_parser() -> argparse.ArgumentParser:
                    help="first steps by euler (the paper's Eq. 9) or rk4 (keeps O(sigma^4) when the path "
                         "starts with a non-zero acceleration)")
     q.add_argument("--out", default="plan-output", metavar="DIR", help="output folder (default: plan-output)")
+    q.add_argument("--animate", action="store_true", help="also write motion.gif (needs Pillow)")
+    q.add_argument("--frames", type=int, default=60, metavar="N",
+                   help="frames of the animation (default: 60, shown at 15 per second)")
     return p
+
+
+def _numbers_after_options(argv: list[str]) -> list[str]:
+    """``--q0 -0.1,0.2`` as ``--q0=-0.1,0.2``: argparse takes a value starting with "-" for an
+    option unless it is a single negative number."""
+    out, i = [], 0
+    while i < len(argv):
+        a = argv[i]
+        if a in NUMBER_LISTS and i + 1 < len(argv) and argv[i + 1].startswith("-") \
+                and _NUMBERS.match(argv[i + 1]):
+            out.append(f"{a}={argv[i + 1]}")
+            i += 2
+            continue
+        out.append(a)
+        i += 1
+    return out
+
+
+def default_q0(robot: Robot) -> np.ndarray:
+    """A start pose for an arm without one: zeros, moved 10% of the range inside the joint
+    limits where 0 is not; if the position Jacobian is near-singular there (smallest singular
+    value below a tenth of the reach bound, m/rad) or the tip is farther than 60% of the reach
+    from the base, the best-conditioned of 256 poses drawn with a fixed seed 10% inside the
+    limits (within ±π for unlimited joints) among those with the tip within 60% of the reach."""
+    lo, hi = robot.lower, robot.upper
+    with np.errstate(invalid="ignore"):
+        span = np.where(np.isfinite(hi - lo), hi - lo, 0.0)
+    inner_lo = np.where(np.isfinite(lo), lo + 0.1 * span, -np.inf)
+    inner_hi = np.where(np.isfinite(hi), hi - 0.1 * span, np.inf)
+    q = np.clip(np.zeros(robot.dof), inner_lo, inner_hi)
+    rows = [0, 1] if robot.is_planar(q) else [0, 1, 2]
+    reach = _reach(robot)
+
+    def score(x):
+        # the smallest singular value of the position Jacobian (m/rad), for a tip within 60% of
+        # the reach (room for a path around it); 0 for a pose that is stretched out further
+        if np.linalg.norm(robot.position(x)) > 0.6 * reach:
+            return 0.0
+        return np.linalg.svd(robot.jacobian(x)[rows], compute_uv=False).min()
+
+    if score(q) >= 0.1 * reach:
+        return q
+    rng = np.random.default_rng(0)
+    a, b = np.maximum(inner_lo, -np.pi), np.minimum(inner_hi, np.pi)
+    candidates = a + (b - a) * rng.random((256, robot.dof))
+    return max(candidates, key=score)
 
 
 def _robot(args) -> tuple[Robot, np.ndarray]:
@@ -92,7 +167,7 @@ def _robot(args) -> tuple[Robot, np.ndarray]:
         if not (args.base and args.tip):
             raise SystemExit("taylorik plan: --urdf needs --base LINK and --tip LINK")
         robot = Robot.from_urdf_file(args.urdf, args.base, args.tip)  # a path, even one starting with "<"
-        q0 = np.zeros(robot.dof)
+        q0 = default_q0(robot)
     else:
         name = args.robot or "planar5"
         robot = load_robot(name)
@@ -100,31 +175,118 @@ def _robot(args) -> tuple[Robot, np.ndarray]:
     return robot, (np.array(args.q0) if args.q0 is not None else q0)
 
 
+def _check_q0(robot: Robot, q0: np.ndarray) -> None:
+    """Refuse a q0 more than 2π outside the joint limits (degrees, most likely); warn when outside."""
+    if q0.shape != (robot.dof,):
+        return  # plan() names the shape
+    with np.errstate(invalid="ignore"):
+        excess = np.maximum(robot.lower - q0, q0 - robot.upper)
+    names = robot.joint_names
+    for j in np.flatnonzero(excess > 2 * np.pi):
+        raise InvalidInputError(
+            f"q0[{j}] = {q0[j]:g} is outside joint {names[j]}'s limits [{robot.lower[j]:g}, "
+            f"{robot.upper[j]:g}] by {excess[j]:.4g}, more than 2π: given in degrees? --q0 is in "
+            f"radians (metres for prismatic joints)")
+    for j in np.flatnonzero(excess > 0):
+        print(f"warning: q0[{j}] = {q0[j]:g} is outside joint {names[j]}'s limits "
+              f"[{robot.lower[j]:g}, {robot.upper[j]:g}]", file=sys.stderr)
+
+
+def _path(args, robot: Robot, q0: np.ndarray) -> paths.Path:
+    if args.path_file and args.path:
+        raise InvalidInputError("give --path or --path-file, not both")
+    if (args.start or args.end) and args.path != "line":
+        raise InvalidInputError("--start and --end are for --path line")
+    if args.path_file:
+        return paths.from_csv(args.path_file)
+    if args.path == "line":
+        if args.end is None:
+            raise InvalidInputError("--path line needs --end X,Y,Z (and optionally --start X,Y,Z; "
+                                    "default: the tip at q0)")
+        start = robot.position(q0) if args.start is None else args.start
+        return paths.line(start, args.end, args.period)
+    shape = args.path or "tricuspid"
+    size = args.size if args.size is not None else SIZE_OF_REACH[shape] * _reach(robot)
+    return PATHS[shape](size, args.period)
+
+
+def _task(args):
+    if args.task == "pose":
+        if args.axes:
+            raise InvalidInputError("--axes is for --task position (a pose task has x, y, z)")
+        return PoseTask(free_axis=args.free_axis) if args.free_axis else PoseTask()
+    if args.free_axis:
+        raise InvalidInputError("--free-axis is for --task pose")
+    return None
+
+
+OUTPUTS = ("trajectory.csv", "result.npz", "trajectory.yaml", "motion.png", "error.png", "joints.png")
+
+
+def _prepare_out(folder: Path) -> bool:
+    """Make sure the output folder can be written before any planning; True if it was made."""
+    if folder.exists() and not folder.is_dir():
+        raise OSError(f"--out {str(folder)!r} exists and is not a folder")
+    made = not folder.exists()
+    folder.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryFile(dir=folder):   # can we write there at all?
+        pass
+    return made
+
+
 def cmd_plan(args) -> int:
+    if args.animate:
+        try:
+            import PIL  # noqa: F401
+        except ImportError:
+            raise TaylorIKError("--animate needs Pillow, which is not installed: pip install pillow") from None
     robot, q0 = _robot(args)
-    make = PATHS[args.path]
-    path = make(args.size, args.period) if args.size is not None else make(period=args.period)
-    res = plan(robot, path, q0, sigma=args.sigma, h=args.h, scheme=args.scheme,
-               axes=args.axes, duration=args.duration, anchor=not args.no_anchor,
-               damping=args.damping, startup=args.startup)
+    _check_q0(robot, q0)
+    path = _path(args, robot, q0)
+    task = _task(args)
     out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    made = _prepare_out(out)
+    try:
+        res = plan(robot, path, q0, sigma=args.sigma, h=args.h, scheme=args.scheme,
+                   task=task, axes=None if task is not None else args.axes, duration=args.duration, anchor=not args.no_anchor,
+                   damping=args.damping, startup=args.startup)
+    except BaseException:
+        if made:
+            with contextlib.suppress(OSError):
+                out.rmdir()   # only if still empty
+        raise
+    if (args.path_file or args.start) and not args.no_anchor:   # coordinates the user gave
+        shift = robot.position(q0) - path.start
+        if np.linalg.norm(shift) > 1e-3:
+            print(f"note: the path was shifted by ({', '.join(f'{v:.4g}' for v in shift)}) m to start "
+                  f"at the tip; --no-anchor keeps its own coordinates", file=sys.stderr)
     res.to_csv(out / "trajectory.csv")
     res.save(out / "result.npz")
-    for name, fig in (("motion.png", plots.motion(res, robot)), ("error.png", plots.error(res))):
+    res.to_ros_yaml(out / "trajectory.yaml")
+    for name, fig in (("motion.png", plots.motion(res, robot)), ("error.png", plots.error(res)),
+                      ("joints.png", plots.joints(res))):
         with atomic_write(out / name) as fh:
             fig.savefig(fh, format="png", dpi=110)
+    written = list(OUTPUTS)
+    if args.animate:
+        plots.animate(res, robot, out / "motion.gif", frames=args.frames)
+        written.append("motion.gif")
+    unit = dict(zip(res._names(), res._units()))
     for joint, (first, last, excess) in res.limit_violations.items():
         print(f"warning: joint {joint} leaves its URDF limits from t = {first:g} s to t = {last:g} s "
-              f"(by up to {excess:.4g} rad or m)", file=sys.stderr)
+              f"(by up to {excess:.4g} {unit[joint]})", file=sys.stderr)
+    for joint, (first, last, excess) in res.velocity_violations.items():
+        print(f"warning: joint {joint} moves faster than its URDF velocity limit from t = {first:g} s "
+              f"to t = {last:g} s (by up to {excess:.4g} {unit[joint]}/s)", file=sys.stderr)
     print(f"{res!r}")
-    print(f"max error {res.max_error:.4e} m over {len(res.t) - 1} steps; wrote {out}/trajectory.csv, "
-          f"result.npz, motion.png, error.png")
+    print(f"max error {res.max_error:.4e} m over {len(res.t) - 1} steps; wrote {out}/"
+          + ", ".join(written))
     return 0
 
 
 def main(argv=None) -> int:
-    args = build_parser().parse_args(argv)
+    argv = sys.argv[1:] if argv is None else list(argv)
+    args = build_parser().parse_args(_numbers_after_options(argv))
     try:
         if args.command == "reproduce":
             from .reproduce import reproduce

@@ -85,7 +85,7 @@ def test_cli_outputs_survive_a_failed_rerun(tmp_path):
 
     out = tmp_path / "out"
     assert main(["plan", "--robot", "planar5", "--out", str(out)]) == 0
-    names = ["error.png", "motion.png", "result.npz", "trajectory.csv"]
+    names = ["error.png", "joints.png", "motion.png", "result.npz", "trajectory.csv", "trajectory.yaml"]
     assert sorted(os.listdir(out)) == names
     before = {n: (out / n).read_bytes() for n in names}
     # σ = 0.5 ms: 20,001 rows, a trajectory.csv of several MB, past the 1 MB limit
