@@ -206,7 +206,7 @@ class Path:
         """The path in its own frame (before placement). Shapes: s(φ(t)), ṡ = s'(φ) φ̇."""
         phi, dphi = self._phase(t)
         if self._shapes is not None:       # one evaluation of the trigonometry for both
-            p, dp = self._shapes(phi)
+            return Sample(*self._shapes(phi, dphi), None, None)
         else:  # a shape of the caller's: copied, since plan() writes into the samples
             p, dp = self.shape(phi), self.dshape(phi)
             if isinstance(p, np.ndarray):
@@ -336,6 +336,10 @@ def _planar(x: np.ndarray, y: np.ndarray) -> np.ndarray:
     return out
 
 
+# The *_both functions give (s(φ), s'(φ) φ̇) in one pass: each cosine and sine computed once
+# and no (K, 3) temporaries (for 10,001 samples each costs about 60 µs of page faults), with
+# the expressions of the single functions, so the same bits.
+
 def _tricuspid(p, a):
     return _planar(a * (2 * np.cos(p) + np.cos(2 * p)), a * (2 * np.sin(p) - np.sin(2 * p)))
 
@@ -344,12 +348,10 @@ def _dtricuspid(p, a):
     return _planar(a * (-2 * np.sin(p) - 2 * np.sin(2 * p)), a * (2 * np.cos(p) - 2 * np.cos(2 * p)))
 
 
-def _tricuspid_both(p, a):
-    # the same expressions as _tricuspid and _dtricuspid (so the same bits), each cosine and
-    # sine computed once
+def _tricuspid_both(p, dp, a):
     c1, s1, c2, s2 = np.cos(p), np.sin(p), np.cos(2 * p), np.sin(2 * p)
     return (_planar(a * (2 * c1 + c2), a * (2 * s1 - s2)),
-            _planar(a * (-2 * s1 - 2 * s2), a * (2 * c1 - 2 * c2)))
+            _planar(a * (-2 * s1 - 2 * s2) * dp, a * (2 * c1 - 2 * c2) * dp))
 
 
 def _astroid(p, a):
@@ -360,11 +362,14 @@ def _dastroid(p, a):
     return _planar(-3 * a * np.cos(p) ** 2 * np.sin(p), 3 * a * np.sin(p) ** 2 * np.cos(p))
 
 
-def _astroid_both(p, a):
+def _astroid_both(p, dp, a):
+    # c**3 stays numpy's pow, as taylorik 0.1 computed it: c·c·c would save 0.5 ms of the
+    # PUMA560 Table-1 task at σ = 1 ms, but differs by an ulp, which moves table1.csv's 7th
+    # digit at σ = 1 ms (3e-6 relative): the paper reproduction keeps its exact numbers
     c, s = np.cos(p), np.sin(p)
     c2, s2 = c**2, s**2
     return (_planar(a * c**3, a * s**3),
-            _planar(-3 * a * c2 * s, 3 * a * s2 * c))
+            _planar(-3 * a * c2 * s * dp, 3 * a * s2 * c * dp))
 
 
 def _circle(p, r):
@@ -375,9 +380,9 @@ def _dcircle(p, r):
     return _planar(-r * np.sin(p), r * np.cos(p))
 
 
-def _circle_both(p, r):
+def _circle_both(p, dp, r):
     c, s = np.cos(p), np.sin(p)
-    return _planar(r * c, r * s), _planar(-r * s, r * c)
+    return _planar(r * c, r * s), _planar(-r * s * dp, r * c * dp)
 
 
 def _line(p, start, delta):
@@ -388,19 +393,19 @@ def _dline(p, delta):
     return np.broadcast_to(delta / (2 * np.pi), (p.shape[0], 3)).copy()
 
 
-def _arc_both(p, r, a0, span):
+def _arc_both(p, dp, r, a0, span):
     theta = a0 + (span / (2 * np.pi)) * p
     c, s = np.cos(theta), np.sin(theta)
     k = r * span / (2 * np.pi)
-    return _planar(r * c, r * s), _planar(-k * s, k * c)
+    return _planar(r * c, r * s), _planar(-k * s * dp, k * c * dp)
 
 
 def _arc(p, r, a0, span):
-    return _arc_both(p, r, a0, span)[0]
+    return _arc_both(p, 1.0, r, a0, span)[0]
 
 
 def _darc(p, r, a0, span):
-    return _arc_both(p, r, a0, span)[1]
+    return _arc_both(p, 1.0, r, a0, span)[1]
 
 
 def _in_plane(path: Path, center, normal) -> Path:
@@ -473,7 +478,7 @@ ENDS = ("rest", "free")
 
 
 class Waypoints(Path):
-    """A quintic (C⁴) interpolating B-spline through timed points, from
+    """A quintic (C⁴) interpolating spline through timed points (as scipy PPoly), from
     :func:`waypoints`; derivatives are the spline's own (exact). Orientations,
     if given, by scipy's RotationSpline (C², its exact angular rate turned into
     the base frame). Before t = 0 and after the last time the path holds its end."""
@@ -554,7 +559,7 @@ def waypoints(t, points, orientations=None, *, ends: str = "rest", name: str = "
     (qx, qy, qz, qw) or a scipy Rotation of K, interpolated by scipy's
     RotationSpline (angular rate and acceleration continuous), with its exact
     angular velocity in the base frame. Two points make a minimum-jerk line."""
-    from scipy.interpolate import make_interp_spline
+    from scipy.interpolate import PPoly, make_interp_spline
     from scipy.spatial.transform import RotationSpline
 
     if ends not in ENDS:
@@ -585,10 +590,15 @@ def waypoints(t, points, orientations=None, *, ends: str = "rest", name: str = "
     bc = (([(1, zero), (2, zero)], [(1, zero), (2, zero)]) if ends == "rest"
           else ([(3, zero), (4, zero)], [(3, zero), (4, zero)]))
     spline = make_interp_spline(times, pts, k=5, bc_type=bc)
+    # the same spline in piecewise-polynomial form (equal to rounding, 1e-16 m on the astroid):
+    # scipy's PPoly evaluates 2.3 times as fast as the B-spline on 10,001 samples; its
+    # derivative is exact too
+    pieces = [PPoly.from_spline((spline.t, spline.c[:, j], spline.k)) for j in range(3)]
+    poly = PPoly(np.stack([piece.c for piece in pieces], axis=-1), pieces[0].x)
     rot = None
     if orientations is not None:
         rot = RotationSpline(times, _rotations(orientations, times.size))
-    return Waypoints(name, spline, spline.derivative(), duration, rot)
+    return Waypoints(name, poly, poly.derivative(), duration, rot)
 
 
 _CSV_COLUMNS = ("t", "x", "y", "z", "qx", "qy", "qz", "qw")

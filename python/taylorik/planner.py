@@ -314,15 +314,17 @@ def plan(robot: Robot, path: Path, q0, sigma: float = 0.01, h: float = 0.2,
     cols = list(task.position_axes)
     _check_axes(path, position, cols)
     reach = _reach(robot)
-    far = _check_reach(path, position, cols, t, reach)
+    _check_reach(path, position, cols, t, reach)
+    everything = position
     if cols != [0, 1, 2]:
         position, velocity = position[:, cols], velocity[:, cols]
     try:
         return plan_samples(robot, position, velocity, q0, sigma, h, f, task=task,
                             orientation=orientation, angular_velocity=omega, **options)
     except DivergenceError as exc:  # the core's message says what blew up; add why it may have
-        exc.args = (f"{exc.args[0] if exc.args else exc}{_divergence_hint(robot, q0, task, far, reach, sigma, h)}",) \
-            + exc.args[1:]
+        far = _farthest(everything, cols)[1]
+        exc.args = (f"{exc.args[0] if exc.args else exc}"
+                    f"{_divergence_hint(robot, q0, task, far, reach, sigma, h)}",) + exc.args[1:]
         raise
 
 
@@ -378,23 +380,32 @@ def _reach(robot: Robot) -> float:
     return _chain_facts(robot)[0]
 
 
-def _check_reach(path: Path, position: np.ndarray, cols: list[int], t: np.ndarray,
-                 reach: float) -> float:
-    """The largest distance (m) of a path point from the base origin on the task axes;
-    InvalidInputError when it is beyond the reach bound. Non-finite points are left to
-    the core's check, which names the row."""
+def _farthest(position: np.ndarray, cols: list[int]) -> tuple[int, float]:
+    """The row of the path point farthest from the base origin on the task axes, and its
+    distance (m); non-finite points are skipped (the core's check names them)."""
     sub = position if len(cols) == 3 else position[:, cols]
     with np.errstate(all="ignore"):
         d2 = np.einsum("ij,ij->i", sub, sub)
-        k = int(np.nanargmax(np.where(np.isfinite(d2), d2, -1.0)))
-    far = float(np.sqrt(d2[k])) if np.isfinite(d2[k]) else float("nan")
+        k = int(np.argmax(np.where(np.isfinite(d2), d2, -1.0)))
+    return k, float(np.sqrt(d2[k])) if np.isfinite(d2[k]) else float("nan")
+
+
+def _check_reach(path: Path, position: np.ndarray, cols: list[int], t: np.ndarray,
+                 reach: float) -> None:
+    """InvalidInputError when a path point on the task axes is beyond the reach bound."""
+    # first the corner of the bounding box, farther than any point: a handful of reductions
+    # instead of a distance per sample, which was a sixth of plan()'s time outside the core
+    with np.errstate(invalid="ignore"):
+        corner = np.sqrt(sum(max(-position[:, c].min(), position[:, c].max()) ** 2 for c in cols))
+    if corner <= reach:
+        return
+    k, far = _farthest(position, cols)
     if far > reach:
         point = ", ".join(f"{v:.4g}" for v in position[k])
         raise InvalidInputError(
             f"path {path.name!r} is out of reach: its point at t = {t[k]:g} s, ({point}) m, is "
             f"{far:.4g} m from the base origin, beyond the arm's reach of {reach:.4g} m (the sum of "
             f"its link lengths): make the path smaller or move it towards the base")
-    return far
 
 
 def _divergence_hint(robot: Robot, q0: np.ndarray, task, far: float, reach: float,

@@ -188,7 +188,13 @@ class Result:
     def __post_init__(self):
         p = self.error.shape[1] - self.orientation_rows
         with np.errstate(over="ignore"):  # a diverged partial result may hold huge values
-            norm = np.linalg.norm(self.error[:, :p], axis=1)
+            # np.linalg.norm(e, axis=1) term by term, in its order (the same bits) but with no
+            # (N+1, p) temporaries: a fifth of plan()'s time outside the core at σ = 1 ms
+            columns = [self.error[:, i] for i in range(p)]
+            norm = columns[0] * columns[0] if p else np.zeros(len(self.t))
+            for c in columns[1:]:
+                norm = norm + c * c
+            norm = np.sqrt(norm)
         object.__setattr__(self, "error_norm", norm)
         object.__setattr__(self, "max_error", float(norm.max()) if norm.size else float("nan"))
         worst = None

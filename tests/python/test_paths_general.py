@@ -7,6 +7,7 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 import taylorik as tk
+import taylorik.experiments  # noqa: F401  (tk.experiments)
 from taylorik import paths
 
 T_IN = np.linspace(0.05, 9.95, 37)
@@ -93,7 +94,19 @@ def test_paper_curves_keep_their_numbers():
     np.testing.assert_array_equal(s.position, want)
     np.testing.assert_array_equal(s.velocity, dwant)
     assert s.orientation is None and s.angular_velocity is None
+    a = 0.5
+    tri = np.stack([a * (2 * np.cos(phi) + np.cos(2 * phi)), a * (2 * np.sin(phi) - np.sin(2 * phi)),
+                    0 * phi], axis=1)
+    dtri = np.stack([a * (-2 * np.sin(phi) - 2 * np.sin(2 * phi)), a * (2 * np.cos(phi) - 2 * np.cos(2 * phi)),
+                     0 * phi], axis=1) * dphi[:, None]
+    np.testing.assert_array_equal(paths.tricuspid(0.5).position(t), tri)
+    np.testing.assert_array_equal(paths.tricuspid(0.5).velocity(t), dtri)
+    r = 0.1
+    np.testing.assert_array_equal(paths.circle(0.1).velocity(t),
+                                  np.stack([-r * np.sin(phi), r * np.cos(phi), 0 * phi], axis=1) * dphi[:, None])
     assert paths.circle(0.1).period == 10.0 and paths.tricuspid().name == "tricuspid(a=0.5)"
+    res = tk.experiments.puma560(sigma=0.01, h=0.2).run()
+    assert f"{res.max_error:.6e}" == "1.465498e-07"   # table1.csv's digits, as before
 
 
 def test_placement_composes_and_moves_orientation_too():
