@@ -37,7 +37,7 @@ from typing import Callable, NamedTuple
 
 import numpy as np
 
-from .errors import InvalidInputError
+from .errors import InvalidInputError, TaylorIKError
 
 __all__ = ["Path", "Sample", "tricuspid", "astroid", "circle", "line", "arc", "waypoints",
            "from_csv", "from_functions", "TIMINGS"]
@@ -106,9 +106,8 @@ def _timing(timing) -> str:
 
 def _rotation_matrix(value, name: str) -> np.ndarray:
     """A (3, 3) rotation from a matrix or a scipy Rotation; InvalidInputError otherwise."""
-    from scipy.spatial.transform import Rotation
-
-    if isinstance(value, Rotation):
+    Rotation = _scipy_rotation()
+    if Rotation is not None and isinstance(value, Rotation):
         if not value.single:
             raise InvalidInputError(f"{name} must be one rotation, not {len(value)}")
         return value.as_matrix()
@@ -127,6 +126,7 @@ def _rotation_matrix(value, name: str) -> np.ndarray:
 
 def _normal_rotation(normal) -> np.ndarray:
     """The rotation taking the base z axis onto ``normal`` (the smallest one; about x for −z)."""
+    _needs_scipy("placed(normal=...)")
     from scipy.spatial.transform import Rotation
 
     n = _point(normal, "normal")
@@ -137,6 +137,23 @@ def _normal_rotation(normal) -> np.ndarray:
     if n[2] < -1 + 1e-15:  # align_vectors picks an arbitrary axis for opposite vectors
         return np.diag([1.0, -1.0, -1.0])
     return Rotation.align_vectors([n], [[0.0, 0.0, 1.0]])[0].as_matrix()
+
+
+def _scipy_rotation():
+    """scipy's Rotation class, or None when scipy is not installed (then only matrices work)."""
+    try:
+        from scipy.spatial.transform import Rotation
+    except ImportError:
+        return None
+    return Rotation
+
+
+def _needs_scipy(what: str):
+    try:
+        import scipy  # noqa: F401
+    except ImportError:
+        raise TaylorIKError(f"{what} needs SciPy, which is not installed: pip install scipy "
+                            f"(or taylorik[bench])") from None
 
 
 def _times(t) -> np.ndarray:
@@ -559,6 +576,7 @@ def waypoints(t, points, orientations=None, *, ends: str = "rest", name: str = "
     (qx, qy, qz, qw) or a scipy Rotation of K, interpolated by scipy's
     RotationSpline (angular rate and acceleration continuous), with its exact
     angular velocity in the base frame. Two points make a minimum-jerk line."""
+    _needs_scipy("waypoints()")
     from scipy.interpolate import PPoly, make_interp_spline
     from scipy.spatial.transform import RotationSpline
 

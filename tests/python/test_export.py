@@ -11,7 +11,11 @@ import taylorik as tk
 from taylorik import paths
 from taylorik.export import yaml_text
 
-yaml = pytest.importorskip("yaml")   # PyYAML: the reader `ros2 topic pub` uses
+try:
+    import yaml   # PyYAML: the reader `ros2 topic pub` uses (dask, a CI extra, brings it)
+except ImportError:
+    yaml = None
+needs_yaml = pytest.mark.skipif(yaml is None, reason="PyYAML is not installed")
 
 
 @pytest.fixture(scope="module")
@@ -77,6 +81,7 @@ def test_joint_trajectory_has_the_ros2_message_shape(run):
     assert thin["points"][1]["accelerations"] == run.qddot[300].tolist()
 
 
+@needs_yaml
 def test_ros_yaml_reads_back_exactly(run, tmp_path):
     target = tmp_path / "trajectory.yaml"
     run.to_ros_yaml(target, stride=7)
@@ -85,6 +90,7 @@ def test_ros_yaml_reads_back_exactly(run, tmp_path):
     assert target.read_text().startswith("# trajectory_msgs/msg/JointTrajectory")
 
 
+@needs_yaml
 def test_yaml_floats_are_floats_for_yaml_1_1_readers():
     text = yaml_text({"points": [{"positions": [1e-05, -2e+20, 0.5, 3.0, -0.0, 5e-324]}],
                       "joint_names": ['a "quoted", name', "ü"]})
@@ -106,6 +112,7 @@ def test_a_failed_row_cannot_be_sent(run):
         run.to_joint_trajectory(stride=0)
 
 
+@needs_yaml
 def test_csv_path_to_plan_to_csv_and_yaml_round_trip(tmp_path, puma560):
     # a path written as CSV (17 digits: exact), planned, written out, read back
     t = np.arange(0, 4.0001, 0.25)
