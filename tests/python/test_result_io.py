@@ -85,7 +85,7 @@ def test_cli_outputs_survive_a_failed_rerun(tmp_path):
 
     out = tmp_path / "out"
     assert main(["plan", "--robot", "planar5", "--out", str(out)]) == 0
-    names = ["error.png", "motion.png", "result.npz", "trajectory.csv"]
+    names = ["error.png", "joints.png", "motion.png", "result.npz", "trajectory.csv", "trajectory.yaml"]
     assert sorted(os.listdir(out)) == names
     before = {n: (out / n).read_bytes() for n in names}
     # σ = 0.5 ms: 20,001 rows, a trajectory.csv of several MB, past the 1 MB limit
@@ -240,6 +240,6 @@ def test_csv_header_quotes_joint_names_with_commas_and_quotes(tmp_path):
     with open(tmp_path / "r.csv", newline="", encoding="utf-8") as fh:
         rows = list(csv.reader(fh))
     assert rows[0] == res.csv_header()
-    assert rows[0][1:4] == [f"q_{n}" for n in names]
+    assert rows[0][1:4] == [f"q_{n} [rad or m]" for n in names]   # units in the header; unknown here
     assert all(len(row) == len(rows[0]) for row in rows[1:]) and len(rows) == 5
     np.testing.assert_array_equal(np.array(rows[1:], dtype=float)[:, 1:4], res.q)
