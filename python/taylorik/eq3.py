@@ -75,7 +75,7 @@ class ObstacleRuns:
     avoided_clearance: np.ndarray
 
 
-def obstacle_runs(sigma: float = 0.01, margin: float = 0.02, gain: float = 1.0) -> ObstacleRuns:
+def obstacle_runs(sigma: float = 0.01, margin: float = 0.02, gain: float = 0.05) -> ObstacleRuns:
     """A sphere where the Panda's u = 0 circle run puts its elbow at mid-run
     (the point of the arm that moved farthest from its start), hit with u = 0
     and cleared with Obstacles()."""

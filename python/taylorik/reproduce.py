@@ -225,7 +225,7 @@ def _write_report(path: Path, rows, table, conv, quick: bool, elapsed: float, po
         L.append(f"| the same: max tracking error (m) | {limits.free.max_error:.3e} | "
                  f"{limits.limited.max_error:.3e} |")
         L.append(f"| Panda circle, sphere r = {obstacle.sphere[1]:.3f} m at the elbow's mid-run position: "
-                 f"smallest clearance (m), Obstacles(margin=0.05, gain=20) | {np.nanmin(obstacle.free_clearance):.4f} | "
+                 f"smallest clearance (m), Obstacles(margin=0.02, gain=0.05) | {np.nanmin(obstacle.free_clearance):.4f} | "
                  f"{obstacle.avoided.min_clearance:.4f} at t = {obstacle.avoided.min_clearance_time:.2f} s |")
         L.append(f"| the same: max tracking error (m) | {obstacle.free.max_error:.3e} | "
                  f"{obstacle.avoided.max_error:.3e} |")

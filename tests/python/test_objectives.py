@@ -237,7 +237,8 @@ def test_sphere_is_hit_without_the_objective(panda, panda_free, sphere):
 def test_obstacle_is_cleared_and_the_order_kept(panda, sphere):
     errors = []
     for s in SIGMAS:
-        res = circle(panda, s, objectives=[Obstacles([(sphere, RADIUS)], margin=0.05, gain=1.0)])
+        # gain 0.5: gain 1 pushes panda_joint6 0.065 rad past its limit (measured)
+        res = circle(panda, s, objectives=[Obstacles([(sphere, RADIUS)], margin=0.05, gain=0.5)])
         # the criterion: distance ≥ radius + margin at every sample. The push rises
         # from 0 at margin + influence and grows without bound at the margin (a barrier)
         assert res.min_clearance >= 0.05, (s, res.min_clearance)
@@ -245,8 +246,7 @@ def test_obstacle_is_cleared_and_the_order_kept(panda, sphere):
             Obstacles([(sphere, RADIUS)]).clearances(panda, res.q)), abs=1e-15)
         assert res.limit_violations == {}
         errors.append(res.max_error)
-    # measured 3.85 (pairwise 3.78, 3.92, and 3.97 on to σ = 0.0025: pre-asymptotic, the
-    # repulsion switches on within the run); min clearance 0.095 m >= the 0.05 m margin
+    # measured 3.94; min clearance 0.083 m >= the 0.05 m margin
     assert slope(errors) == pytest.approx(4.0, abs=0.3), errors
 
 
