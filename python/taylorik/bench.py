@@ -273,6 +273,9 @@ def main(out: str | Path = "bench", quick: bool = False, progress=print) -> dict
                  f"{sc['seconds'][1]:.3f} s, 2 workers {sc['seconds'][2]:.3f} s, speed-up {sc['speedup']:.2f}")
     for line in lines:
         progress(line)
+    from .bench_paths import plan_overhead
+
+    overhead = plan_overhead(repeats=10 if quick else 30, progress=progress)
     acc = accuracy(progress=progress, quick=quick)
     progress("")
     progress("Accuracy against cost: PUMA560 task, maximum tip error and CPU time")
@@ -281,7 +284,7 @@ def main(out: str | Path = "bench", quick: bool = False, progress=print) -> dict
         progress(f"{r['method']:<32} {r['setting']:<28} {r['max_error']:>14.3e} {r['cpu']:>9.3f}")
     _plot_accuracy(acc, out / "accuracy_vs_cost.png")
     progress(f"wrote {out}/accuracy_vs_cost.png")
-    return {"speed": sp, "sweep": sc, "accuracy": acc}
+    return {"speed": sp, "sweep": sc, "overhead": overhead, "accuracy": acc}
 
 
 def _plot_accuracy(rows, path: Path) -> None:
