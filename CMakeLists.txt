@@ -1,15 +1,23 @@
 # One CMake project serves the plain C++ build (library, tests, install) and
 # the Python wheel that scikit-build-core builds from pyproject.toml.
 cmake_minimum_required(VERSION 3.18)
-project(taylorik VERSION 0.1.0 LANGUAGES CXX)
+# The version is pyproject.toml's: scikit-build-core passes it in; a plain
+# CMake build reads it from there too, so it is written in one place.
+if(DEFINED SKBUILD_PROJECT_VERSION)
+  set(TAYLORIK_VERSION ${SKBUILD_PROJECT_VERSION})
+else()
+  file(READ ${CMAKE_CURRENT_SOURCE_DIR}/pyproject.toml _pyproject)
+  string(REGEX MATCH "\nversion = \"([0-9.]+)\"" _ "${_pyproject}")
+  set(TAYLORIK_VERSION ${CMAKE_MATCH_1})
+endif()
+project(taylorik VERSION ${TAYLORIK_VERSION} LANGUAGES CXX)
 
 option(TAYLORIK_BUILD_PYTHON "Build the taylorik._core Python module" ${SKBUILD})
 option(TAYLORIK_BUILD_TESTS "Build the GoogleTest suite (run it with ctest)" OFF)
 option(TAYLORIK_BUILD_BENCHMARKS "Build the Google Benchmark programs" OFF)
+option(TAYLORIK_BUILD_BENCH_MODULE "Build taylorik._bench, the yardsticks of `taylorik bench`" OFF)
 option(TAYLORIK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
-set(CMAKE_CXX_STANDARD 17)
-set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -40,10 +48,13 @@ add_library(taylorik
   cpp/src/workspace.cpp)
 add_library(taylorik::taylorik ALIAS taylorik)
 set_target_properties(taylorik PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_compile_features(taylorik PUBLIC cxx_std_17)
 target_include_directories(taylorik PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cpp/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-  ${orocos_kdl_INCLUDE_DIRS})
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# KDL's headers (robot.hpp includes kdl/chain.hpp) by the system path in the
+# build tree only, not as a raw path in the installed package's interface
+target_include_directories(taylorik SYSTEM PUBLIC $<BUILD_INTERFACE:${orocos_kdl_INCLUDE_DIRS}>)
 target_link_libraries(taylorik
   PUBLIC Eigen3::Eigen ${orocos_kdl_LIBRARIES}
   PRIVATE urdfdom::urdfdom_model)
@@ -59,10 +70,13 @@ if(TAYLORIK_BUILD_PYTHON)
   find_package(pybind11 3 CONFIG REQUIRED)
   pybind11_add_module(_core MODULE cpp/bindings/module.cpp)
   target_link_libraries(_core PRIVATE taylorik::taylorik)
-  pybind11_add_module(_bench MODULE benchmarks/bench_module.cpp)
-  target_link_libraries(_bench PRIVATE taylorik::taylorik)
-  target_include_directories(_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpp/src)  # the yardsticks' helpers
-  install(TARGETS _core _bench LIBRARY DESTINATION taylorik COMPONENT python)
+  install(TARGETS _core LIBRARY DESTINATION taylorik COMPONENT python)
+  if(TAYLORIK_BUILD_BENCH_MODULE)
+    pybind11_add_module(_bench MODULE benchmarks/bench_module.cpp)
+    target_link_libraries(_bench PRIVATE taylorik::taylorik)
+    target_include_directories(_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpp/src)  # the yardsticks' helpers
+    install(TARGETS _bench LIBRARY DESTINATION taylorik COMPONENT python)
+  endif()
   install(DIRECTORY urdf/ DESTINATION taylorik/urdf COMPONENT python FILES_MATCHING PATTERN "*.urdf")
 endif()
 

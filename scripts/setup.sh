@@ -26,4 +26,6 @@ if [ ! -x .venv/bin/python ]; then
 fi
 echo "== building and installing taylorik into .venv (about a minute)"
 .venv/bin/python -m pip install -q --disable-pip-version-check --upgrade pip
-.venv/bin/python -m pip install -q --disable-pip-version-check ".[${TAYLORIK_EXTRAS:-test,bench,dask}]"
+# the benchmark yardsticks (taylorik._bench) are built for this checkout's venv, not every wheel
+.venv/bin/python -m pip install -q --disable-pip-version-check \
+  --config-settings=cmake.define.TAYLORIK_BUILD_BENCH_MODULE=ON ".[${TAYLORIK_EXTRAS:-test,bench,dask}]"

@@ -12,7 +12,12 @@ from .result import Result
 from .robot import BUNDLED_ROBOTS, Robot, load_robot
 from .sweeps import Case, Summary, sweep
 
-__version__ = "0.1.0"
+from importlib.metadata import PackageNotFoundError, version
+
+try:
+    __version__ = version("taylorik")  # pyproject.toml's, the one place it is written
+except PackageNotFoundError:  # a source tree that is not installed
+    __version__ = "0+unknown"
 
 __all__ = [
     "BUNDLED_ROBOTS",

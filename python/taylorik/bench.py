@@ -17,7 +17,13 @@ from pathlib import Path
 
 import numpy as np
 
-from . import _bench, _core, experiments
+from . import _core, experiments
+from .errors import TaylorIKError
+
+try:
+    from . import _bench
+except ImportError:  # wheels are built without the yardsticks (TAYLORIK_BUILD_BENCH_MODULE)
+    _bench = None
 from .planner import Stepper, formula, make_options, plan
 
 __all__ = ["speed", "accuracy", "sweep_scaling", "main"]
@@ -241,6 +247,10 @@ def accuracy(progress=print, quick: bool = False) -> list[dict]:
 
 
 def main(out: str | Path = "bench", quick: bool = False, progress=print) -> dict:
+    if _bench is None:
+        raise TaylorIKError("taylorik bench needs the yardsticks module taylorik._bench: build with "
+                            "pip install --config-settings=cmake.define.TAYLORIK_BUILD_BENCH_MODULE=ON . "
+                            "(scripts/setup.sh does)")
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     sp = speed(repeats=3 if quick else 5, sigma=1e-3 if quick else 1e-4, progress=progress)
