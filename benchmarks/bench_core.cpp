@@ -16,8 +16,8 @@ namespace {
 
 Robot arm(int which) {
   static const char* names[] = {"planar5", "puma560", "ur5"};
-  return Robot::from_urdf_file(std::string(TAYLORIK_URDF_DIR) + "/" + names[which] + ".urdf",
-                               "base_link", "tool0");
+  return Robot::from_urdf_file(std::string(TAYLORIK_URDF_DIR) + "/" + names[which] + ".urdf", "base_link",
+                               "tool0");
 }
 
 const char* arm_name(int which) {
@@ -110,9 +110,18 @@ void BM_PseudoInverseSolve(benchmark::State& state) {
     const Eigen::Matrix3d A = J * J.transpose();
     Eigen::Matrix<double, 6, 1> dq;
     switch (state.range(0)) {
-      case 0: small.compute(A); dq = J.transpose() * small.solve(e); break;
-      case 1: llt.compute(A); dq = J.transpose() * llt.solve(e); break;
-      default: ldlt.compute(A); dq = J.transpose() * ldlt.solve(e); break;
+      case 0:
+        small.compute(A);
+        dq = J.transpose() * small.solve(e);
+        break;
+      case 1:
+        llt.compute(A);
+        dq = J.transpose() * llt.solve(e);
+        break;
+      default:
+        ldlt.compute(A);
+        dq = J.transpose() * ldlt.solve(e);
+        break;
     }
     benchmark::DoNotOptimize(dq.data());
     e(0) += 1e-12;

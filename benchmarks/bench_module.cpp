@@ -17,8 +17,8 @@ PYBIND11_MODULE(_bench, m) {
   m.doc() = "benchmark yardsticks for taylorik bench (not part of the API)";
   m.def(
       "handwritten_puma560_plan",
-      [](const Eigen::Ref<const RowMatrix>& P, const Eigen::Ref<const RowMatrix>& Pdot,
-         const Vector6d& q0, double sigma, double h) {
+      [](const Eigen::Ref<const RowMatrix>& P, const Eigen::Ref<const RowMatrix>& Pdot, const Vector6d& q0,
+         double sigma, double h) {
         if (P.cols() != 3 || Pdot.rows() != P.rows() || Pdot.cols() != 3 || P.rows() < 6) {
           throw py::value_error("desired and velocity must both be (N+1)x3 with N >= 5");
         }
@@ -35,8 +35,8 @@ PYBIND11_MODULE(_bench, m) {
   // "plan() keeps its speed".
   m.def(
       "legacy_plan",
-      [](const py::object& robot_obj, const Eigen::Ref<const RowMatrix>& P, const Eigen::Ref<const RowMatrix>& Pdot,
-         const Eigen::VectorXd& q0, double sigma, double h) {
+      [](const py::object& robot_obj, const Eigen::Ref<const RowMatrix>& P,
+         const Eigen::Ref<const RowMatrix>& Pdot, const Eigen::VectorXd& q0, double sigma, double h) {
         const auto& robot = robot_obj.attr("_core").cast<const taylorik::Robot&>();
         legacy::LegacyOptions o;
         o.sigma = sigma;
@@ -48,14 +48,15 @@ PYBIND11_MODULE(_bench, m) {
         }
         return py::make_tuple(std::move(r.q), std::move(r.error));
       },
-      py::arg("robot"), py::arg("desired"), py::arg("velocity"), py::arg("q0"), py::arg("sigma"), py::arg("h"));
+      py::arg("robot"), py::arg("desired"), py::arg("velocity"), py::arg("q0"), py::arg("sigma"),
+      py::arg("h"));
 
   // The online API from C++: a loop over Stepper::step as a controller would
   // call it, one sample per tick, over the same samples plan() takes.
   m.def(
       "stepper_loop",
-      [](const py::object& robot_obj, const Eigen::Ref<const RowMatrix>& P, const Eigen::Ref<const RowMatrix>& Pdot,
-         const Eigen::VectorXd& q0, const taylorik::PlanOptions& o) {
+      [](const py::object& robot_obj, const Eigen::Ref<const RowMatrix>& P,
+         const Eigen::Ref<const RowMatrix>& Pdot, const Eigen::VectorXd& q0, const taylorik::PlanOptions& o) {
         const auto& robot = robot_obj.attr("_core").cast<const taylorik::Robot&>();
         RowMatrix q(P.rows(), robot.dof());
         {

@@ -5,8 +5,8 @@
 #pragma once
 
 #include <Eigen/Cholesky>
-#include <Eigen/Geometry>
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cmath>
 
 namespace taylorik::bench {
@@ -22,7 +22,7 @@ struct HandwrittenResult {
 inline void puma560_kinematics(const Vector6d& q, Eigen::Vector3d& p, Eigen::Matrix<double, 3, 6>& J) {
   static const double a[6] = {0, 0.4318, 0.0203, 0, 0, 0};
   static const double d[6] = {0, 0, 0.15005, 0.4318, 0, 0};
-  static const double ca[6] = {0, 1, 0, 0, 0, 1};   // cos α, α = π/2, 0, −π/2, π/2, −π/2, 0
+  static const double ca[6] = {0, 1, 0, 0, 0, 1};    // cos α, α = π/2, 0, −π/2, π/2, −π/2, 0
   static const double sa[6] = {1, 0, -1, 1, -1, 0};  // sin α
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
   Eigen::Vector3d o = Eigen::Vector3d::Zero();

@@ -24,8 +24,7 @@ struct LegacyOptions {
   double sigma = 0.01, h = 0.2;
   Formula formula = Formula::taylor();
   std::vector<int> axes{0, 1, 2};
-  double damping = 0.0, singular_threshold = 1e-4, max_error_growth = 1.0,
-         max_joint_step = 3.141592653589793;
+  double damping = 0.0, singular_threshold = 1e-4, max_error_growth = 1.0, max_joint_step = 3.141592653589793;
   enum { euler, rk4 } startup = euler;
 };
 
@@ -37,8 +36,8 @@ struct LegacyResult {
 
 // fixed sizes keep J, J Jᵀ and its Cholesky factor on the stack and the loops unrolled.
 template <int M, int N>
-void run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P,
-         const Eigen::Ref<const RowMatrix>& Pdot, const LegacyOptions& o, LegacyResult& r) {
+void run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P, const Eigen::Ref<const RowMatrix>& Pdot,
+         const LegacyOptions& o, LegacyResult& r) {
   using TaskJacobian = Eigen::Matrix<double, M, N>;
   using TaskMatrix = Eigen::Matrix<double, M, M>;
   using TaskVector = Eigen::Matrix<double, M, 1>;
@@ -128,8 +127,9 @@ void run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P,
     if (k == 0) error_limit2 = std::pow(e.norm() + o.max_error_growth, 2);
     if (!e.allFinite()) diverged(k, true, "the error is not finite");
     if (e.squaredNorm() > error_limit2) {
-      diverged(k, true, "the error norm " + std::to_string(e.norm()) + " m exceeds ||e_0|| + max_error_growth = " +
-                      std::to_string(std::sqrt(error_limit2)) + " m");
+      diverged(k, true,
+               "the error norm " + std::to_string(e.norm()) + " m exceeds ||e_0|| + max_error_growth = " +
+                   std::to_string(std::sqrt(error_limit2)) + " m");
     }
     A.noalias() = J * J.transpose();
     chol.compute(A);
@@ -179,13 +179,13 @@ void run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P,
     if (!qnext.allFinite()) diverged(k + 1, false, "q is not finite");
     const double step = (qnext - qk).cwiseAbs().maxCoeff();
     if (step > o.max_joint_step) {
-      diverged(k + 1, false, "a joint moved " + std::to_string(step) + " in one step, more than max_joint_step = " +
-                          std::to_string(o.max_joint_step));
+      diverged(k + 1, false,
+               "a joint moved " + std::to_string(step) +
+                   " in one step, more than max_joint_step = " + std::to_string(o.max_joint_step));
     }
   }
   refine_min_singular_value();
 }
-
 
 /// The old plan(): position task on o.axes, sizes dispatched as before.
 inline LegacyResult legacy_plan(const Robot& robot, const Eigen::Ref<const RowMatrix>& P,
@@ -196,7 +196,8 @@ inline LegacyResult legacy_plan(const Robot& robot, const Eigen::Ref<const RowMa
   r.actual.resize(P.rows(), P.cols());
   r.error.resize(P.rows(), P.cols());
   r.q.row(0) = q0.transpose();
-  if (P.cols() != 3 || robot.dof() != 6) throw std::invalid_argument("the yardstick runs 3-axis tasks of 6-joint arms");
+  if (P.cols() != 3 || robot.dof() != 6)
+    throw std::invalid_argument("the yardstick runs 3-axis tasks of 6-joint arms");
   run<3, 6>(robot, P, Pdot, o, r);
   return r;
 }

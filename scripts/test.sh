@@ -13,6 +13,10 @@ cmake -S . -B build/cpp-tests -G Ninja -DTAYLORIK_BUILD_TESTS=ON -DCMAKE_BUILD_T
 cmake --build build/cpp-tests --parallel 2 >> "$log" 2>&1 || { cat "$log"; exit 1; }
 
 status=0
+echo "== lint and format (ruff for Python, clang-format for C++)"
+.venv/bin/ruff check python tests benchmarks || status=1
+.venv/bin/ruff format --check python tests benchmarks || status=1
+git ls-files '*.cpp' '*.hpp' 2>/dev/null | xargs clang-format --dry-run -Werror || status=1
 echo "== C++ tests (ctest)"
 ctest --test-dir build/cpp-tests --output-on-failure || status=1
 echo "== Python tests (pytest)"

@@ -2,11 +2,11 @@
 // as one bound struct and are validated once, in C++ (PlanOptions::validate);
 // Python checks only types. C++ exceptions become the classes of taylorik.errors.
 #include <pybind11/eigen.h>
-#include <Eigen/LU>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <Eigen/LU>
 #include <cstring>
 #include <optional>
 
@@ -96,7 +96,8 @@ void load_reference(const Task& task, const VectorRef& p, const VectorRef& pdot,
   ref.omega = Eigen::Map<const Vector3>(wa.data());
   const double off = (ref.R * ref.R.transpose() - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
   if (!ref.R.allFinite() || !(off <= 1e-9) || !(std::abs(ref.R.determinant() - 1.0) <= 1e-9)) {
-    throw InvalidArgument(std::string(which) + "R is not a rotation matrix (orthonormal with determinant 1, to 1e-9)");
+    throw InvalidArgument(std::string(which) +
+                          "R is not a rotation matrix (orthonormal with determinant 1, to 1e-9)");
   }
   if (!ref.omega.allFinite()) throw InvalidArgument(std::string(which) + "omega must be finite");
 }
@@ -123,10 +124,11 @@ struct PyStepper {
                               "): step(p, pdot, ..., next=(p_next, pdot_next[, R_next, omega_next]))");
       }
       const py::tuple t = next.cast<py::tuple>();
-      if (t.size() != 2 && t.size() != 4) throw InvalidArgument("next must be (p, pdot) or (p, pdot, R, omega)");
+      if (t.size() != 2 && t.size() != 4)
+        throw InvalidArgument("next must be (p, pdot) or (p, pdot, R, omega)");
       load_reference(task, t[0].cast<Eigen::VectorXd>(), t[1].cast<Eigen::VectorXd>(),
-                     t.size() == 4 ? py::object(t[2]) : py::none(), t.size() == 4 ? py::object(t[3]) : py::none(),
-                     in.next, "next: ");
+                     t.size() == 4 ? py::object(t[2]) : py::none(),
+                     t.size() == 4 ? py::object(t[3]) : py::none(), in.next, "next: ");
     }
     // out is checked before stepping: a refused out must not cost a step
     const bool into = !out_array.is_none();
@@ -208,7 +210,8 @@ PYBIND11_MODULE(_core, m) {
 
   py::class_<Robot>(m, "Robot")
       .def_static("from_urdf_file", &Robot::from_urdf_file, py::arg("path"), py::arg("base"), py::arg("tip"))
-      .def_static("from_urdf_string", &Robot::from_urdf_string, py::arg("xml"), py::arg("base"), py::arg("tip"))
+      .def_static("from_urdf_string", &Robot::from_urdf_string, py::arg("xml"), py::arg("base"),
+                  py::arg("tip"))
       .def_property_readonly("dof", &Robot::dof)
       .def_property_readonly("joint_names", &Robot::joint_names)
       .def_property_readonly("lower", &Robot::lower)
@@ -217,23 +220,28 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("base", &Robot::base)
       .def_property_readonly("tip", &Robot::tip)
       .def_property_readonly("source", &Robot::source)
-      .def("pose", [](const Robot& r, const VectorRef& q, const std::string& b) { return r.pose(q, backend_of(b)); },
-           py::arg("q"), py::arg("backend") = "onepass")
-      .def("jacobian",
-           [](const Robot& r, const VectorRef& q, const std::string& b) { return r.jacobian(q, backend_of(b)); },
-           py::arg("q"), py::arg("backend") = "onepass")
+      .def(
+          "pose",
+          [](const Robot& r, const VectorRef& q, const std::string& b) { return r.pose(q, backend_of(b)); },
+          py::arg("q"), py::arg("backend") = "onepass")
+      .def(
+          "jacobian",
+          [](const Robot& r, const VectorRef& q, const std::string& b) {
+            return r.jacobian(q, backend_of(b));
+          },
+          py::arg("q"), py::arg("backend") = "onepass")
       .def("link_positions", &Robot::link_positions, py::arg("q"));
 
   py::class_<Formula>(m, "Formula")
       .def(py::init<std::string, std::vector<double>, double>(), py::arg("name"), py::arg("c"), py::arg("b"))
       .def_static("by_name", &Formula::by_name, py::arg("name"))
       // Pickles as (name, c, b), so sweeps with a custom formula run in process pools.
-      .def(py::pickle(
-          [](const Formula& f) { return py::make_tuple(f.name(), f.c(), f.b()); },
-          [](const py::tuple& t) {
-            if (t.size() != 3) throw InvalidArgument("a pickled Formula holds (name, c, b)");
-            return Formula(t[0].cast<std::string>(), t[1].cast<std::vector<double>>(), t[2].cast<double>());
-          }))
+      .def(py::pickle([](const Formula& f) { return py::make_tuple(f.name(), f.c(), f.b()); },
+                      [](const py::tuple& t) {
+                        if (t.size() != 3) throw InvalidArgument("a pickled Formula holds (name, c, b)");
+                        return Formula(t[0].cast<std::string>(), t[1].cast<std::vector<double>>(),
+                                       t[2].cast<double>());
+                      }))
       .def_property_readonly("name", &Formula::name)
       .def_property_readonly("c", &Formula::c)
       .def_property_readonly("b", &Formula::b)
@@ -263,10 +271,11 @@ PYBIND11_MODULE(_core, m) {
              return PoseTask(free_axis.is_none() ? std::string() : free_axis.cast<std::string>());
            }),
            py::arg("free_axis") = py::none())
-      .def_property_readonly("free_axis", [](const PoseTask& t) -> py::object {
-        if (t.free_axis() < 0) return py::object(py::none());
-        return py::object(py::str(std::string(1, "xyz"[t.free_axis()])));
-      })
+      .def_property_readonly("free_axis",
+                             [](const PoseTask& t) -> py::object {
+                               if (t.free_axis() < 0) return py::object(py::none());
+                               return py::object(py::str(std::string(1, "xyz"[t.free_axis()])));
+                             })
       .def(py::pickle(
           [](const PoseTask& t) {
             return py::make_tuple(t.free_axis() < 0 ? std::string() : std::string(1, "xyz"[t.free_axis()]));
@@ -278,7 +287,8 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("name", &Objective::name)
       .def("__repr__", &Objective::name);
   py::class_<ob::RepetitiveMotion, Objective, std::shared_ptr<ob::RepetitiveMotion>>(m, "RepetitiveMotion")
-      .def(py::init<double, std::optional<Eigen::VectorXd>>(), py::arg("gain") = 5.0, py::arg("q_home") = py::none())
+      .def(py::init<double, std::optional<Eigen::VectorXd>>(), py::arg("gain") = 5.0,
+           py::arg("q_home") = py::none())
       .def_property_readonly("gain", &ob::RepetitiveMotion::gain)
       .def_property_readonly("q_home", &ob::RepetitiveMotion::q_home);
   py::enum_<ob::JointLimits::Infeasible>(m, "Infeasible")
@@ -286,54 +296,60 @@ PYBIND11_MODULE(_core, m) {
       .value("relax", ob::JointLimits::Infeasible::relax);
   py::class_<ob::JointLimits, Objective, std::shared_ptr<ob::JointLimits>>(m, "JointLimits")
       .def(py::init<double, double, bool, ob::JointLimits::Infeasible>(), py::arg("margin") = 0.2,
-           py::arg("gain") = 20.0, py::arg("hard") = true, py::arg("infeasible") = ob::JointLimits::Infeasible::stop)
+           py::arg("gain") = 20.0, py::arg("hard") = true,
+           py::arg("infeasible") = ob::JointLimits::Infeasible::stop)
       .def_property_readonly("margin", &ob::JointLimits::margin)
       .def_property_readonly("gain", &ob::JointLimits::gain)
       .def_property_readonly("hard", &ob::JointLimits::hard);
   py::class_<ob::Obstacles, Objective, std::shared_ptr<ob::Obstacles>>(m, "Obstacles")
-      .def(py::init([](const std::vector<std::pair<Eigen::Vector3d, double>>& spheres, double margin, double gain,
-                       double link_radius, double influence) {
+      .def(py::init([](const std::vector<std::pair<Eigen::Vector3d, double>>& spheres, double margin,
+                       double gain, double link_radius, double influence) {
              std::vector<ob::Sphere> s;
              for (const auto& [c, r] : spheres) s.push_back({c, r});
              return ob::Obstacles(std::move(s), margin, gain, link_radius, influence);
            }),
            py::arg("spheres"), py::arg("margin") = 0.05, py::arg("gain") = 1.0, py::arg("link_radius") = 0.0,
            py::arg("influence") = 0.2)
-      .def("clearance",
-           [](const ob::Obstacles& o, const py::object& robot, const VectorRef& q) {
-             const auto& r = robot.attr("_core").cast<const Robot&>();
-             r.check_configuration(q, "q");
-             return o.clearance(r, q.data());
-           },
-           py::arg("robot"), py::arg("q"), "Smallest clearance (m) between the links and the spheres at q.")
-      .def("clearances",
-           [](const ob::Obstacles& o, const py::object& robot, const Eigen::Ref<const RowMatrix>& Q) {
-             const auto& r = robot.attr("_core").cast<const Robot&>();
-             if (Q.cols() != r.dof()) throw InvalidArgument("q must have a column per joint");
-             Eigen::VectorXd out(Q.rows());
-             for (Eigen::Index k = 0; k < Q.rows(); ++k) {
-               out(k) = Q.row(k).allFinite() ? o.clearance(r, Q.row(k).data())
-                                             : std::numeric_limits<double>::quiet_NaN();
-             }
-             return out;
-           },
-           py::arg("robot"), py::arg("q"), "The clearance (m) at every row of q.")
-      .def_property_readonly("spheres", [](const ob::Obstacles& o) {
-        py::list out;
-        for (const auto& s : o.spheres()) out.append(py::make_tuple(s.center, s.radius));
-        return out;
-      })
+      .def(
+          "clearance",
+          [](const ob::Obstacles& o, const py::object& robot, const VectorRef& q) {
+            const auto& r = robot.attr("_core").cast<const Robot&>();
+            r.check_configuration(q, "q");
+            return o.clearance(r, q.data());
+          },
+          py::arg("robot"), py::arg("q"), "Smallest clearance (m) between the links and the spheres at q.")
+      .def(
+          "clearances",
+          [](const ob::Obstacles& o, const py::object& robot, const Eigen::Ref<const RowMatrix>& Q) {
+            const auto& r = robot.attr("_core").cast<const Robot&>();
+            if (Q.cols() != r.dof()) throw InvalidArgument("q must have a column per joint");
+            Eigen::VectorXd out(Q.rows());
+            for (Eigen::Index k = 0; k < Q.rows(); ++k) {
+              out(k) = Q.row(k).allFinite() ? o.clearance(r, Q.row(k).data())
+                                            : std::numeric_limits<double>::quiet_NaN();
+            }
+            return out;
+          },
+          py::arg("robot"), py::arg("q"), "The clearance (m) at every row of q.")
+      .def_property_readonly("spheres",
+                             [](const ob::Obstacles& o) {
+                               py::list out;
+                               for (const auto& s : o.spheres())
+                                 out.append(py::make_tuple(s.center, s.radius));
+                               return out;
+                             })
       .def_property_readonly("margin", &ob::Obstacles::margin)
       .def_property_readonly("link_radius", &ob::Obstacles::link_radius);
   py::class_<ob::Manipulability, Objective, std::shared_ptr<ob::Manipulability>>(m, "Manipulability")
       .def(py::init<double, bool>(), py::arg("gain") = 1.0, py::arg("orientation") = false)
-      .def("value",
-           [](const ob::Manipulability& o, const py::object& robot, const VectorRef& q) {
-             const auto& r = robot.attr("_core").cast<const Robot&>();
-             r.check_configuration(q, "q");
-             return o.value(r, q.data());
-           },
-           py::arg("robot"), py::arg("q"), "√det(J Jᵀ) at q.");
+      .def(
+          "value",
+          [](const ob::Manipulability& o, const py::object& robot, const VectorRef& q) {
+            const auto& r = robot.attr("_core").cast<const Robot&>();
+            r.check_configuration(q, "q");
+            return o.value(r, q.data());
+          },
+          py::arg("robot"), py::arg("q"), "√det(J Jᵀ) at q.");
   py::class_<ob::Custom, Objective, std::shared_ptr<ob::Custom>>(m, "CustomObjective")
       .def(py::init([](const std::string& name, py::function fn, int dof) {
              // called with the GIL released (inside plan): take it for the Python call
@@ -375,7 +391,8 @@ PYBIND11_MODULE(_core, m) {
 
   m.def(
       "plan",
-      [](const Robot& robot, const Eigen::Ref<const RowMatrix>& desired, const Eigen::Ref<const RowMatrix>& velocity,
+      [](const Robot& robot, const Eigen::Ref<const RowMatrix>& desired,
+         const Eigen::Ref<const RowMatrix>& velocity,
          const std::optional<Eigen::Ref<const RowMatrix>>& rotation,
          const std::optional<Eigen::Ref<const RowMatrix>>& angular_velocity, const VectorRef& q0,
          const PlanOptions& o, bool interruptible) {
@@ -424,25 +441,30 @@ PYBIND11_MODULE(_core, m) {
            "and angular velocity for pose tasks; q_measured: measured joints replacing q_k (closed "
            "loop); next: the sample at t_{k+1}, needed by the rk4 start-up; out: write q_{k+1} there "
            "instead of a new array.")
-      .def("reset", [](PyStepper& s, const VectorRef& q0) { s.stepper.reset(q0); }, py::arg("q0"))
+      .def(
+          "reset", [](PyStepper& s, const VectorRef& q0) { s.stepper.reset(q0); }, py::arg("q0"))
       .def_property_readonly("error", [](const PyStepper& s) { return Eigen::VectorXd(s.stepper.error()); })
-      .def_property_readonly("status", [](const PyStepper& s) {
-        const Status st = s.stepper.status();
-        return st == Status::ok         ? "ok"
-               : st == Status::singular ? "singular"
-               : st == Status::limits   ? "limits"
-                                        : "diverged";
-      })
+      .def_property_readonly("status",
+                             [](const PyStepper& s) {
+                               const Status st = s.stepper.status();
+                               return st == Status::ok         ? "ok"
+                                      : st == Status::singular ? "singular"
+                                      : st == Status::limits   ? "limits"
+                                                               : "diverged";
+                             })
       .def_property_readonly("message", [](const PyStepper& s) { return s.stepper.message(); })
       .def_property_readonly("steps", [](const PyStepper& s) { return s.stepper.steps(); })
       .def_property_readonly("in_startup", [](const PyStepper& s) { return s.stepper.in_startup(); })
       .def_property_readonly("q", [](const PyStepper& s) { return s.stepper.q(); })
       .def_property_readonly("position", [](const PyStepper& s) { return Eigen::Vector3d(s.out.position); })
-      .def_property_readonly("qdot", [](const PyStepper& s) { return Eigen::VectorXd(s.out.qdot); },
-                             "q̇_k of the last step: J⁺(v_k − (h/σ) e_k) (rad/s or m/s)")
-      .def_property_readonly("min_singular_value", [](const PyStepper& s) { return s.stepper.min_singular_value(); })
-      .def_property_readonly("min_singular_time", [](const PyStepper& s) {
-        return double(s.stepper.min_singular_step()) * s.stepper.options().sigma;
-      })
+      .def_property_readonly(
+          "qdot", [](const PyStepper& s) { return Eigen::VectorXd(s.out.qdot); },
+          "q̇_k of the last step: J⁺(v_k − (h/σ) e_k) (rad/s or m/s)")
+      .def_property_readonly("min_singular_value",
+                             [](const PyStepper& s) { return s.stepper.min_singular_value(); })
+      .def_property_readonly("min_singular_time",
+                             [](const PyStepper& s) {
+                               return double(s.stepper.min_singular_step()) * s.stepper.options().sigma;
+                             })
       .def_property_readonly("options", [](const PyStepper& s) { return s.stepper.options(); });
 }

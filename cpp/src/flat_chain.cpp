@@ -38,8 +38,7 @@ Eigen::Matrix3d basis_with_z(const Eigen::Vector3d& a) {
 }
 
 bool is_rotation(KDL::Joint::JointType t) {
-  return t == KDL::Joint::RotAxis || t == KDL::Joint::RotX || t == KDL::Joint::RotY ||
-         t == KDL::Joint::RotZ;
+  return t == KDL::Joint::RotAxis || t == KDL::Joint::RotX || t == KDL::Joint::RotY || t == KDL::Joint::RotZ;
 }
 
 }  // namespace
@@ -73,7 +72,7 @@ FlatChain::FlatChain(const KDL::Chain& chain) {
     after = Eigen::Isometry3d(Q.transpose()) * after * F0;
     if (joints_.size() == kMaxJoints) {
       throw UrdfError("the chain has more than " + std::to_string(kMaxJoints) +
-                            " movable joints, the most the one-pass kinematics take");
+                      " movable joints, the most the one-pass kinematics take");
     }
     joints_.push_back({before.linear(), before.translation(), is_rotation(joint.getType()),
                        before.linear().isIdentity(0.0)});
@@ -119,12 +118,12 @@ void FlatChain::pass(const double* q, Eigen::Vector3d& p, Eigen::Matrix3d* R, do
   // The frame as three column vectors in locals: they stay in registers,
   // where a 3×3 matrix temporary makes the compiler store scalars and reload
   // pairs (a store-forwarding stall per joint).
-  Eigen::Vector3d x = Eigen::Vector3d::UnitX(), y = Eigen::Vector3d::UnitY(),
-                  z = Eigen::Vector3d::UnitZ(), o = Eigen::Vector3d::Zero();
+  Eigen::Vector3d x = Eigen::Vector3d::UnitX(), y = Eigen::Vector3d::UnitY(), z = Eigen::Vector3d::UnitZ(),
+                  o = Eigen::Vector3d::Zero();
   // Forced inline: GCC keeps it out of line in the full pass otherwise (a call
   // per joint, 25% slower in BM_Kinematics).
   auto apply = [&](const Eigen::Matrix3d& C, const Eigen::Vector3d& t, bool identity)
-                   __attribute__((always_inline)) {
+      __attribute__((always_inline)) {
     o += x * t(0) + y * t(1) + z * t(2);
     if (identity) return;
     const Eigen::Vector3d nx = x * C(0, 0) + y * C(1, 0) + z * C(2, 0);

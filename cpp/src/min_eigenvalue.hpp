@@ -75,8 +75,8 @@ class MinEigenvalue {
  private:
   // c1: the sum of the principal 2×2 minors of a 3×3 A.
   static double minors(const Matrix& A) {
-    return A(0, 0) * A(1, 1) - A(0, 1) * A(0, 1) + A(0, 0) * A(2, 2) - A(0, 2) * A(0, 2) +
-           A(1, 1) * A(2, 2) - A(1, 2) * A(1, 2);
+    return A(0, 0) * A(1, 1) - A(0, 1) * A(0, 1) + A(0, 0) * A(2, 2) - A(0, 2) * A(0, 2) + A(1, 1) * A(2, 2) -
+           A(1, 2) * A(1, 2);
   }
 
   static double iterative(const Matrix& A) {

@@ -1,9 +1,9 @@
-#include "format.hpp"
 #include "taylorik/options.hpp"
 
 #include <cmath>
 #include <sstream>
 
+#include "format.hpp"
 #include "taylorik/errors.hpp"
 #include "taylorik/tasks/position.hpp"
 

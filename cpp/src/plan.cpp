@@ -1,4 +1,3 @@
-#include "format.hpp"
 #include "taylorik/plan.hpp"
 
 #include <unistd.h>
@@ -7,6 +6,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "format.hpp"
 #include "step_core.hpp"
 #include "taylorik/workspace.hpp"
 
@@ -29,15 +29,15 @@ void check_samples(const Robot& robot, const Eigen::Ref<const RowMatrix>& desire
   }
   if (velocity.rows() != rows || velocity.cols() != p) {
     throw InvalidArgument("velocity is " + std::to_string(velocity.rows()) + "x" +
-                          std::to_string(velocity.cols()) + " but desired is " + std::to_string(rows) +
-                          "x" + std::to_string(p) + ": they must have the same shape");
+                          std::to_string(velocity.cols()) + " but desired is " + std::to_string(rows) + "x" +
+                          std::to_string(p) + ": they must have the same shape");
   }
   if (o.task->needs_rotation() && !rotation) {
     throw InvalidArgument("task " + o.task->name() +
                           " needs orientation samples (rotation and angular_velocity)");
   }
-  if (rotation && (rotation->rows() != rows || rotation->cols() != 9 || omega->rows() != rows ||
-                   omega->cols() != 3)) {
+  if (rotation &&
+      (rotation->rows() != rows || rotation->cols() != 9 || omega->rows() != rows || omega->cols() != 3)) {
     throw InvalidArgument("rotation must be " + std::to_string(rows) + "x9 and angular_velocity " +
                           std::to_string(rows) + "x3 (a row per sample), not " +
                           std::to_string(rotation->rows()) + "x" + std::to_string(rotation->cols()) +
@@ -50,7 +50,7 @@ void check_samples(const Robot& robot, const Eigen::Ref<const RowMatrix>& desire
                           " start-up steps and one step of its own); lengthen the duration or shorten sigma");
   }
   const std::pair<const char*, const Eigen::Ref<const RowMatrix>*> arrays[] = {{"desired", &desired},
-                                                                             {"velocity", &velocity}};
+                                                                               {"velocity", &velocity}};
   for (const auto& [name, a] : arrays) {
     if (!a->allFinite()) {
       Eigen::Index r = 0;
@@ -65,7 +65,8 @@ void check_samples(const Robot& robot, const Eigen::Ref<const RowMatrix>& desire
       if (!R.allFinite() || !(off <= 1e-9) || !(std::abs(R.determinant() - 1.0) <= 1e-9)) {
         throw InvalidArgument("rotation row " + std::to_string(k) +
                               " is not a rotation matrix (orthonormal with determinant 1, to 1e-9): "
-                              "|R Rᵀ − I| = " + str(off) + ", det = " + str(R.determinant()));
+                              "|R Rᵀ − I| = " +
+                              str(off) + ", det = " + str(R.determinant()));
       }
       if (!omega->row(k).allFinite()) {
         throw InvalidArgument("angular_velocity row " + std::to_string(k) + " has a non-finite entry");
@@ -83,8 +84,8 @@ void check_samples(const Robot& robot, const Eigen::Ref<const RowMatrix>& desire
 
 PlanResult run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P, const Eigen::Ref<const RowMatrix>& V,
                const Eigen::Ref<const RowMatrix>* rotation, const Eigen::Ref<const RowMatrix>* omega,
-               const Eigen::Ref<const Eigen::VectorXd>& q0,
-               const PlanOptions& o, const Interrupt& interrupt) {
+               const Eigen::Ref<const Eigen::VectorXd>& q0, const PlanOptions& o,
+               const Interrupt& interrupt) {
   check_samples(robot, P, V, rotation, omega, o);
   const std::unique_ptr<detail::StepCore> core = detail::make_step_core(robot, o);
   core->reset(q0);
@@ -166,8 +167,8 @@ PlanResult run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P, const E
     record(k);
     if (status != Status::ok) failed(k);
     if (interrupt && k % kInterruptInterval == 0 && k > 0 && interrupt()) {
-      throw Interrupted("the run was interrupted at step " + std::to_string(k) + " (t = " +
-                            str(double(k) * o.sigma) + " s)",
+      throw Interrupted("the run was interrupted at step " + std::to_string(k) +
+                            " (t = " + str(double(k) * o.sigma) + " s)",
                         k, head(k));
     }
     if (lookahead) {

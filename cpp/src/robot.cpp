@@ -1,11 +1,10 @@
 #include "taylorik/robot.hpp"
 
-#include <kdl/chainfksolverpos_recursive.hpp>
-#include <kdl/jntarray.hpp>
-
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <kdl/chainfksolverpos_recursive.hpp>
+#include <kdl/jntarray.hpp>
 #include <optional>
 #include <sstream>
 
@@ -30,8 +29,7 @@ struct Robot::Data {
 
 Robot::Robot(std::shared_ptr<const Data> data) : data_(std::move(data)) {}
 
-Robot Robot::from_urdf_string(const std::string& xml, const std::string& base,
-                              const std::string& tip) {
+Robot Robot::from_urdf_string(const std::string& xml, const std::string& base, const std::string& tip) {
   detail::UrdfChain c = detail::read_urdf_chain(xml, base, tip);
   auto d = std::make_shared<Data>(std::move(c.chain));
   d->joint_names = std::move(c.joint_names);
@@ -43,8 +41,7 @@ Robot Robot::from_urdf_string(const std::string& xml, const std::string& base,
   return Robot(std::move(d));
 }
 
-Robot Robot::from_urdf_file(const std::string& path, const std::string& base,
-                            const std::string& tip) {
+Robot Robot::from_urdf_file(const std::string& path, const std::string& base, const std::string& tip) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) {
     throw UrdfFileNotFound("URDF file '" + path + "' does not exist or is not a regular file");
@@ -83,8 +80,7 @@ const FlatChain& Robot::flat_chain() const {
   return *data_->flat;
 }
 
-void Robot::check_configuration(const Eigen::Ref<const Eigen::VectorXd>& q,
-                                const std::string& name) const {
+void Robot::check_configuration(const Eigen::Ref<const Eigen::VectorXd>& q, const std::string& name) const {
   if (q.size() != dof()) {
     throw InvalidArgument(name + " has " + std::to_string(q.size()) +
                           " entries; this robot has dof = " + std::to_string(dof()));

@@ -47,8 +47,8 @@ inline Eigen::Matrix3d left_jacobian(const Eigen::Vector3d& phi) {
 inline Eigen::Matrix3d left_jacobian_inverse(const Eigen::Vector3d& phi) {
   const double t = phi.norm(), t2 = t * t;
   const Eigen::Matrix3d W = hat(phi);
-  const double c = t < 1e-2 ? 1.0 / 12 + t2 / 720 + t2 * t2 / 30240
-                            : 1 / t2 - std::cos(t / 2) / (2 * t * std::sin(t / 2));
+  const double c =
+      t < 1e-2 ? 1.0 / 12 + t2 / 720 + t2 * t2 / 30240 : 1 / t2 - std::cos(t / 2) / (2 * t * std::sin(t / 2));
   return Eigen::Matrix3d::Identity() - 0.5 * W + c * W * W;
 }
 

@@ -47,13 +47,13 @@ class StepCore {
   const Eigen::Vector3d& position() const { return position_; }
 
  protected:
-  const Robot robot_;   // a shared handle: the Workspace references this copy
+  const Robot robot_;  // a shared handle: the Workspace references this copy
   const PlanOptions o_;
   std::shared_ptr<const Task> task_;
   Workspace ws_;
   const double lambda2_, threshold2_;
   const objectives::JointLimits* limits_ = nullptr;  // the hard limits, if an objective asks for them
-  Eigen::VectorXd q0_;                                // the run's start (objectives read it)
+  Eigen::VectorXd q0_;                               // the run's start (objectives read it)
   Eigen::Index k_ = 0;
   int head_ = 0;
   Status status_ = Status::ok;
@@ -65,7 +65,7 @@ class StepCore {
   double error_limit2_ = -1.0;
   bool stepped_ = false;
   Eigen::Vector3d position_ = Eigen::Vector3d::Zero();  // f(q_k): the rk4 stages move ws_
-  const double* e_data_ = nullptr;  // the step's e_k (set by the sized core)
+  const double* e_data_ = nullptr;                      // the step's e_k (set by the sized core)
   Eigen::Index rows_ = 0;
 };
 

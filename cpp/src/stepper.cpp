@@ -1,4 +1,3 @@
-#include "format.hpp"
 #include "taylorik/stepper.hpp"
 
 #include <Eigen/SVD>
@@ -7,6 +6,7 @@
 #include <limits>
 #include <sstream>
 
+#include "format.hpp"
 #include "min_eigenvalue.hpp"
 #include "small_cholesky.hpp"
 #include "so3.hpp"
@@ -205,17 +205,20 @@ class Core final : public StepCore {
   // ‖e_k‖ ≤ ‖e_0‖ + max_error_growth, and finite.
   bool guard_error() {
     if (error_limit2_ < 0.0) error_limit2_ = std::pow(e_.norm() + o_.max_error_growth, 2);
-    if (!e_.allFinite()) return fail(Status::diverged, "the run diverged at " + at() + ": the error is not finite");
+    if (!e_.allFinite())
+      return fail(Status::diverged, "the run diverged at " + at() + ": the error is not finite");
     if (e_.squaredNorm() > error_limit2_) {
-      return fail(Status::diverged, "the run diverged at " + at() + ": the error norm " + str(e_.norm()) +
-                                        " exceeds ||e_0|| + max_error_growth = " + str(std::sqrt(error_limit2_)));
+      return fail(Status::diverged,
+                  "the run diverged at " + at() + ": the error norm " + str(e_.norm()) +
+                      " exceeds ||e_0|| + max_error_growth = " + str(std::sqrt(error_limit2_)));
     }
     return true;
   }
 
   // q_{k+1} finite and within max_joint_step of q_k.
   bool guard_step(const JointMap& qk) {
-    if (!qnext_.allFinite()) return fail(Status::diverged, "the run diverged at " + next_at() + ": q is not finite");
+    if (!qnext_.allFinite())
+      return fail(Status::diverged, "the run diverged at " + next_at() + ": q is not finite");
     const double step = (qnext_ - qk).cwiseAbs().maxCoeff();
     if (step > o_.max_joint_step) {
       return fail(Status::diverged, "the run diverged at " + next_at() + ": a joint moved " + str(step) +
@@ -251,10 +254,10 @@ class Core final : public StepCore {
                               : std::numeric_limits<double>::infinity();
       if (may_stop && smin < o_.singular_threshold) {
         singular_value_ = smin;
-        return fail(Status::singular,
-                    "the task Jacobian is singular at " + at() + ", q = " + vec_str(qk) +
-                        ": smallest singular value " + str(smin) + " < singular_threshold = " +
-                        str(o_.singular_threshold) + "; pass damping > 0 to carry on with damped least squares");
+        return fail(Status::singular, "the task Jacobian is singular at " + at() + ", q = " + vec_str(qk) +
+                                          ": smallest singular value " + str(smin) +
+                                          " < singular_threshold = " + str(o_.singular_threshold) +
+                                          "; pass damping > 0 to carry on with damped least squares");
       }
     }
     if (lambda2_ > 0.0) {
@@ -344,8 +347,8 @@ class Core final : public StepCore {
           d_ = d_.cwiseMax(lo_).cwiseMin(hi_);  // the limits win; the task gives way this step
           return true;
         }
-        return fail(Status::limits, "joint '" + robot_.joint_names()[worst] + "' reaches its limit at " + at() +
-                                        " (q = " + vec_str(qk) +
+        return fail(Status::limits, "joint '" + robot_.joint_names()[worst] + "' reaches its limit at " +
+                                        at() + " (q = " + vec_str(qk) +
                                         ") where the task cannot be held with the other joints; "
                                         "JointLimits(infeasible='relax') gives up task accuracy instead");
       }
@@ -414,10 +417,14 @@ std::unique_ptr<StepCore> make_for_rows(const Robot& robot, const PlanOptions& o
   return std::make_unique<Core<M, Eigen::Dynamic>>(robot, o);
 #else
   switch (robot.dof()) {  // the common arm sizes get fixed-size code
-    case 5: return std::make_unique<Core<M, 5>>(robot, o);
-    case 6: return std::make_unique<Core<M, 6>>(robot, o);
-    case 7: return std::make_unique<Core<M, 7>>(robot, o);
-    default: return std::make_unique<Core<M, Eigen::Dynamic>>(robot, o);
+    case 5:
+      return std::make_unique<Core<M, 5>>(robot, o);
+    case 6:
+      return std::make_unique<Core<M, 6>>(robot, o);
+    case 7:
+      return std::make_unique<Core<M, 7>>(robot, o);
+    default:
+      return std::make_unique<Core<M, Eigen::Dynamic>>(robot, o);
   }
 #endif
 }
@@ -441,11 +448,16 @@ StepCore::StepCore(const Robot& robot, const PlanOptions& o)
 std::unique_ptr<StepCore> make_step_core(const Robot& robot, const PlanOptions& o) {
   o.validate(robot);
   switch (o.task->rows()) {
-    case 1: return make_for_rows<1>(robot, o);
-    case 2: return make_for_rows<2>(robot, o);
-    case 3: return make_for_rows<3>(robot, o);
-    case 5: return make_for_rows<5>(robot, o);
-    case 6: return make_for_rows<6>(robot, o);
+    case 1:
+      return make_for_rows<1>(robot, o);
+    case 2:
+      return make_for_rows<2>(robot, o);
+    case 3:
+      return make_for_rows<3>(robot, o);
+    case 5:
+      return make_for_rows<5>(robot, o);
+    case 6:
+      return make_for_rows<6>(robot, o);
     default:
       throw InvalidArgument("task " + o.task->name() + " has " + std::to_string(o.task->rows()) +
                             " rows; the built-in sizes are 1, 2, 3, 5 and 6");
@@ -478,7 +490,8 @@ Status Stepper::step(const StepInput& in, StepOutput& out) {
   return s;
 }
 
-Status Stepper::step(const StepInput& in, const Eigen::Ref<const Eigen::VectorXd>& q_measured, StepOutput& out) {
+Status Stepper::step(const StepInput& in, const Eigen::Ref<const Eigen::VectorXd>& q_measured,
+                     StepOutput& out) {
   core_->robot().check_configuration(q_measured, "q_measured");
   fit(out, core_->robot().dof(), core_->options().task->rows());
   const Status s = core_->step(in, q_measured.data(), out.q.data(), out.error.data(), out.qdot.data());

@@ -26,8 +26,7 @@ class CapturedLog : public console_bridge::OutputHandler {
  public:
   CapturedLog() : lock_(mutex()) { console_bridge::useOutputHandler(this); }
   ~CapturedLog() override { console_bridge::restorePreviousOutputHandler(); }
-  void log(const std::string& text, console_bridge::LogLevel level, const char*,
-           int) override {
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
     if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) {
       if (!text_.empty()) text_ += "; ";
       text_ += text;
@@ -45,9 +44,8 @@ class CapturedLog : public console_bridge::OutputHandler {
 };
 
 KDL::Frame to_kdl(const urdf::Pose& p) {
-  return KDL::Frame(
-      KDL::Rotation::Quaternion(p.rotation.x, p.rotation.y, p.rotation.z, p.rotation.w),
-      KDL::Vector(p.position.x, p.position.y, p.position.z));
+  return KDL::Frame(KDL::Rotation::Quaternion(p.rotation.x, p.rotation.y, p.rotation.z, p.rotation.w),
+                    KDL::Vector(p.position.x, p.position.y, p.position.z));
 }
 
 std::string link_list(const urdf::ModelInterface& model) {
@@ -73,17 +71,14 @@ KDL::Segment to_segment(const urdf::Joint& joint) {
   }
   switch (joint.type) {
     case urdf::Joint::FIXED:
-      return KDL::Segment(joint.child_link_name, KDL::Joint(joint.name, KDL::Joint::Fixed),
-                          origin);
+      return KDL::Segment(joint.child_link_name, KDL::Joint(joint.name, KDL::Joint::Fixed), origin);
     case urdf::Joint::REVOLUTE:
     case urdf::Joint::CONTINUOUS:
       return KDL::Segment(joint.child_link_name,
-                          KDL::Joint(joint.name, origin.p, origin.M * axis, KDL::Joint::RotAxis),
-                          origin);
+                          KDL::Joint(joint.name, origin.p, origin.M * axis, KDL::Joint::RotAxis), origin);
     case urdf::Joint::PRISMATIC:
       return KDL::Segment(joint.child_link_name,
-                          KDL::Joint(joint.name, origin.p, origin.M * axis, KDL::Joint::TransAxis),
-                          origin);
+                          KDL::Joint(joint.name, origin.p, origin.M * axis, KDL::Joint::TransAxis), origin);
     case urdf::Joint::FLOATING:
       throw UrdfError("joint '" + joint.name +
                       "' is floating: floating joints are not supported on the chain "
@@ -153,9 +148,8 @@ void check_link_graph(const urdf::ModelInterface& model) {
   for (const auto& [name, joint] : model.joints_) {
     const auto [it, fresh] = parent_joint_of.emplace(joint->child_link_name, name);
     if (!fresh) {
-      throw UrdfError("link '" + joint->child_link_name + "' is the child of two joints, '" +
-                      it->second + "' and '" + name +
-                      "': a URDF is a tree, each link has at most one parent joint");
+      throw UrdfError("link '" + joint->child_link_name + "' is the child of two joints, '" + it->second +
+                      "' and '" + name + "': a URDF is a tree, each link has at most one parent joint");
     }
   }
   // Walking up from any link must reach a link without a parent within as
@@ -172,8 +166,7 @@ void check_link_graph(const urdf::ModelInterface& model) {
         const auto first = std::find(walked.begin(), walked.end(), at);
         std::string cycle;
         for (auto k = first; k != walked.end(); ++k) cycle += *k + " -> ";
-        throw UrdfError("the links form a cycle (" + cycle + at +
-                        "): a URDF must be a tree");
+        throw UrdfError("the links form a cycle (" + cycle + at + "): a URDF must be a tree");
       }
       walked.push_back(at);
       at = model.joints_.at(p->second)->parent_link_name;
@@ -183,8 +176,7 @@ void check_link_graph(const urdf::ModelInterface& model) {
 
 }  // namespace
 
-UrdfChain read_urdf_chain(const std::string& xml, const std::string& base,
-                          const std::string& tip) {
+UrdfChain read_urdf_chain(const std::string& xml, const std::string& base, const std::string& tip) {
   constexpr int kMaxDepth = 1000;  // a URDF nests about five deep
   if (element_depth(xml, kMaxDepth) > kMaxDepth) {
     throw UrdfError("the XML nests elements more than " + std::to_string(kMaxDepth) +
@@ -236,9 +228,9 @@ UrdfChain read_urdf_chain(const std::string& xml, const std::string& base,
     out.joint_names.push_back(joint->name);
     const bool limited = joint->type != urdf::Joint::CONTINUOUS && joint->limits;
     if (limited && !(joint->limits->lower <= joint->limits->upper)) {
-      throw UrdfError("joint '" + joint->name + "' has limits lower = " +
-                      std::to_string(joint->limits->lower) + " > upper = " +
-                      std::to_string(joint->limits->upper) + ": need lower <= upper");
+      throw UrdfError("joint '" + joint->name +
+                      "' has limits lower = " + std::to_string(joint->limits->lower) +
+                      " > upper = " + std::to_string(joint->limits->upper) + ": need lower <= upper");
     }
     const double inf = std::numeric_limits<double>::infinity();
     out.lower.push_back(limited ? joint->limits->lower : -inf);

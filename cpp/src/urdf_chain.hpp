@@ -2,7 +2,6 @@
 #pragma once
 
 #include <kdl/chain.hpp>
-
 #include <string>
 #include <vector>
 
@@ -19,7 +18,6 @@ struct UrdfChain {
 /// Parse URDF XML with urdfdom (its console messages are captured and passed
 /// on in the exception instead of printed) and extract base -> tip.
 /// \throws UrdfError naming what is wrong
-UrdfChain read_urdf_chain(const std::string& xml, const std::string& base,
-                          const std::string& tip);
+UrdfChain read_urdf_chain(const std::string& xml, const std::string& base, const std::string& tip);
 
 }  // namespace taylorik::detail

@@ -54,12 +54,14 @@ void Workspace::update(const double* q, bool rotation) {
   jacobian_ = s.J.data;
 }
 
-Eigen::Map<const Eigen::Matrix<double, 3, Eigen::Dynamic>, 0, Eigen::OuterStride<>> Workspace::linear() const {
+Eigen::Map<const Eigen::Matrix<double, 3, Eigen::Dynamic>, 0, Eigen::OuterStride<>> Workspace::linear()
+    const {
   if (full_) return {jacobian_.data(), 3, jacobian_.cols(), Eigen::OuterStride<>(6)};
   return {linear_only_.data(), 3, linear_only_.cols(), Eigen::OuterStride<>(3)};
 }
 
-Eigen::Map<const Eigen::Matrix<double, 3, Eigen::Dynamic>, 0, Eigen::OuterStride<>> Workspace::angular() const {
+Eigen::Map<const Eigen::Matrix<double, 3, Eigen::Dynamic>, 0, Eigen::OuterStride<>> Workspace::angular()
+    const {
   return {jacobian_.data() + 3, 3, jacobian_.cols(), Eigen::OuterStride<>(6)};
 }
 

@@ -5,8 +5,15 @@ The pseudo-inverse scheme discretised by Euler (error O(σ²)) and by the
 """
 
 from . import objectives, paths
-from .errors import (DivergenceError, InvalidInputError, JointLimitError, SingularityError,
-                     TaylorIKError, URDFError, URDFNotFoundError)
+from .errors import (
+    DivergenceError,
+    InvalidInputError,
+    JointLimitError,
+    SingularityError,
+    TaylorIKError,
+    URDFError,
+    URDFNotFoundError,
+)
 from .planner import Formula, PoseTask, PositionTask, Stepper, formula, plan, plan_samples
 from .result import Result
 from .robot import BUNDLED_ROBOTS, Robot, load_robot

@@ -24,7 +24,7 @@ try:
     from . import _bench
 except ImportError:  # wheels are built without the yardsticks (TAYLORIK_BUILD_BENCH_MODULE)
     _bench = None
-from .planner import Stepper, formula, make_options, plan
+from .planner import Stepper, make_options
 
 __all__ = ["speed", "accuracy", "sweep_scaling", "main"]
 
@@ -64,8 +64,9 @@ def numpy_taylor_plan(desired, velocity, q0, sigma, h):
         if k < 4:
             q[k + 1] = q[k] + J.T @ np.linalg.solve(J @ J.T, sigma * velocity[k] - h * err[k])
         else:
-            q[k + 1] = c @ q[k - 4:k + 1][::-1] + J.T @ np.linalg.solve(
-                J @ J.T, 2 * sigma * velocity[k] - h * err[k])
+            q[k + 1] = c @ q[k - 4 : k + 1][::-1] + J.T @ np.linalg.solve(
+                J @ J.T, 2 * sigma * velocity[k] - h * err[k]
+            )
     return q, err
 
 
@@ -102,14 +103,18 @@ def speed(sigma: float = 1e-4, numpy_sigma: float = 0.01, repeats: int = 5, prog
     options = {b: make_options(setup.robot, sigma, 0.2, backend=b) for b in ("onepass", "kdl")}
 
     def core(backend, interruptible=False):
-        return _core.plan(setup.robot._core, P, V, None, None, q0, options[backend],
-                          interruptible=interruptible)
+        return _core.plan(
+            setup.robot._core, P, V, None, None, q0, options[backend], interruptible=interruptible
+        )
 
-    runs = {"one-pass backend": lambda: core("onepass"), "KDL backend": lambda: core("kdl"),
-            "hand-written C++ loop": lambda: _bench.handwritten_puma560_plan(P, V, q0, sigma, 0.2),
-            "taylorik 0.1 loop": lambda: _bench.legacy_plan(setup.robot, P, V, q0, sigma, 0.2),
-            "C++ Stepper loop": lambda: _bench.stepper_loop(setup.robot, P, V, q0, options["onepass"]),
-            "polled for Ctrl-C": lambda: core("onepass", interruptible=True)}
+    runs = {
+        "one-pass backend": lambda: core("onepass"),
+        "KDL backend": lambda: core("kdl"),
+        "hand-written C++ loop": lambda: _bench.handwritten_puma560_plan(P, V, q0, sigma, 0.2),
+        "taylorik 0.1 loop": lambda: _bench.legacy_plan(setup.robot, P, V, q0, sigma, 0.2),
+        "C++ Stepper loop": lambda: _bench.stepper_loop(setup.robot, P, V, q0, options["onepass"]),
+        "polled for Ctrl-C": lambda: core("onepass", interruptible=True),
+    }
     best = {name: float("inf") for name in runs}
     outputs = {}
     for _ in range(repeats):  # interleaved, so that load on the machine hits all alike
@@ -119,8 +124,9 @@ def speed(sigma: float = 1e-4, numpy_sigma: float = 0.01, repeats: int = 5, prog
     progress(f"[bench] C++ loops timed ({repeats} rounds of {steps} steps)")
     np_setup = setup.replace(sigma=numpy_sigma).run()
     np_steps = len(np_setup.desired) - 1
-    t_np, (q_np, _) = _best(lambda: numpy_taylor_plan(np_setup.desired, np_setup.velocity, q0,
-                                                      numpy_sigma, 0.2), 1)
+    t_np, (q_np, _) = _best(
+        lambda: numpy_taylor_plan(np_setup.desired, np_setup.velocity, q0, numpy_sigma, 0.2), 1
+    )
     progress(f"[bench] numpy loop timed ({np_steps} steps)")
     rows = [SpeedRow(name, steps, best[name]) for name in runs]
     rows.append(SpeedRow("numpy implementation", np_steps, t_np))
@@ -130,22 +136,31 @@ def speed(sigma: float = 1e-4, numpy_sigma: float = 0.01, repeats: int = 5, prog
     r1 = t1.run()
     t_plan, _ = _best(lambda: t1.run(), repeats)
     o1 = make_options(t1.robot, 0.001, 0.2)
-    t_loop, _ = _best(lambda: _core.plan(t1.robot._core, r1.desired, r1.velocity, None, None, t1.q0,
-                                         o1), repeats)
+    t_loop, _ = _best(
+        lambda: _core.plan(t1.robot._core, r1.desired, r1.velocity, None, None, t1.q0, o1), repeats
+    )
     agree = {
-        "one-pass vs KDL backend, max |dq|": float(np.abs(outputs["one-pass backend"]["q"]
-                                                           - outputs["KDL backend"]["q"]).max()),
-        "one-pass vs hand-written, max |dq|": float(np.abs(outputs["one-pass backend"]["q"]
-                                                            - outputs["hand-written C++ loop"][0]).max()),
-        "one-pass vs numpy (sigma = %g), max |dq|" % numpy_sigma:
-            float(np.abs(np_setup.q - q_np).max()),
-        "one-pass vs taylorik 0.1 loop, max |dq|": float(np.abs(outputs["one-pass backend"]["q"]
-                                                              - outputs["taylorik 0.1 loop"][0]).max()),
-        "plan() vs C++ Stepper loop, max |dq| (bit for bit: 0)":
-            float(np.abs(outputs["one-pass backend"]["q"] - outputs["C++ Stepper loop"]).max()),
+        "one-pass vs KDL backend, max |dq|": float(
+            np.abs(outputs["one-pass backend"]["q"] - outputs["KDL backend"]["q"]).max()
+        ),
+        "one-pass vs hand-written, max |dq|": float(
+            np.abs(outputs["one-pass backend"]["q"] - outputs["hand-written C++ loop"][0]).max()
+        ),
+        "one-pass vs numpy (sigma = %g), max |dq|" % numpy_sigma: float(np.abs(np_setup.q - q_np).max()),
+        "one-pass vs taylorik 0.1 loop, max |dq|": float(
+            np.abs(outputs["one-pass backend"]["q"] - outputs["taylorik 0.1 loop"][0]).max()
+        ),
+        "plan() vs C++ Stepper loop, max |dq| (bit for bit: 0)": float(
+            np.abs(outputs["one-pass backend"]["q"] - outputs["C++ Stepper loop"]).max()
+        ),
     }
-    return {"rows": rows, "plan_seconds": t_plan, "loop_seconds": t_loop, "agreement": agree,
-            "python_step": python_step(setup, P, V, repeats)}
+    return {
+        "rows": rows,
+        "plan_seconds": t_plan,
+        "loop_seconds": t_loop,
+        "agreement": agree,
+        "python_step": python_step(setup, P, V, repeats),
+    }
 
 
 def python_step(setup, P, V, repeats: int = 5, steps: int = 20_000) -> dict:
@@ -175,8 +190,9 @@ def sweep_scaling(repeats: int = 3, cases: int = 16) -> dict:
     from .sweeps import Case, sweep
 
     base = experiments.puma560(sigma=0.001, h=0.2)
-    batch = [Case(base.robot, base.path, base.q0, "taylor", 0.001, 0.1 + 0.2 * i / cases)
-             for i in range(cases)]
+    batch = [
+        Case(base.robot, base.path, base.q0, "taylor", 0.001, 0.1 + 0.2 * i / cases) for i in range(cases)
+    ]
     times = {1: float("inf"), 2: float("inf")}
     for _ in range(repeats):
         for w in (1, 2):
@@ -211,9 +227,14 @@ def accuracy(progress=print, quick: bool = False) -> list[dict]:
         for sigma in sigmas:
             c0 = time.process_time()
             res = base.replace(sigma=sigma, scheme=scheme).run()
-            rows.append(dict(method=f"{scheme} (Eq. {'6' if scheme == 'euler' else '8'})",
-                             setting=f"sigma = {sigma:g} s, h = 0.2", max_error=res.max_error,
-                             cpu=time.process_time() - c0))
+            rows.append(
+                dict(
+                    method=f"{scheme} (Eq. {'6' if scheme == 'euler' else '8'})",
+                    setting=f"sigma = {sigma:g} s, h = 0.2",
+                    max_error=res.max_error,
+                    cpu=time.process_time() - c0,
+                )
+            )
             progress(f"[accuracy] {rows[-1]['method']} {rows[-1]['setting']}: {res.max_error:.3e} m")
     # Eq. 4 integrated with an adaptive stiff / switching solver; μ = h/σ at the
     # paper's σ = 0.01 s, h = 0.2: 20 1/s. Error on a 1 ms grid.
@@ -231,56 +252,80 @@ def accuracy(progress=print, quick: bool = False) -> list[dict]:
                 err = float(np.linalg.norm(tips - desired, axis=1).max())
             else:
                 err = float("nan")
-            rows.append(dict(method=f"solve_ivp {method} (Eq. 4)", setting=f"rtol = {rtol:g}, atol = {rtol * 1e-3:g}",
-                             max_error=err, cpu=cpu, evaluations=int(sol.nfev)))
+            rows.append(
+                dict(
+                    method=f"solve_ivp {method} (Eq. 4)",
+                    setting=f"rtol = {rtol:g}, atol = {rtol * 1e-3:g}",
+                    max_error=err,
+                    cpu=cpu,
+                    evaluations=int(sol.nfev),
+                )
+            )
             progress(f"[accuracy] {rows[-1]['method']} {rows[-1]['setting']}: {err:.3e} m, {cpu:.2f} s")
     # Newton position IK at every 1 ms sample
     c0 = time.process_time()
     q, status = _bench.newton_ik(robot, np.ascontiguousarray(desired), q0, 1e-12, 100)
     cpu = time.process_time() - c0
     tips = np.array([robot.position(qk) for qk in q])
-    rows.append(dict(method="Newton IK per sample (KDL NR)", setting="sigma = 0.001 s, eps = 1e-12",
-                     max_error=float(np.linalg.norm(tips - desired, axis=1).max()), cpu=cpu,
-                     failures=int(np.count_nonzero(status < 0))))
+    rows.append(
+        dict(
+            method="Newton IK per sample (KDL NR)",
+            setting="sigma = 0.001 s, eps = 1e-12",
+            max_error=float(np.linalg.norm(tips - desired, axis=1).max()),
+            cpu=cpu,
+            failures=int(np.count_nonzero(status < 0)),
+        )
+    )
     progress(f"[accuracy] Newton IK: {rows[-1]['max_error']:.3e} m, {cpu:.2f} s")
     return rows
 
 
 def main(out: str | Path = "bench", quick: bool = False, progress=print) -> dict:
     if _bench is None:
-        raise TaylorIKError("taylorik bench needs the yardsticks module taylorik._bench: build with "
-                            "pip install --config-settings=cmake.define.TAYLORIK_BUILD_BENCH_MODULE=ON . "
-                            "(scripts/setup.sh does)")
+        raise TaylorIKError(
+            "taylorik bench needs the yardsticks module taylorik._bench: build with "
+            "pip install --config-settings=cmake.define.TAYLORIK_BUILD_BENCH_MODULE=ON . "
+            "(scripts/setup.sh does)"
+        )
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     sp = speed(repeats=3 if quick else 5, sigma=1e-3 if quick else 1e-4, progress=progress)
     rows = sp["rows"]
     by = {r.name: r for r in rows}
-    lines = ["", "Speed: PUMA560 position task, Taylor (Eq. 8), h = 0.2, one core, best of the rounds",
-             f"{'implementation':<26} {'steps':>8} {'steps/s':>12} {'ns/step':>10}"]
+    lines = [
+        "",
+        "Speed: PUMA560 position task, Taylor (Eq. 8), h = 0.2, one core, best of the rounds",
+        f"{'implementation':<26} {'steps':>8} {'steps/s':>12} {'ns/step':>10}",
+    ]
     for r in rows:
         lines.append(f"{r.name:<26} {r.steps:>8} {r.steps_per_second:>12.4g} {r.ns_per_step:>10.1f}")
     one = by["one-pass backend"]
-    lines += ["",
-              f"plan() / taylorik 0.1's loop time per step: "
-              f"{one.ns_per_step / by['taylorik 0.1 loop'].ns_per_step:.3f}",
-              f"C++ Stepper::step loop / plan() time per step: "
-              f"{by['C++ Stepper loop'].ns_per_step / one.ns_per_step:.3f}",
-              f"Ctrl-C polling (every 4096 steps) / unpolled: "
-              f"{by['polled for Ctrl-C'].ns_per_step / one.ns_per_step:.3f}",
-              "Python Stepper.step, PUMA560: " + ", ".join(
-                  f"{v:.2f} us/call ({k})" for k, v in sp["python_step"].items()),
-              f"one-pass / hand-written time per step: {one.ns_per_step / by['hand-written C++ loop'].ns_per_step:.2f}",
-              f"KDL backend / one-pass:                {by['KDL backend'].ns_per_step / one.ns_per_step:.2f}",
-              f"numpy / one-pass:                      {by['numpy implementation'].ns_per_step / one.ns_per_step:.0f}",
-              f"plan() from Python / its core loop (sigma = 0.001 s, 10,000 steps): "
-              f"{sp['plan_seconds'] / sp['loop_seconds']:.2f} ({1e3 * sp['plan_seconds']:.2f} ms vs "
-              f"{1e3 * sp['loop_seconds']:.2f} ms)"]
+    lines += [
+        "",
+        f"plan() / taylorik 0.1's loop time per step: "
+        f"{one.ns_per_step / by['taylorik 0.1 loop'].ns_per_step:.3f}",
+        f"C++ Stepper::step loop / plan() time per step: "
+        f"{by['C++ Stepper loop'].ns_per_step / one.ns_per_step:.3f}",
+        f"Ctrl-C polling (every 4096 steps) / unpolled: "
+        f"{by['polled for Ctrl-C'].ns_per_step / one.ns_per_step:.3f}",
+        "Python Stepper.step, PUMA560: "
+        + ", ".join(f"{v:.2f} us/call ({k})" for k, v in sp["python_step"].items()),
+        "one-pass / hand-written time per step: "
+        f"{one.ns_per_step / by['hand-written C++ loop'].ns_per_step:.2f}",
+        f"KDL backend / one-pass:                {by['KDL backend'].ns_per_step / one.ns_per_step:.2f}",
+        "numpy / one-pass:                      "
+        f"{by['numpy implementation'].ns_per_step / one.ns_per_step:.0f}",
+        f"plan() from Python / its core loop (sigma = 0.001 s, 10,000 steps): "
+        f"{sp['plan_seconds'] / sp['loop_seconds']:.2f} ({1e3 * sp['plan_seconds']:.2f} ms vs "
+        f"{1e3 * sp['loop_seconds']:.2f} ms)",
+    ]
     for k, v in sp["agreement"].items():
         lines.append(f"{k}: {v:.2e}")
     sc = sweep_scaling(repeats=2 if quick else 3)
-    lines.append(f"sweep of {sc['cases']} runs x {sc['steps']} steps (threads): 1 worker "
-                 f"{sc['seconds'][1]:.3f} s, 2 workers {sc['seconds'][2]:.3f} s, speed-up {sc['speedup']:.2f}")
+    lines.append(
+        f"sweep of {sc['cases']} runs x {sc['steps']} steps (threads): 1 worker "
+        f"{sc['seconds'][1]:.3f} s, 2 workers {sc['seconds'][2]:.3f} s, speed-up {sc['speedup']:.2f}"
+    )
     for line in lines:
         progress(line)
     from .bench_paths import plan_overhead

@@ -48,7 +48,7 @@ def plan_overhead(sigma: float = 0.001, repeats: int = 30, progress=print) -> di
             "sampling": lambda path=path: path.sample(t, orientation=False),
         }
         best = dict.fromkeys(stages, float("inf"))
-        for _ in range(repeats):           # interleaved: a slow spell of the machine hits all
+        for _ in range(repeats):  # interleaved: a slow spell of the machine hits all
             for stage, f in stages.items():
                 start = time.perf_counter()
                 f()
@@ -56,10 +56,12 @@ def plan_overhead(sigma: float = 0.001, repeats: int = 30, progress=print) -> di
         best["ratio"] = best["plan"] / best["core"]
         best["samples_ratio"] = best["plan_samples"] / best["core"]
         out[name] = best
-        progress(f"[plan overhead] {name}: core {best['core'] * 1e3:.3f} ms, plan_samples "
-                 f"{best['plan_samples'] * 1e3:.3f} ms ({best['samples_ratio']:.2f}x), plan "
-                 f"{best['plan'] * 1e3:.3f} ms ({best['ratio']:.2f}x), sampling alone "
-                 f"{best['sampling'] * 1e3:.3f} ms")
+        progress(
+            f"[plan overhead] {name}: core {best['core'] * 1e3:.3f} ms, plan_samples "
+            f"{best['plan_samples'] * 1e3:.3f} ms ({best['samples_ratio']:.2f}x), plan "
+            f"{best['plan'] * 1e3:.3f} ms ({best['ratio']:.2f}x), sampling alone "
+            f"{best['sampling'] * 1e3:.3f} ms"
+        )
     out["steps"] = t.size - 1
     return out
 
@@ -71,8 +73,10 @@ def main() -> None:
     print("|---|---|---|---|---|---|")
     for name in ("astroid", "waypoints"):
         b = r[name]
-        print(f"| {name} | {b['core'] * 1e3:.3f} | {b['plan_samples'] * 1e3:.3f} | "
-              f"{b['plan'] * 1e3:.3f} | {b['ratio']:.2f}x | {b['sampling'] * 1e3:.3f} |")
+        print(
+            f"| {name} | {b['core'] * 1e3:.3f} | {b['plan_samples'] * 1e3:.3f} | "
+            f"{b['plan'] * 1e3:.3f} | {b['ratio']:.2f}x | {b['sampling'] * 1e3:.3f} |"
+        )
 
 
 if __name__ == "__main__":

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import contextlib
-import os
 import re
 import sys
 import tempfile
@@ -27,8 +26,13 @@ SIZE_OF_REACH = {"tricuspid": 1 / 20, "astroid": 1 / 10, "circle": 1 / 10}
 NUMBER_LISTS = ("--q0", "--start", "--end")
 _NUMBERS = re.compile(r"^\s*[-+]?(\d|\.\d)[\d.eE+\-,\s]*$")
 #: Default q0 (rad) of the bundled arms: the experiments' set-ups.
-DEFAULT_Q0 = {"planar5": np.full(5, np.pi / 18), "puma560": np.zeros(6), "ur5": experiments.UR5_Q0,
-              "panda": experiments.PANDA_Q0, "iiwa14": experiments.IIWA14_Q0}
+DEFAULT_Q0 = {
+    "planar5": np.full(5, np.pi / 18),
+    "puma560": np.zeros(6),
+    "ur5": experiments.UR5_Q0,
+    "panda": experiments.PANDA_Q0,
+    "iiwa14": experiments.IIWA14_Q0,
+}
 
 
 def _floats(text: str) -> list[float]:
@@ -42,77 +46,161 @@ def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="taylorik",
         description="High-precision motion planning for redundant robot arms: the pseudo-inverse "
-                    "scheme discretised by Euler (O(sigma^2)) or the Taylor-type formula (O(sigma^4)).")
+        "scheme discretised by Euler (O(sigma^2)) or the Taylor-type formula (O(sigma^4)).",
+    )
     sub = p.add_subparsers(dest="command", required=True)
 
-    r = sub.add_parser("reproduce", help="reproduce the paper: figures, Table 1, convergence, report.md",
-                       description="Run the paper's simulations with the defaults of "
-                                   "docs/experiments.md and write PNG figures, table1.csv, "
-                                   "convergence.csv and report.md.")
+    r = sub.add_parser(
+        "reproduce",
+        help="reproduce the paper: figures, Table 1, convergence, report.md",
+        description="Run the paper's simulations with the defaults of "
+        "docs/experiments.md and write PNG figures, table1.csv, "
+        "convergence.csv and report.md.",
+    )
     r.add_argument("--out", default="results", metavar="DIR", help="output folder (default: results)")
-    r.add_argument("--quick", action="store_true",
-                   help="a shorter sigma grid for the convergence study (for tests)")
+    r.add_argument(
+        "--quick", action="store_true", help="a shorter sigma grid for the convergence study (for tests)"
+    )
 
-    b = sub.add_parser("bench", help="speed and accuracy-against-cost benchmarks (prints tables)",
-                       description="Time the one-pass and KDL backends, a hand-written C++ loop and a "
-                                   "numpy implementation on the PUMA560 task, then compare accuracy "
-                                   "against CPU time with solve_ivp and Newton IK.")
+    b = sub.add_parser(
+        "bench",
+        help="speed and accuracy-against-cost benchmarks (prints tables)",
+        description="Time the one-pass and KDL backends, a hand-written C++ loop and a "
+        "numpy implementation on the PUMA560 task, then compare accuracy "
+        "against CPU time with solve_ivp and Newton IK.",
+    )
     b.add_argument("--out", default="bench", metavar="DIR", help="folder for the plot (default: bench)")
     b.add_argument("--quick", action="store_true", help="fewer steps and settings")
 
-    q = sub.add_parser("plan", help="plan one joint trajectory and write CSV, .npz and figures",
-                       description="Plan a joint trajectory for a bundled or URDF arm along a built-in "
-                                   "path, write trajectory.csv, result.npz, motion.png and error.png, "
-                                   "and print the maximum tip error.")
+    q = sub.add_parser(
+        "plan",
+        help="plan one joint trajectory and write CSV, .npz and figures",
+        description="Plan a joint trajectory for a bundled or URDF arm along a built-in "
+        "path, write trajectory.csv, result.npz, motion.png and error.png, "
+        "and print the maximum tip error.",
+    )
     arm = q.add_mutually_exclusive_group()
-    arm.add_argument("--robot", choices=sorted(BUNDLED_ROBOTS), default=None,
-                     help="a bundled arm (default: planar5 unless --urdf is given)")
+    arm.add_argument(
+        "--robot",
+        choices=sorted(BUNDLED_ROBOTS),
+        default=None,
+        help="a bundled arm (default: planar5 unless --urdf is given)",
+    )
     arm.add_argument("--urdf", metavar="FILE", help="a URDF file (with --base and --tip)")
     q.add_argument("--base", metavar="LINK", help="base link of the chain (with --urdf)")
     q.add_argument("--tip", metavar="LINK", help="tip link of the chain (with --urdf)")
-    q.add_argument("--path", choices=sorted(PATHS) + ["line"], default=None,
-                   help="path shape (default: tricuspid); line needs --end (and --start)")
-    q.add_argument("--path-file", metavar="CSV",
-                   help="waypoints t,x,y,z[,qx,qy,qz,qw] (s, m, unit quaternion) instead of a shape: "
-                        "a quintic spline through them, at rest at both ends")
-    q.add_argument("--start", type=_floats, default=None, metavar="X,Y,Z",
-                   help="line start in metres (default: the tip at q0)")
+    q.add_argument(
+        "--path",
+        choices=sorted(PATHS) + ["line"],
+        default=None,
+        help="path shape (default: tricuspid); line needs --end (and --start)",
+    )
+    q.add_argument(
+        "--path-file",
+        metavar="CSV",
+        help="waypoints t,x,y,z[,qx,qy,qz,qw] (s, m, unit quaternion) instead of a shape: "
+        "a quintic spline through them, at rest at both ends",
+    )
+    q.add_argument(
+        "--start",
+        type=_floats,
+        default=None,
+        metavar="X,Y,Z",
+        help="line start in metres (default: the tip at q0)",
+    )
     q.add_argument("--end", type=_floats, default=None, metavar="X,Y,Z", help="line end in metres")
-    q.add_argument("--size", type=float, default=None, metavar="M",
-                   help="path size in metres: a of tricuspid/astroid, radius of circle "
-                        "(default: the arm's reach bound / 20 for the tricuspid, / 10 otherwise)")
-    q.add_argument("--period", type=float, default=10.0, metavar="S",
-                   help="period T of the path in seconds, the duration of a line (default: 10)")
-    q.add_argument("--scheme", choices=["taylor", "euler"], default="taylor",
-                   help="taylor: Eq. 8, O(sigma^4); euler: Eq. 6, O(sigma^2) (default: taylor)")
-    q.add_argument("--sigma", type=float, default=0.01, metavar="S", help="sampling time in seconds (default: 0.01)")
-    q.add_argument("--h", type=float, default=0.2,
-                   help="step length, 0 < h < 2/3 for taylor, 0 < h < 2 for euler (default: 0.2)")
-    q.add_argument("--duration", type=float, default=None, metavar="S",
-                   help="time span in seconds (default: the path's period)")
-    q.add_argument("--q0", type=_floats, default=None, metavar="Q1,Q2,...",
-                   help="initial joint values in radians (metres for prismatic joints), e.g. "
-                        "--q0 -0.1,0.2,... or --q0=-0.1,0.2,...; default: the paper's for bundled arms, "
-                        "otherwise zeros moved 10%% inside the joint limits, or, when that is "
-                        "near-singular or stretched out, the best-conditioned of 256 seeded poses "
-                        "inside them")
-    q.add_argument("--axes", default=None, help="task axes, e.g. xy or xyz (default: xy for a planar arm, else xyz)")
-    q.add_argument("--task", choices=["position", "pose"], default="position",
-                   help="position: the tip position on --axes; pose: position and tool orientation "
-                        "(the path file's quaternions, else the orientation at q0, held)")
-    q.add_argument("--free-axis", choices=["x", "y", "z"], default=None,
-                   help="with --task pose: hold only this tool axis's direction (rotation about it free)")
-    q.add_argument("--no-anchor", action="store_true",
-                   help="use the path's own coordinates instead of starting it at the tip")
-    q.add_argument("--damping", type=float, default=0.0, metavar="M",
-                   help="damped least squares factor lambda in metres; > 0 carries on through singularities")
-    q.add_argument("--startup", choices=["euler", "rk4"], default="euler",
-                   help="first steps by euler (the paper's Eq. 9) or rk4 (keeps O(sigma^4) when the path "
-                        "starts with a non-zero acceleration)")
+    q.add_argument(
+        "--size",
+        type=float,
+        default=None,
+        metavar="M",
+        help="path size in metres: a of tricuspid/astroid, radius of circle "
+        "(default: the arm's reach bound / 20 for the tricuspid, / 10 otherwise)",
+    )
+    q.add_argument(
+        "--period",
+        type=float,
+        default=10.0,
+        metavar="S",
+        help="period T of the path in seconds, the duration of a line (default: 10)",
+    )
+    q.add_argument(
+        "--scheme",
+        choices=["taylor", "euler"],
+        default="taylor",
+        help="taylor: Eq. 8, O(sigma^4); euler: Eq. 6, O(sigma^2) (default: taylor)",
+    )
+    q.add_argument(
+        "--sigma", type=float, default=0.01, metavar="S", help="sampling time in seconds (default: 0.01)"
+    )
+    q.add_argument(
+        "--h",
+        type=float,
+        default=0.2,
+        help="step length, 0 < h < 2/3 for taylor, 0 < h < 2 for euler (default: 0.2)",
+    )
+    q.add_argument(
+        "--duration",
+        type=float,
+        default=None,
+        metavar="S",
+        help="time span in seconds (default: the path's period)",
+    )
+    q.add_argument(
+        "--q0",
+        type=_floats,
+        default=None,
+        metavar="Q1,Q2,...",
+        help="initial joint values in radians (metres for prismatic joints), e.g. "
+        "--q0 -0.1,0.2,... or --q0=-0.1,0.2,...; default: the paper's for bundled arms, "
+        "otherwise zeros moved 10%% inside the joint limits, or, when that is "
+        "near-singular or stretched out, the best-conditioned of 256 seeded poses "
+        "inside them",
+    )
+    q.add_argument(
+        "--axes", default=None, help="task axes, e.g. xy or xyz (default: xy for a planar arm, else xyz)"
+    )
+    q.add_argument(
+        "--task",
+        choices=["position", "pose"],
+        default="position",
+        help="position: the tip position on --axes; pose: position and tool orientation "
+        "(the path file's quaternions, else the orientation at q0, held)",
+    )
+    q.add_argument(
+        "--free-axis",
+        choices=["x", "y", "z"],
+        default=None,
+        help="with --task pose: hold only this tool axis's direction (rotation about it free)",
+    )
+    q.add_argument(
+        "--no-anchor",
+        action="store_true",
+        help="use the path's own coordinates instead of starting it at the tip",
+    )
+    q.add_argument(
+        "--damping",
+        type=float,
+        default=0.0,
+        metavar="M",
+        help="damped least squares factor lambda in metres; > 0 carries on through singularities",
+    )
+    q.add_argument(
+        "--startup",
+        choices=["euler", "rk4"],
+        default="euler",
+        help="first steps by euler (the paper's Eq. 9) or rk4 (keeps O(sigma^4) when the path "
+        "starts with a non-zero acceleration)",
+    )
     q.add_argument("--out", default="plan-output", metavar="DIR", help="output folder (default: plan-output)")
     q.add_argument("--animate", action="store_true", help="also write motion.gif (needs Pillow)")
-    q.add_argument("--frames", type=int, default=60, metavar="N",
-                   help="frames of the animation (default: 60, shown at 15 per second)")
+    q.add_argument(
+        "--frames",
+        type=int,
+        default=60,
+        metavar="N",
+        help="frames of the animation (default: 60, shown at 15 per second)",
+    )
     return p
 
 
@@ -122,8 +210,12 @@ def _numbers_after_options(argv: list[str]) -> list[str]:
     out, i = [], 0
     while i < len(argv):
         a = argv[i]
-        if a in NUMBER_LISTS and i + 1 < len(argv) and argv[i + 1].startswith("-") \
-                and _NUMBERS.match(argv[i + 1]):
+        if (
+            a in NUMBER_LISTS
+            and i + 1 < len(argv)
+            and argv[i + 1].startswith("-")
+            and _NUMBERS.match(argv[i + 1])
+        ):
             out.append(f"{a}={argv[i + 1]}")
             i += 2
             continue
@@ -186,10 +278,14 @@ def _check_q0(robot: Robot, q0: np.ndarray) -> None:
         raise InvalidInputError(
             f"q0[{j}] = {q0[j]:g} is outside joint {names[j]}'s limits [{robot.lower[j]:g}, "
             f"{robot.upper[j]:g}] by {excess[j]:.4g}, more than 2π: given in degrees? --q0 is in "
-            f"radians (metres for prismatic joints)")
+            f"radians (metres for prismatic joints)"
+        )
     for j in np.flatnonzero(excess > 0):
-        print(f"warning: q0[{j}] = {q0[j]:g} is outside joint {names[j]}'s limits "
-              f"[{robot.lower[j]:g}, {robot.upper[j]:g}]", file=sys.stderr)
+        print(
+            f"warning: q0[{j}] = {q0[j]:g} is outside joint {names[j]}'s limits "
+            f"[{robot.lower[j]:g}, {robot.upper[j]:g}]",
+            file=sys.stderr,
+        )
 
 
 def _path(args, robot: Robot, q0: np.ndarray) -> paths.Path:
@@ -201,8 +297,9 @@ def _path(args, robot: Robot, q0: np.ndarray) -> paths.Path:
         return paths.from_csv(args.path_file)
     if args.path == "line":
         if args.end is None:
-            raise InvalidInputError("--path line needs --end X,Y,Z (and optionally --start X,Y,Z; "
-                                    "default: the tip at q0)")
+            raise InvalidInputError(
+                "--path line needs --end X,Y,Z (and optionally --start X,Y,Z; default: the tip at q0)"
+            )
         start = robot.position(q0) if args.start is None else args.start
         return paths.line(start, args.end, args.period)
     shape = args.path or "tricuspid"
@@ -229,7 +326,7 @@ def _prepare_out(folder: Path) -> bool:
         raise OSError(f"--out {str(folder)!r} exists and is not a folder")
     made = not folder.exists()
     folder.mkdir(parents=True, exist_ok=True)
-    with tempfile.TemporaryFile(dir=folder):   # can we write there at all?
+    with tempfile.TemporaryFile(dir=folder):  # can we write there at all?
         pass
     return made
 
@@ -239,7 +336,9 @@ def cmd_plan(args) -> int:
         try:
             import PIL  # noqa: F401
         except ImportError:
-            raise TaylorIKError("--animate needs Pillow, which is not installed: pip install pillow") from None
+            raise TaylorIKError(
+                "--animate needs Pillow, which is not installed: pip install pillow"
+            ) from None
     robot, q0 = _robot(args)
     _check_q0(robot, q0)
     path = _path(args, robot, q0)
@@ -247,24 +346,41 @@ def cmd_plan(args) -> int:
     out = Path(args.out)
     made = _prepare_out(out)
     try:
-        res = plan(robot, path, q0, sigma=args.sigma, h=args.h, scheme=args.scheme,
-                   task=task, axes=None if task is not None else args.axes, duration=args.duration, anchor=not args.no_anchor,
-                   damping=args.damping, startup=args.startup)
+        res = plan(
+            robot,
+            path,
+            q0,
+            sigma=args.sigma,
+            h=args.h,
+            scheme=args.scheme,
+            task=task,
+            axes=None if task is not None else args.axes,
+            duration=args.duration,
+            anchor=not args.no_anchor,
+            damping=args.damping,
+            startup=args.startup,
+        )
     except BaseException:
         if made:
             with contextlib.suppress(OSError):
-                out.rmdir()   # only if still empty
+                out.rmdir()  # only if still empty
         raise
-    if (args.path_file or args.start) and not args.no_anchor:   # coordinates the user gave
+    if (args.path_file or args.start) and not args.no_anchor:  # coordinates the user gave
         shift = robot.position(q0) - path.start
         if np.linalg.norm(shift) > 1e-3:
-            print(f"note: the path was shifted by ({', '.join(f'{v:.4g}' for v in shift)}) m to start "
-                  f"at the tip; --no-anchor keeps its own coordinates", file=sys.stderr)
+            print(
+                f"note: the path was shifted by ({', '.join(f'{v:.4g}' for v in shift)}) m to start "
+                f"at the tip; --no-anchor keeps its own coordinates",
+                file=sys.stderr,
+            )
     res.to_csv(out / "trajectory.csv")
     res.save(out / "result.npz")
     res.to_ros_yaml(out / "trajectory.yaml")
-    for name, fig in (("motion.png", plots.motion(res, robot)), ("error.png", plots.error(res)),
-                      ("joints.png", plots.joints(res))):
+    for name, fig in (
+        ("motion.png", plots.motion(res, robot)),
+        ("error.png", plots.error(res)),
+        ("joints.png", plots.joints(res)),
+    ):
         with atomic_write(out / name) as fh:
             fig.savefig(fh, format="png", dpi=110)
     written = list(OUTPUTS)
@@ -273,14 +389,19 @@ def cmd_plan(args) -> int:
         written.append("motion.gif")
     unit = dict(zip(res._names(), res._units()))
     for joint, (first, last, excess) in res.limit_violations.items():
-        print(f"warning: joint {joint} leaves its URDF limits from t = {first:g} s to t = {last:g} s "
-              f"(by up to {excess:.4g} {unit[joint]})", file=sys.stderr)
+        print(
+            f"warning: joint {joint} leaves its URDF limits from t = {first:g} s to t = {last:g} s "
+            f"(by up to {excess:.4g} {unit[joint]})",
+            file=sys.stderr,
+        )
     for joint, (first, last, excess) in res.velocity_violations.items():
-        print(f"warning: joint {joint} moves faster than its URDF velocity limit from t = {first:g} s "
-              f"to t = {last:g} s (by up to {excess:.4g} {unit[joint]}/s)", file=sys.stderr)
+        print(
+            f"warning: joint {joint} moves faster than its URDF velocity limit from t = {first:g} s "
+            f"to t = {last:g} s (by up to {excess:.4g} {unit[joint]}/s)",
+            file=sys.stderr,
+        )
     print(f"{res!r}")
-    print(f"max error {res.max_error:.4e} m over {len(res.t) - 1} steps; wrote {out}/"
-          + ", ".join(written))
+    print(f"max error {res.max_error:.4e} m over {len(res.t) - 1} steps; wrote {out}/" + ", ".join(written))
     return 0
 
 
@@ -290,10 +411,12 @@ def main(argv=None) -> int:
     try:
         if args.command == "reproduce":
             from .reproduce import reproduce
+
             reproduce(args.out, quick=args.quick)
             return 0
         if args.command == "bench":
             from .bench import main as bench_main
+
             bench_main(args.out, quick=args.quick)
             return 0
         return cmd_plan(args)

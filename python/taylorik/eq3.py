@@ -21,15 +21,18 @@ def drift_runs() -> dict[str, tuple[Result, Result]]:
     five-link tricuspid (σ = 0.01 s, h = 0.15) and the PUMA560 astroid (h = 0.2),
     and a 0.1 m circle on the Panda (σ = 0.01 s, h = 0.2, rk4 start-up)."""
     out = {}
-    for key, setup in (("planar5", experiments.five_link(sigma=0.01, h=0.15)),
-                       ("puma560", experiments.puma560(sigma=0.01, h=0.2))):
+    for key, setup in (
+        ("planar5", experiments.five_link(sigma=0.01, h=0.15)),
+        ("puma560", experiments.puma560(sigma=0.01, h=0.2)),
+    ):
         out[key] = (setup.run(), setup.run(objectives=[objectives.RepetitiveMotion(gain=5.0)]))
     panda = load_robot("panda")
     run = dict(sigma=0.01, h=0.2, startup="rk4")
     circle = paths.circle(0.1)
-    out["panda"] = (plan(panda, circle, experiments.PANDA_Q0, **run),
-                    plan(panda, circle, experiments.PANDA_Q0, objectives=[objectives.RepetitiveMotion(gain=5.0)],
-                         **run))
+    out["panda"] = (
+        plan(panda, circle, experiments.PANDA_Q0, **run),
+        plan(panda, circle, experiments.PANDA_Q0, objectives=[objectives.RepetitiveMotion(gain=5.0)], **run),
+    )
     return out
 
 
@@ -43,8 +46,9 @@ def tightened_panda(joint: str = "panda_joint2", lower: float | None = None) -> 
         lower = float(experiments.PANDA_Q0[j] - 0.5 * (experiments.PANDA_Q0[j] - free.q[:, j].min()))
     xml = open(panda.source, encoding="utf-8").read()
     block = re.search(rf'<joint name="{joint}".*?</joint>', xml, re.S).group(0)
-    return Robot.from_urdf_string(xml.replace(block, re.sub(r'lower="[^"]*"', f'lower="{lower!r}"', block)),
-                                  panda.base, panda.tip)
+    return Robot.from_urdf_string(
+        xml.replace(block, re.sub(r'lower="[^"]*"', f'lower="{lower!r}"', block)), panda.base, panda.tip
+    )
 
 
 @dataclass
@@ -61,7 +65,9 @@ def joint_limit_runs(sigma: float = 0.01) -> LimitRuns:
     robot = tightened_panda()
     run = dict(sigma=sigma, h=0.2, startup="rk4")
     free = plan(robot, paths.circle(0.1), experiments.PANDA_Q0, **run)
-    limited = plan(robot, paths.circle(0.1), experiments.PANDA_Q0, objectives=[objectives.JointLimits()], **run)
+    limited = plan(
+        robot, paths.circle(0.1), experiments.PANDA_Q0, objectives=[objectives.JointLimits()], **run
+    )
     return LimitRuns(robot, robot.joint_names.index("panda_joint2"), free, limited)
 
 
@@ -83,11 +89,19 @@ def obstacle_runs(sigma: float = 0.01, margin: float = 0.02, gain: float = 0.05)
     run = dict(sigma=sigma, h=0.2, startup="rk4")
     free = plan(panda, paths.circle(0.1), experiments.PANDA_Q0, **run)
     start = panda.link_positions(experiments.PANDA_Q0)
-    moved = [np.linalg.norm(panda.link_positions(q) - start, axis=1) for q in free.q[:: max(1, len(free.q) // 50)]]
+    moved = [
+        np.linalg.norm(panda.link_positions(q) - start, axis=1) for q in free.q[:: max(1, len(free.q) // 50)]
+    ]
     k, i = np.unravel_index(np.argmax(moved), np.shape(moved))
     center = panda.link_positions(free.q[k * max(1, len(free.q) // 50)])[i]
     radius = 0.4 * float(np.max(moved))
     obstacle = objectives.Obstacles([(center, radius)], margin=margin, gain=gain)
     avoided = plan(panda, paths.circle(0.1), experiments.PANDA_Q0, objectives=[obstacle], **run)
-    return ObstacleRuns(panda, (center, radius), free, avoided, obstacle.clearances(panda, free.q),
-                        obstacle.clearances(panda, avoided.q))
+    return ObstacleRuns(
+        panda,
+        (center, radius),
+        free,
+        avoided,
+        obstacle.clearances(panda, free.q),
+        obstacle.clearances(panda, avoided.q),
+    )

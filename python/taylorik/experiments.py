@@ -17,8 +17,17 @@ from .planner import plan
 from .result import Result
 from .robot import Robot, load_robot
 
-__all__ = ["Setup", "five_link", "puma560", "ur5", "figures", "PAPER_FIGURE_ERRORS",
-           "PAPER_TABLE1", "TABLE1_SIGMAS", "TABLE1_HS"]
+__all__ = [
+    "Setup",
+    "five_link",
+    "puma560",
+    "ur5",
+    "figures",
+    "PAPER_FIGURE_ERRORS",
+    "PAPER_TABLE1",
+    "TABLE1_SIGMAS",
+    "TABLE1_HS",
+]
 
 
 @dataclass(frozen=True)
@@ -38,20 +47,25 @@ class Setup:
 
     def run(self, **options) -> Result:
         """plan() on this set-up; ``options`` go to plan() (axes, duration, damping, …)."""
-        return plan(self.robot, self.path, self.q0, sigma=self.sigma, h=self.h,
-                    scheme=self.scheme, **options)
+        return plan(self.robot, self.path, self.q0, sigma=self.sigma, h=self.h, scheme=self.scheme, **options)
 
 
 def five_link(scheme: str = "taylor", sigma: float = 0.01, h: float = 0.15) -> Setup:
     """Planar five-link arm (links 1 m), q0 = π/18·(1,…,1), tricuspid a = 0.5 m, T = 10 s."""
-    return Setup("planar five-link arm", load_robot("planar5"), paths.tricuspid(a=0.5),
-                 np.full(5, np.pi / 18), sigma, h, scheme)
+    return Setup(
+        "planar five-link arm",
+        load_robot("planar5"),
+        paths.tricuspid(a=0.5),
+        np.full(5, np.pi / 18),
+        sigma,
+        h,
+        scheme,
+    )
 
 
 def puma560(sigma: float = 0.01, h: float = 0.2, scheme: str = "taylor") -> Setup:
     """PUMA560 (standard DH), q0 = 0, astroid a = 0.15 m, T = 10 s, task x, y, z."""
-    return Setup("PUMA560", load_robot("puma560"), paths.astroid(a=0.15), np.zeros(6), sigma, h,
-                 scheme)
+    return Setup("PUMA560", load_robot("puma560"), paths.astroid(a=0.15), np.zeros(6), sigma, h, scheme)
 
 
 #: UR5 start: turned to +x, elbow up, wrist down; the path then runs towards the base,
@@ -67,8 +81,7 @@ def ur5(sigma: float = 0.01, h: float = 0.2, scheme: str = "taylor") -> Setup:
     """UR5 (published DH), q0 = UR5_Q0, tricuspid a = 0.1 m in the base x-y plane, task x, y, z.
 
     The paper names the UR5 but gives no set-up; this one is taylorik's choice."""
-    return Setup("UR5", load_robot("ur5"), paths.tricuspid(a=0.1), UR5_Q0.copy(), sigma, h,
-                 scheme)
+    return Setup("UR5", load_robot("ur5"), paths.tricuspid(a=0.1), UR5_Q0.copy(), sigma, h, scheme)
 
 
 def figures() -> dict[str, Setup]:
@@ -83,14 +96,25 @@ def figures() -> dict[str, Setup]:
 
 
 #: Maximum errors the paper reports for its figures (m); for Fig. 3 it says only "order 1e-11".
-PAPER_FIGURE_ERRORS = {"fig1": 8.32672e-4, "fig2": 4.85427e-7, "fig3": None,
-                       "fig4": 1.57055e-7, "fig5": 2.40417e-11}
+PAPER_FIGURE_ERRORS = {
+    "fig1": 8.32672e-4,
+    "fig2": 4.85427e-7,
+    "fig3": None,
+    "fig4": 1.57055e-7,
+    "fig5": 2.40417e-11,
+}
 
 TABLE1_SIGMAS = (0.1, 0.01, 0.001)
 TABLE1_HS = (0.1, 0.2, 0.3)
 #: Paper Table 1: PUMA560 maximum error (m) by (sigma, h).
 PAPER_TABLE1 = {
-    (0.1, 0.1): 3.8937e-4, (0.01, 0.1): 2.0870e-7, (0.001, 0.1): 4.6988e-11,
-    (0.1, 0.2): 3.5628e-4, (0.01, 0.2): 1.5706e-7, (0.001, 0.2): 2.4042e-11,
-    (0.1, 0.3): 3.2502e-4, (0.01, 0.3): 1.2686e-7, (0.001, 0.3): 1.6100e-11,
+    (0.1, 0.1): 3.8937e-4,
+    (0.01, 0.1): 2.0870e-7,
+    (0.001, 0.1): 4.6988e-11,
+    (0.1, 0.2): 3.5628e-4,
+    (0.01, 0.2): 1.5706e-7,
+    (0.001, 0.2): 2.4042e-11,
+    (0.1, 0.3): 3.2502e-4,
+    (0.01, 0.3): 1.2686e-7,
+    (0.001, 0.3): 1.6100e-11,
 }

@@ -38,7 +38,7 @@ def joint_trajectory(result: Result, *, stride: int = 1, accelerations: bool = F
         raise InvalidInputError("the result has no samples")
     rows = np.arange(0, n, int(stride))
     if rows[-1] != n - 1:
-        rows = np.append(rows, n - 1)   # the end of the motion is always sent
+        rows = np.append(rows, n - 1)  # the end of the motion is always sent
     arrays = {"positions": result.q}
     if result.qdot is not None:
         arrays["velocities"] = result.qdot
@@ -50,19 +50,25 @@ def joint_trajectory(result: Result, *, stride: int = 1, accelerations: bool = F
         bad = np.flatnonzero(~np.isfinite(a[rows]).all(axis=1))
         if bad.size:
             k = int(rows[bad[0]])
-            raise InvalidInputError(f"the result's {key} are not finite at row {k} (t = "
-                                    f"{result.t[k]:g} s): a failed run's rows cannot be sent to a robot")
+            raise InvalidInputError(
+                f"the result's {key} are not finite at row {k} (t = "
+                f"{result.t[k]:g} s): a failed run's rows cannot be sent to a robot"
+            )
     picked = {key: a[rows].tolist() for key, a in arrays.items()}
     points = []
     for i, k in enumerate(rows):
         point = {key: values[i] for key, values in picked.items()}
         point["time_from_start"] = _duration(float(result.t[k]))
         points.append(point)
-    return {"header": {"stamp": {"sec": 0, "nanosec": 0}, "frame_id": ""},
-            "joint_names": list(result._names()), "points": points}
+    return {
+        "header": {"stamp": {"sec": 0, "nanosec": 0}, "frame_id": ""},
+        "joint_names": list(result._names()),
+        "points": points,
+    }
 
 
 # ---- a small YAML emitter ----------------------------------------------------------------
+
 
 def _float(v: float) -> str:
     if not np.isfinite(v):
@@ -72,7 +78,7 @@ def _float(v: float) -> str:
         mantissa, exponent = text.split("e")
         if "." not in mantissa:
             mantissa += ".0"
-        text = f"{mantissa}e{exponent}"   # repr signs the exponent: 1.0e-05, 1.0e+20
+        text = f"{mantissa}e{exponent}"  # repr signs the exponent: 1.0e-05, 1.0e+20
     return text
 
 
@@ -84,7 +90,7 @@ def _scalar(v) -> str:
     if isinstance(v, (float, np.floating)):
         return _float(v)
     if isinstance(v, str):
-        return json.dumps(v, ensure_ascii=True)   # a JSON string is a YAML double-quoted scalar
+        return json.dumps(v, ensure_ascii=True)  # a JSON string is a YAML double-quoted scalar
     raise TypeError(f"cannot write {type(v).__name__} to YAML")
 
 
@@ -108,7 +114,7 @@ def _emit(mapping: dict, indent: int, out: list[str]) -> None:
                 lines: list[str] = []
                 _emit(item, indent + 2, lines)
                 if lines:
-                    lines[0] = f"{pad}- {lines[0][indent + 2:]}"
+                    lines[0] = f"{pad}- {lines[0][indent + 2 :]}"
                 else:
                     lines = [f"{pad}- {{}}"]
                 out.extend(lines)

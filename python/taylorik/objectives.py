@@ -38,8 +38,7 @@ class JointLimits(_core.JointLimits):
     and the time; ``"relax"`` keeps the limits and gives up task accuracy for
     those steps. Joints without limits (continuous) are ignored."""
 
-    def __init__(self, margin: float = 0.2, gain: float = 20.0, hard: bool = True,
-                 infeasible: str = "stop"):
+    def __init__(self, margin: float = 0.2, gain: float = 20.0, hard: bool = True, infeasible: str = "stop"):
         if infeasible not in ("stop", "relax"):
             raise InvalidInputError(f"infeasible = {infeasible!r}: accepted are 'stop' and 'relax'")
         super().__init__(float(margin), float(gain), bool(hard), _core.Infeasible.__members__[infeasible])
@@ -54,8 +53,14 @@ class Obstacles(_core.Obstacles):
     (a barrier, scaled by ``gain``, m/s) as the clearance nears the margin.
     ``res.min_clearance`` reports the smallest clearance met."""
 
-    def __init__(self, spheres, margin: float = 0.05, gain: float = 1.0, link_radius: float = 0.0,
-                 influence: float = 0.2):
+    def __init__(
+        self,
+        spheres,
+        margin: float = 0.05,
+        gain: float = 1.0,
+        link_radius: float = 0.0,
+        influence: float = 0.2,
+    ):
         parsed = []
         for i, item in enumerate(spheres):
             try:

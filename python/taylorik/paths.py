@@ -39,8 +39,19 @@ import numpy as np
 
 from .errors import InvalidInputError, TaylorIKError
 
-__all__ = ["Path", "Sample", "tricuspid", "astroid", "circle", "line", "arc", "waypoints",
-           "from_csv", "from_functions", "TIMINGS"]
+__all__ = [
+    "Path",
+    "Sample",
+    "tricuspid",
+    "astroid",
+    "circle",
+    "line",
+    "arc",
+    "waypoints",
+    "from_csv",
+    "from_functions",
+    "TIMINGS",
+]
 
 Shape = Callable[[np.ndarray], np.ndarray]
 
@@ -57,13 +68,14 @@ _ROTATION_TOL = 1e-9
 class Sample(NamedTuple):
     """One evaluation of a path at K times: arrays the caller owns (fresh, writable)."""
 
-    position: np.ndarray                    # (K, 3) m
-    velocity: np.ndarray                    # (K, 3) m/s
-    orientation: np.ndarray | None          # (K, 3, 3) or None: the path has no orientation
-    angular_velocity: np.ndarray | None     # (K, 3) rad/s, base frame, or None
+    position: np.ndarray  # (K, 3) m
+    velocity: np.ndarray  # (K, 3) m/s
+    orientation: np.ndarray | None  # (K, 3, 3) or None: the path has no orientation
+    angular_velocity: np.ndarray | None  # (K, 3) rad/s, base frame, or None
 
 
 # ---- checks ----------------------------------------------------------------------------
+
 
 def _real(value, name: str, unit: str) -> float:
     if isinstance(value, np.ndarray) and value.ndim == 0 and value.dtype.kind in "iuf":
@@ -119,8 +131,10 @@ def _rotation_matrix(value, name: str) -> np.ndarray:
         raise InvalidInputError(f"{name} has shape {R.shape}; expected a finite 3×3 rotation matrix")
     off = np.abs(R.T @ R - np.eye(3)).max()
     if off > _ROTATION_TOL or abs(np.linalg.det(R) - 1) > _ROTATION_TOL:
-        raise InvalidInputError(f"{name} is not a rotation: RᵀR − I is {off:.3g} off and det R = "
-                                f"{np.linalg.det(R):.6g} (orthonormal with det 1 to {_ROTATION_TOL:g})")
+        raise InvalidInputError(
+            f"{name} is not a rotation: RᵀR − I is {off:.3g} off and det R = "
+            f"{np.linalg.det(R):.6g} (orthonormal with det 1 to {_ROTATION_TOL:g})"
+        )
     return R.copy()
 
 
@@ -152,8 +166,9 @@ def _needs_scipy(what: str):
     try:
         import scipy  # noqa: F401
     except ImportError:
-        raise TaylorIKError(f"{what} needs SciPy, which is not installed: pip install scipy "
-                            f"(or taylorik[bench])") from None
+        raise TaylorIKError(
+            f"{what} needs SciPy, which is not installed: pip install scipy (or taylorik[bench])"
+        ) from None
 
 
 def _times(t) -> np.ndarray:
@@ -162,6 +177,7 @@ def _times(t) -> np.ndarray:
 
 
 # ---- the path type -----------------------------------------------------------------------
+
 
 class Path:
     """A desired tip path (m, s, base frame). Built directly,
@@ -176,8 +192,16 @@ class Path:
     (all at once), and ``placed()``, ``oriented()``, ``projected()``, which
     return new paths. Paths are immutable."""
 
-    def __init__(self, name: str, shape: Shape, dshape: Shape, period: float = 10.0, *,
-                 timing: str = "warp", shapes: Callable | None = None):
+    def __init__(
+        self,
+        name: str,
+        shape: Shape,
+        dshape: Shape,
+        period: float = 10.0,
+        *,
+        timing: str = "warp",
+        shapes: Callable | None = None,
+    ):
         if isinstance(period, bool) or not isinstance(period, (int, float, np.integer, np.floating)):
             raise InvalidInputError(f"period must be a real number (s), not {period!r}")
         if not (np.isfinite(period) and period > 0):
@@ -189,16 +213,16 @@ class Path:
     def _init(self, name: str, duration: float) -> None:
         if not isinstance(name, str):
             raise InvalidInputError(f"name must be a str, not {type(name).__name__}")
-        self._set(name=name, period=duration, _origin=None, _rotation=None, _constant_R=None,
-                  _hold=())
+        self._set(name=name, period=duration, _origin=None, _rotation=None, _constant_R=None, _hold=())
 
     def _set(self, **values) -> None:
         for k, v in values.items():
             object.__setattr__(self, k, v)
 
     def __setattr__(self, name, value):
-        raise AttributeError(f"paths are immutable: cannot set {name!r} (placed(), oriented(), "
-                             f"projected() return new paths)")
+        raise AttributeError(
+            f"paths are immutable: cannot set {name!r} (placed(), oriented(), projected() return new paths)"
+        )
 
     def _copy(self, **values) -> "Path":
         new = copy.copy(self)
@@ -222,14 +246,15 @@ class Path:
     def _local(self, t: np.ndarray, rotations: bool) -> Sample:
         """The path in its own frame (before placement). Shapes: s(φ(t)), ṡ = s'(φ) φ̇."""
         phi, dphi = self._phase(t)
-        if self._shapes is not None:       # one evaluation of the trigonometry for both
+        if self._shapes is not None:  # one evaluation of the trigonometry for both
             return Sample(*self._shapes(phi, dphi), None, None)
         else:  # a shape of the caller's: copied, since plan() writes into the samples
             p, dp = self.shape(phi), self.dshape(phi)
             if isinstance(p, np.ndarray):
                 p = p.astype(np.float64, copy=True)
-        return Sample(p, dp * dphi[:, None] if isinstance(dp, np.ndarray) and dp.ndim == 2 else dp,
-                      None, None)
+        return Sample(
+            p, dp * dphi[:, None] if isinstance(dp, np.ndarray) and dp.ndim == 2 else dp, None, None
+        )
 
     def sample(self, t, orientation: bool = True) -> Sample:
         """Position (K, 3) m, velocity (K, 3) m/s and, when the path has one and
@@ -293,12 +318,13 @@ class Path:
     def _phase(self, t):
         T = self.period
         if self.timing == "warp":  # the paper's, as taylorik 0.1 computed it (the same bits)
-            return (2 * np.pi * np.sin(np.pi * t / (2 * T)) ** 2,
-                    (np.pi**2 / T) * np.sin(np.pi * t / T))
-        tau = np.clip(t / T, 0.0, 1.0)   # minimum jerk: u = 10τ³ − 15τ⁴ + 6τ⁵, held after T
+            return (2 * np.pi * np.sin(np.pi * t / (2 * T)) ** 2, (np.pi**2 / T) * np.sin(np.pi * t / T))
+        tau = np.clip(t / T, 0.0, 1.0)  # minimum jerk: u = 10τ³ − 15τ⁴ + 6τ⁵, held after T
         tau2 = tau * tau
-        return ((2 * np.pi) * (tau2 * tau * (10 + tau * (6 * tau - 15))),
-                (60 * np.pi / T) * (tau2 * (1 - tau) ** 2))
+        return (
+            (2 * np.pi) * (tau2 * tau * (10 + tau * (6 * tau - 15))),
+            (60 * np.pi / T) * (tau2 * (1 - tau) ** 2),
+        )
 
     # -- new paths from this one ----------------------------------------------------------
     def placed(self, origin=None, rotation=None, normal=None) -> "Path":
@@ -309,8 +335,13 @@ class Path:
         the path's own origin goes (default: stays). Composes with earlier placements."""
         if rotation is not None and normal is not None:
             raise InvalidInputError("give rotation or normal, not both")
-        A = (_rotation_matrix(rotation, "rotation") if rotation is not None
-             else _normal_rotation(normal) if normal is not None else None)
+        A = (
+            _rotation_matrix(rotation, "rotation")
+            if rotation is not None
+            else _normal_rotation(normal)
+            if normal is not None
+            else None
+        )
         o = _point(origin, "origin") if origin is not None else None
         R_old, o_old = self._rotation, self._origin
         R_new = A if R_old is None else (R_old if A is None else A @ R_old)
@@ -320,8 +351,7 @@ class Path:
         if self._hold:
             raise InvalidInputError("place a path before projecting it (projected() holds base-frame axes)")
         constant = self._constant_R if (A is None or self._constant_R is None) else A @ self._constant_R
-        return self._copy(_rotation=R_new, _origin=o_new, _constant_R=constant,
-                          name=f"{self.name}.placed()")
+        return self._copy(_rotation=R_new, _origin=o_new, _constant_R=constant, name=f"{self.name}.placed()")
 
     def oriented(self, rotation) -> "Path":
         """This path with the tool held at the constant orientation ``rotation``
@@ -335,8 +365,10 @@ class Path:
         from .planner import parse_axes
 
         keep = parse_axes(axes)
-        return self._copy(_hold=tuple(a for a in range(3) if a not in keep),
-                          name=f"{self.name}.projected({''.join('xyz'[a] for a in keep)!r})")
+        return self._copy(
+            _hold=tuple(a for a in range(3) if a not in keep),
+            name=f"{self.name}.projected({''.join('xyz'[a] for a in keep)!r})",
+        )
 
     def __repr__(self) -> str:
         turn = ", with orientation" if self.has_orientation else ""
@@ -344,6 +376,7 @@ class Path:
 
 
 # ---- shapes ------------------------------------------------------------------------------
+
 
 def _planar(x: np.ndarray, y: np.ndarray) -> np.ndarray:
     out = np.empty((x.shape[0], 3))
@@ -357,6 +390,7 @@ def _planar(x: np.ndarray, y: np.ndarray) -> np.ndarray:
 # and no (K, 3) temporaries (for 10,001 samples each costs about 60 µs of page faults), with
 # the expressions of the single functions, so the same bits.
 
+
 def _tricuspid(p, a):
     return _planar(a * (2 * np.cos(p) + np.cos(2 * p)), a * (2 * np.sin(p) - np.sin(2 * p)))
 
@@ -367,8 +401,10 @@ def _dtricuspid(p, a):
 
 def _tricuspid_both(p, dp, a):
     c1, s1, c2, s2 = np.cos(p), np.sin(p), np.cos(2 * p), np.sin(2 * p)
-    return (_planar(a * (2 * c1 + c2), a * (2 * s1 - s2)),
-            _planar(a * (-2 * s1 - 2 * s2) * dp, a * (2 * c1 - 2 * c2) * dp))
+    return (
+        _planar(a * (2 * c1 + c2), a * (2 * s1 - s2)),
+        _planar(a * (-2 * s1 - 2 * s2) * dp, a * (2 * c1 - 2 * c2) * dp),
+    )
 
 
 def _astroid(p, a):
@@ -385,8 +421,7 @@ def _astroid_both(p, dp, a):
     # digit at σ = 1 ms (3e-6 relative): the paper reproduction keeps its exact numbers
     c, s = np.cos(p), np.sin(p)
     c2, s2 = c**2, s**2
-    return (_planar(a * c**3, a * s**3),
-            _planar(-3 * a * c2 * s * dp, 3 * a * s2 * c * dp))
+    return (_planar(a * c**3, a * s**3), _planar(-3 * a * c2 * s * dp, 3 * a * s2 * c * dp))
 
 
 def _circle(p, r):
@@ -438,30 +473,57 @@ def _in_plane(path: Path, center, normal) -> Path:
 def tricuspid(a: float = 0.5, period: float = 10.0, *, timing: str = "warp") -> Path:
     """Deltoid x = a(2cos φ + cos 2φ), y = a(2sin φ − sin 2φ); a in m (4.5 a across)."""
     a = _size(a, "a")
-    return Path(f"tricuspid(a={a:g})", partial(_tricuspid, a=a), partial(_dtricuspid, a=a), period,
-                timing=timing, shapes=partial(_tricuspid_both, a=a))
+    return Path(
+        f"tricuspid(a={a:g})",
+        partial(_tricuspid, a=a),
+        partial(_dtricuspid, a=a),
+        period,
+        timing=timing,
+        shapes=partial(_tricuspid_both, a=a),
+    )
 
 
 def astroid(a: float = 0.15, period: float = 10.0, *, timing: str = "warp") -> Path:
     """Four-cusp hypocycloid x = a cos³φ, y = a sin³φ; a in m."""
     a = _size(a, "a")
-    return Path(f"astroid(a={a:g})", partial(_astroid, a=a), partial(_dastroid, a=a), period,
-                timing=timing, shapes=partial(_astroid_both, a=a))
+    return Path(
+        f"astroid(a={a:g})",
+        partial(_astroid, a=a),
+        partial(_dastroid, a=a),
+        period,
+        timing=timing,
+        shapes=partial(_astroid_both, a=a),
+    )
 
 
-def circle(radius: float = 0.1, period: float = 10.0, *, center=None, normal=(0.0, 0.0, 1.0),
-           timing: str = "warp") -> Path:
+def circle(
+    radius: float = 0.1, period: float = 10.0, *, center=None, normal=(0.0, 0.0, 1.0), timing: str = "warp"
+) -> Path:
     """Circle of ``radius`` r (m) once round: x = r cos φ, y = r sin φ about the
     origin of the x-y plane; ``center`` (m) and ``normal`` place it in any plane
     (its start is then center + r·(the image of the x axis))."""
     r = _size(radius, "radius")
-    path = Path(f"circle(radius={r:g})", partial(_circle, r=r), partial(_dcircle, r=r), period,
-                timing=timing, shapes=partial(_circle_both, r=r))
+    path = Path(
+        f"circle(radius={r:g})",
+        partial(_circle, r=r),
+        partial(_dcircle, r=r),
+        period,
+        timing=timing,
+        shapes=partial(_circle_both, r=r),
+    )
     return _in_plane(path, center, normal)
 
 
-def arc(radius: float, angle: float, start_angle: float = 0.0, *, center=None,
-        normal=(0.0, 0.0, 1.0), duration: float = 10.0, timing: str = "min_jerk") -> Path:
+def arc(
+    radius: float,
+    angle: float,
+    start_angle: float = 0.0,
+    *,
+    center=None,
+    normal=(0.0, 0.0, 1.0),
+    duration: float = 10.0,
+    timing: str = "min_jerk",
+) -> Path:
     """Arc of a circle of ``radius`` (m) from ``start_angle`` through ``angle`` (rad,
     signed: > 0 counter-clockwise about ``normal``), about ``center`` (m, default the
     origin), over ``duration`` (s), at rest at both ends (``timing``)."""
@@ -469,11 +531,17 @@ def arc(radius: float, angle: float, start_angle: float = 0.0, *, center=None,
     span = _real(angle, "angle", "rad")
     a0 = _real(start_angle, "start_angle", "rad")
     if not (np.isfinite(span) and span != 0 and np.isfinite(a0)):
-        raise InvalidInputError(f"angle = {angle} rad, start_angle = {start_angle} rad: must be "
-                                f"finite and the angle non-zero")
-    path = Path(f"arc(radius={r:g}, angle={span:g})", partial(_arc, r=r, a0=a0, span=span),
-                partial(_darc, r=r, a0=a0, span=span), _positive(duration, "duration", "s"),
-                timing=timing, shapes=partial(_arc_both, r=r, a0=a0, span=span))
+        raise InvalidInputError(
+            f"angle = {angle} rad, start_angle = {start_angle} rad: must be finite and the angle non-zero"
+        )
+    path = Path(
+        f"arc(radius={r:g}, angle={span:g})",
+        partial(_arc, r=r, a0=a0, span=span),
+        partial(_darc, r=r, a0=a0, span=span),
+        _positive(duration, "duration", "s"),
+        timing=timing,
+        shapes=partial(_arc_both, r=r, a0=a0, span=span),
+    )
     return _in_plane(path, center, normal)
 
 
@@ -484,8 +552,13 @@ def line(start, end, duration: float = 10.0, *, timing: str = "min_jerk") -> Pat
     if np.array_equal(a, b):
         raise InvalidInputError(f"start = end = {a.tolist()} m: a line needs two different points")
     delta = b - a
-    return Path(f"line({a.tolist()} → {b.tolist()})", partial(_line, start=a, delta=delta),
-                partial(_dline, delta=delta), _positive(duration, "duration", "s"), timing=timing)
+    return Path(
+        f"line({a.tolist()} → {b.tolist()})",
+        partial(_line, start=a, delta=delta),
+        partial(_dline, delta=delta),
+        _positive(duration, "duration", "s"),
+        timing=timing,
+    )
 
 
 # ---- waypoints ---------------------------------------------------------------------------
@@ -527,8 +600,9 @@ def _rotations(value, count: int, name: str = "orientations"):
 
     if isinstance(value, Rotation):
         if value.single or len(value) != count:
-            raise InvalidInputError(f"{name} holds {1 if value.single else len(value)} rotations; "
-                                    f"expected {count}, one per time")
+            raise InvalidInputError(
+                f"{name} holds {1 if value.single else len(value)} rotations; expected {count}, one per time"
+            )
         return value
     try:
         a = np.asarray(value, dtype=np.float64)
@@ -539,9 +613,11 @@ def _rotations(value, count: int, name: str = "orientations"):
         bad = np.flatnonzero(~(np.abs(norms - 1) <= QUATERNION_TOL))
         if bad.size:
             k = int(bad[0])
-            raise InvalidInputError(f"{name} row {k}: quaternion {a[k].tolist()} has norm "
-                                    f"{norms[k]:.9g}; quaternions (qx, qy, qz, qw) must be unit to "
-                                    f"{QUATERNION_TOL:g}")
+            raise InvalidInputError(
+                f"{name} row {k}: quaternion {a[k].tolist()} has norm "
+                f"{norms[k]:.9g}; quaternions (qx, qy, qz, qw) must be unit to "
+                f"{QUATERNION_TOL:g}"
+            )
         return Rotation.from_quat(a)
     if a.shape == (count, 3, 3):
         if not np.all(np.isfinite(a)):
@@ -551,11 +627,15 @@ def _rotations(value, count: int, name: str = "orientations"):
         bad = np.flatnonzero((off > _ROTATION_TOL) | (np.abs(det - 1) > _ROTATION_TOL))
         if bad.size:
             k = int(bad[0])
-            raise InvalidInputError(f"{name}[{k}] is not a rotation (orthonormal with det 1 to "
-                                    f"{_ROTATION_TOL:g}): RᵀR − I is {off[k]:.3g} off, det {det[k]:.6g}")
+            raise InvalidInputError(
+                f"{name}[{k}] is not a rotation (orthonormal with det 1 to "
+                f"{_ROTATION_TOL:g}): RᵀR − I is {off[k]:.3g} off, det {det[k]:.6g}"
+            )
         return Rotation.from_matrix(a)
-    raise InvalidInputError(f"{name} has shape {a.shape}; expected ({count}, 3, 3) matrices or "
-                            f"({count}, 4) quaternions (qx, qy, qz, qw)")
+    raise InvalidInputError(
+        f"{name} has shape {a.shape}; expected ({count}, 3, 3) matrices or "
+        f"({count}, 4) quaternions (qx, qy, qz, qw)"
+    )
 
 
 #: Quaternions read or given are accepted when their norm is 1 to this, then normalised:
@@ -581,8 +661,9 @@ def waypoints(t, points, orientations=None, *, ends: str = "rest", name: str = "
     from scipy.spatial.transform import RotationSpline
 
     if ends not in ENDS:
-        raise InvalidInputError(f"ends = {ends!r}: accepted are 'rest' (zero velocity and acceleration "
-                                f"at both ends) and 'free'")
+        raise InvalidInputError(
+            f"ends = {ends!r}: accepted are 'rest' (zero velocity and acceleration at both ends) and 'free'"
+        )
     try:
         times = np.asarray(t, dtype=np.float64)
         pts = np.asarray(points, dtype=np.float64)
@@ -591,8 +672,10 @@ def waypoints(t, points, orientations=None, *, ends: str = "rest", name: str = "
     if times.ndim != 1 or times.size < 2:
         raise InvalidInputError(f"t has shape {times.shape}; expected (K,) with K >= 2 times (s)")
     if pts.shape != (times.size, 3):
-        raise InvalidInputError(f"points has shape {pts.shape}; expected ({times.size}, 3): x, y, z "
-                                f"(m) at each of the {times.size} times")
+        raise InvalidInputError(
+            f"points has shape {pts.shape}; expected ({times.size}, 3): x, y, z "
+            f"(m) at each of the {times.size} times"
+        )
     for label, a in (("t", times), ("points", pts)):
         bad = np.flatnonzero(~np.isfinite(a.reshape(a.shape[0], -1)).all(axis=1))
         if bad.size:
@@ -600,13 +683,17 @@ def waypoints(t, points, orientations=None, *, ends: str = "rest", name: str = "
     steps = np.diff(times)
     if np.any(steps <= 0):
         k = int(np.flatnonzero(steps <= 0)[0]) + 1
-        raise InvalidInputError(f"t must increase strictly: t[{k}] = {times[k]:g} s follows "
-                                f"t[{k - 1}] = {times[k - 1]:g} s")
+        raise InvalidInputError(
+            f"t must increase strictly: t[{k}] = {times[k]:g} s follows t[{k - 1}] = {times[k - 1]:g} s"
+        )
     times = times - times[0]
     duration = float(times[-1])
     zero = np.zeros(3)
-    bc = (([(1, zero), (2, zero)], [(1, zero), (2, zero)]) if ends == "rest"
-          else ([(3, zero), (4, zero)], [(3, zero), (4, zero)]))
+    bc = (
+        ([(1, zero), (2, zero)], [(1, zero), (2, zero)])
+        if ends == "rest"
+        else ([(3, zero), (4, zero)], [(3, zero), (4, zero)])
+    )
     spline = make_interp_spline(times, pts, k=5, bc_type=bc)
     # the same spline in piecewise-polynomial form (equal to rounding, 1e-16 m on the astroid):
     # scipy's PPoly evaluates 2.3 times as fast as the B-spline on 10,001 samples; its
@@ -648,25 +735,30 @@ def from_csv(file: str | os.PathLike, *, ends: str = "rest") -> Path:
         if width is None and not _is_number(cells[0]):
             names = tuple(c.lower() for c in cells)
             if names not in (_CSV_COLUMNS[:4], _CSV_COLUMNS):
-                raise InvalidInputError(f"{shown}, line {number}: header {cells} is not "
-                                        f"'t,x,y,z' or 't,x,y,z,qx,qy,qz,qw'")
+                raise InvalidInputError(
+                    f"{shown}, line {number}: header {cells} is not 't,x,y,z' or 't,x,y,z,qx,qy,qz,qw'"
+                )
             width = len(names)
             continue
         if width is None:
             width = len(cells)
             if width not in (4, 8):
-                raise InvalidInputError(f"{shown}, line {number}: {width} columns; expected 4 "
-                                        f"(t, x, y, z) or 8 (t, x, y, z, qx, qy, qz, qw)")
+                raise InvalidInputError(
+                    f"{shown}, line {number}: {width} columns; expected 4 "
+                    f"(t, x, y, z) or 8 (t, x, y, z, qx, qy, qz, qw)"
+                )
         if len(cells) != width:
-            raise InvalidInputError(f"{shown}, line {number}: {len(cells)} columns; expected {width} "
-                                    f"like the lines before")
+            raise InvalidInputError(
+                f"{shown}, line {number}: {len(cells)} columns; expected {width} like the lines before"
+            )
         values = []
         for col, cell in zip(_CSV_COLUMNS, cells):
             try:
                 v = float(cell)
             except ValueError:
-                raise InvalidInputError(f"{shown}, line {number}, column {col}: {cell!r} is not a "
-                                        f"number") from None
+                raise InvalidInputError(
+                    f"{shown}, line {number}, column {col}: {cell!r} is not a number"
+                ) from None
             if not np.isfinite(v):
                 raise InvalidInputError(f"{shown}, line {number}, column {col}: {cell} is not finite")
             values.append(v)
@@ -678,9 +770,11 @@ def from_csv(file: str | os.PathLike, *, ends: str = "rest") -> Path:
     steps = np.diff(table[:, 0])
     if np.any(steps <= 0):
         k = int(np.flatnonzero(steps <= 0)[0]) + 1
-        raise InvalidInputError(f"{shown}, line {numbers[k]}: t = {table[k, 0]:g} s does not come "
-                                f"after t = {table[k - 1, 0]:g} s (line {numbers[k - 1]}): times "
-                                f"must increase")
+        raise InvalidInputError(
+            f"{shown}, line {numbers[k]}: t = {table[k, 0]:g} s does not come "
+            f"after t = {table[k - 1, 0]:g} s (line {numbers[k - 1]}): times "
+            f"must increase"
+        )
     quats = None
     if width == 8:
         quats = table[:, 4:]
@@ -688,9 +782,11 @@ def from_csv(file: str | os.PathLike, *, ends: str = "rest") -> Path:
         bad = np.flatnonzero(~(np.abs(norms - 1) <= QUATERNION_TOL))
         if bad.size:
             k = int(bad[0])
-            raise InvalidInputError(f"{shown}, line {numbers[k]}: quaternion (qx, qy, qz, qw) = "
-                                    f"{quats[k].tolist()} has norm {norms[k]:.9g}, not 1 (to "
-                                    f"{QUATERNION_TOL:g})")
+            raise InvalidInputError(
+                f"{shown}, line {numbers[k]}: quaternion (qx, qy, qz, qw) = "
+                f"{quats[k].tolist()} has norm {norms[k]:.9g}, not 1 (to "
+                f"{QUATERNION_TOL:g})"
+            )
         quats = quats / norms[:, None]
     name = os.path.basename(shown)
     return waypoints(table[:, 0], table[:, 1:4], quats, ends=ends, name=name)
@@ -705,6 +801,7 @@ def _is_number(text: str) -> bool:
 
 
 # ---- your own functions ------------------------------------------------------------------
+
 
 class FunctionPath(Path):
     """A path from vectorised callables, from :func:`from_functions`."""
@@ -731,15 +828,24 @@ def _called(f, t, shape, what, name):
     try:
         a = np.array(out, dtype=np.float64)  # a copy: plan() writes into the samples
     except (TypeError, ValueError):
-        raise InvalidInputError(f"path {name!r}: its {what} gave {type(out).__name__}, not an array "
-                                f"of numbers") from None
+        raise InvalidInputError(
+            f"path {name!r}: its {what} gave {type(out).__name__}, not an array of numbers"
+        ) from None
     if a.shape != shape:
         raise InvalidInputError(f"path {name!r}: its {what} gave shape {a.shape}, expected {shape}")
     return a
 
 
-def from_functions(position: Callable, velocity: Callable, duration: float, orientation=None,
-                   angular_velocity=None, *, name: str = "custom", check: bool = True) -> Path:
+def from_functions(
+    position: Callable,
+    velocity: Callable,
+    duration: float,
+    orientation=None,
+    angular_velocity=None,
+    *,
+    name: str = "custom",
+    check: bool = True,
+) -> Path:
     """A path from your own vectorised functions of t (s, (K,)): ``position``
     → (K, 3) m, ``velocity`` → (K, 3) m/s, and optionally ``orientation`` →
     (K, 3, 3) rotations and ``angular_velocity`` → (K, 3) rad/s (base frame).
@@ -766,7 +872,8 @@ def from_functions(position: Callable, velocity: Callable, duration: float, orie
 
 def _check_derivatives(path: FunctionPath, T: float) -> None:
     # Central differences with step d = 1e-5 T err by about d²|p'''|/6 + ε|p|/d: far below the
-    # 1e-4 threshold (the first term is ~1e-9 of the speed for a path smooth on the scale T/10) for any path that is smooth on the scale of T/100; a wrong velocity (zero, a
+    # 1e-4 threshold (the first term is ~1e-9 of the speed for a path smooth on the scale
+    # T/10) for any path that is smooth on the scale of T/100; a wrong velocity (zero, a
     # factor, a shift) is off by the order of the speed itself.
     t = np.linspace(0.0, T, 41)
     d = 1e-5 * T
@@ -786,13 +893,20 @@ def _check_derivatives(path: FunctionPath, T: float) -> None:
             f"path {path.name!r}: velocity does not match the derivative of position: at t = "
             f"{t[k]:g} s velocity gives {np.round(s.velocity[k], 9).tolist()} m/s, central "
             f"differences of position {np.round(fd[k], 9).tolist()} m/s (off by {bad.max():.3g}, "
-            f"tolerance {tol:.3g}); check=False to skip")
+            f"tolerance {tol:.3g}); check=False to skip"
+        )
     if s.orientation is not None:
         R = s.orientation
         off = np.abs(np.einsum("kji,kjl->kil", R, R) - np.eye(3)).max()
-        if not np.isfinite(off) or off > _ROTATION_TOL or np.any(np.abs(np.linalg.det(R) - 1) > _ROTATION_TOL):
-            raise InvalidInputError(f"path {path.name!r}: orientation gives matrices that are not "
-                                    f"rotations (orthonormal with det 1 to {_ROTATION_TOL:g})")
+        if (
+            not np.isfinite(off)
+            or off > _ROTATION_TOL
+            or np.any(np.abs(np.linalg.det(R) - 1) > _ROTATION_TOL)
+        ):
+            raise InvalidInputError(
+                f"path {path.name!r}: orientation gives matrices that are not "
+                f"rotations (orthonormal with det 1 to {_ROTATION_TOL:g})"
+            )
         W = np.einsum("kij,klj->kil", (ahead.orientation - behind.orientation) / (2 * d), R)
         w_fd = np.stack([W[:, 2, 1], W[:, 0, 2], W[:, 1, 0]], axis=1)
         rate = max(np.abs(w_fd).max(), np.abs(s.angular_velocity).max(), 1e-300)
@@ -804,4 +918,5 @@ def _check_derivatives(path: FunctionPath, T: float) -> None:
                 f"path {path.name!r}: angular_velocity does not match the orientation's rate "
                 f"(Ṙ Rᵀ, base frame): at t = {t[k]:g} s it gives "
                 f"{np.round(s.angular_velocity[k], 9).tolist()} rad/s, central differences "
-                f"{np.round(w_fd[k], 9).tolist()} rad/s; check=False to skip")
+                f"{np.round(w_fd[k], 9).tolist()} rad/s; check=False to skip"
+            )

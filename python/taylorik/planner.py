@@ -13,11 +13,21 @@ from .paths import Path
 from .result import Result
 from .robot import Robot, as_vector, check_backend
 
-__all__ = ["plan", "plan_samples", "Formula", "formula", "parse_axes", "PositionTask", "PoseTask",
-           "Stepper", "make_options"]
+__all__ = [
+    "plan",
+    "plan_samples",
+    "Formula",
+    "formula",
+    "parse_axes",
+    "PositionTask",
+    "PoseTask",
+    "Stepper",
+    "make_options",
+]
 
 PositionTask = _core.PositionTask
 PoseTask = _core.PoseTask
+
 
 class Formula(_core.Formula):
     """An s-step formula q_{k+1} = Σ c_j q_{k−j} + J⁺(b σ ṗ_k − h e_k) as data:
@@ -33,8 +43,9 @@ class Formula(_core.Formula):
             coefficients = [float(v) for v in c]
             weight = float(b)
         except (TypeError, ValueError):
-            raise InvalidInputError(f"c must be a sequence of real numbers and b a number, got "
-                                    f"c = {c!r}, b = {b!r}") from None
+            raise InvalidInputError(
+                f"c must be a sequence of real numbers and b a number, got c = {c!r}, b = {b!r}"
+            ) from None
         super().__init__(name, coefficients, weight)
 
 
@@ -102,7 +113,8 @@ def _check_memory(rows: float, dof: int, m: int, what: str) -> None:
     if need > have:
         raise InvalidInputError(
             f"{what} gives {rows:.4g} samples, which would need about {need / 2**30:.4g} GiB, "
-            f"more than this machine's {have / 2**30:.4g} GiB: raise sigma or shorten the duration")
+            f"more than this machine's {have / 2**30:.4g} GiB: raise sigma or shorten the duration"
+        )
 
 
 def _samples(array, name: str, rows: int | None, m: int) -> np.ndarray:
@@ -112,18 +124,30 @@ def _samples(array, name: str, rows: int | None, m: int) -> np.ndarray:
         raise InvalidInputError(f"{name} must be an array of numbers: {exc}") from None
     if a.ndim != 2 or a.shape[1] != m or (rows is not None and a.shape[0] != rows):
         want = f"({rows if rows is not None else 'N+1'}, {m})"
-        raise InvalidInputError(f"{name} has shape {a.shape}; expected {want}: a row per sample, "
-                                f"a column per task axis")
+        raise InvalidInputError(
+            f"{name} has shape {a.shape}; expected {want}: a row per sample, a column per task axis"
+        )
     # A copy, not a view: the Result keeps it, and must not change when the
     # caller later writes into their array. The core checks the values.
     return np.array(a, dtype=np.float64, order="C", copy=True)
 
 
-def make_options(robot: Robot, sigma, h, scheme="taylor", task=None, *, damping: float = 0.0,
-                 singular_threshold: float = 1e-4, check_h: bool = True,
-                 max_error_growth: float = 1.0, max_joint_step: float = np.pi,
-                 backend: str = "onepass", startup: str = "euler",
-                 objectives=()) -> _core.PlanOptions:
+def make_options(
+    robot: Robot,
+    sigma,
+    h,
+    scheme="taylor",
+    task=None,
+    *,
+    damping: float = 0.0,
+    singular_threshold: float = 1e-4,
+    check_h: bool = True,
+    max_error_growth: float = 1.0,
+    max_joint_step: float = np.pi,
+    backend: str = "onepass",
+    startup: str = "euler",
+    objectives=(),
+) -> _core.PlanOptions:
     """The core's option struct for these settings, validated by the core
     (ranges: PlanOptions::validate); here only what Python alone sees (types)."""
     o = _core.PlanOptions()
@@ -177,16 +201,34 @@ def _rotations(array, rows: int) -> np.ndarray:
     except (TypeError, ValueError) as exc:
         raise InvalidInputError(f"orientation must be an array of numbers: {exc}") from None
     if a.shape != (rows, 3, 3):
-        raise InvalidInputError(f"orientation has shape {a.shape}; expected ({rows}, 3, 3): a rotation "
-                                f"matrix per sample")
+        raise InvalidInputError(
+            f"orientation has shape {a.shape}; expected ({rows}, 3, 3): a rotation matrix per sample"
+        )
     return np.array(a.reshape(rows, 9), order="C", copy=True)
 
 
-def plan_samples(robot: Robot, desired, velocity, q0, sigma: float, h: float = 0.2,
-                 scheme="taylor", *, axes=None, task=None, orientation=None, angular_velocity=None,
-                 damping: float = 0.0, singular_threshold: float = 1e-4, check_h: bool = True,
-                 max_error_growth: float = 1.0, max_joint_step: float = np.pi,
-                 backend: str = "onepass", startup: str = "euler", objectives=()) -> Result:
+def plan_samples(
+    robot: Robot,
+    desired,
+    velocity,
+    q0,
+    sigma: float,
+    h: float = 0.2,
+    scheme="taylor",
+    *,
+    axes=None,
+    task=None,
+    orientation=None,
+    angular_velocity=None,
+    damping: float = 0.0,
+    singular_threshold: float = 1e-4,
+    check_h: bool = True,
+    max_error_growth: float = 1.0,
+    max_joint_step: float = np.pi,
+    backend: str = "onepass",
+    startup: str = "euler",
+    objectives=(),
+) -> Result:
     """Run the recurrence on a sampled path: ``desired`` p_k (m) and ``velocity``
     ṗ_k (m/s), both (N+1, p) with row k at time kσ and a column per position
     row of the task (a PositionTask's axes; x, y, z for a PoseTask).
@@ -204,13 +246,23 @@ def plan_samples(robot: Robot, desired, velocity, q0, sigma: float, h: float = 0
         raise InvalidInputError(f"robot must be a taylorik.Robot, not {type(robot).__name__}")
     if task is not None and axes is not None:
         raise InvalidInputError("give task or axes, not both (axes is shorthand for PositionTask(axes))")
-    task = PositionTask(_letters(("x", "y", "z") if axes is None else axes)) if task is None \
-        else _task(task)
+    task = PositionTask(_letters(("x", "y", "z") if axes is None else axes)) if task is None else _task(task)
     q0 = as_vector(q0, robot.dof, "q0")
-    o = make_options(robot, sigma, h, scheme, task, damping=damping,
-                     singular_threshold=singular_threshold, check_h=check_h,
-                     max_error_growth=max_error_growth, max_joint_step=max_joint_step,
-                     backend=backend, startup=startup, objectives=objectives)
+    o = make_options(
+        robot,
+        sigma,
+        h,
+        scheme,
+        task,
+        damping=damping,
+        singular_threshold=singular_threshold,
+        check_h=check_h,
+        max_error_growth=max_error_growth,
+        max_joint_step=max_joint_step,
+        backend=backend,
+        startup=startup,
+        objectives=objectives,
+    )
     p = task.position_rows
     desired = _samples(desired, "desired", None, p)
     velocity = _samples(velocity, "velocity", desired.shape[0], p)
@@ -218,25 +270,31 @@ def plan_samples(robot: Robot, desired, velocity, q0, sigma: float, h: float = 0
     rotation = omega = None
     if task.needs_rotation:
         if orientation is None or angular_velocity is None:
-            raise InvalidInputError(f"task {task.name} needs orientation (N+1, 3, 3) and "
-                                    f"angular_velocity (N+1, 3) samples")
+            raise InvalidInputError(
+                f"task {task.name} needs orientation (N+1, 3, 3) and angular_velocity (N+1, 3) samples"
+            )
         rotation = _rotations(orientation, rows)
         omega = _samples(angular_velocity, "angular_velocity", rows, 3)
     elif orientation is not None or angular_velocity is not None:
-        raise InvalidInputError(f"task {task.name} has no orientation rows: pass no orientation "
-                                f"or angular_velocity")
+        raise InvalidInputError(
+            f"task {task.name} has no orientation rows: pass no orientation or angular_velocity"
+        )
     if not np.isfinite((rows - 1) * o.sigma):
-        raise InvalidInputError(f"sigma = {o.sigma} s over {rows} samples spans a time that "
-                                f"overflows: give a sigma in seconds")
+        raise InvalidInputError(
+            f"sigma = {o.sigma} s over {rows} samples spans a time that overflows: give a sigma in seconds"
+        )
     t = np.arange(rows, dtype=np.float64) * o.sigma
     axes_used = tuple(task.position_axes)
     f = o.formula
 
-    from .objectives import Custom, Obstacles
+    from .objectives import Custom
 
     obstacles = [obj for obj in o.objectives if isinstance(obj, _core.Obstacles)]
-    customs = [obj for obj in ([objectives] if isinstance(objectives, Custom) else objectives)
-               if isinstance(obj, Custom)]
+    customs = [
+        obj
+        for obj in ([objectives] if isinstance(objectives, Custom) else objectives)
+        if isinstance(obj, Custom)
+    ]
 
     def clearance(q):
         if not obstacles:
@@ -249,20 +307,42 @@ def plan_samples(robot: Robot, desired, velocity, q0, sigma: float, h: float = 0
         n = arrays["q"].shape[0]
         min_clearance, min_clearance_time = clearance(arrays["q"])
         return Result(
-            t=t[:n], q=arrays["q"], desired=desired[:n], velocity=velocity[:n],
-            actual=arrays["actual"], error=arrays["error"], axes=axes_used, scheme=f.name,
-            sigma=o.sigma, h=o.h, joint_names=robot.joint_names,
+            t=t[:n],
+            q=arrays["q"],
+            desired=desired[:n],
+            velocity=velocity[:n],
+            actual=arrays["actual"],
+            error=arrays["error"],
+            axes=axes_used,
+            scheme=f.name,
+            sigma=o.sigma,
+            h=o.h,
+            joint_names=robot.joint_names,
             min_singular_value=float(arrays["min_singular_value"]),
             min_singular_time=float(arrays["min_singular_step"]) * o.sigma,
-            lower=robot.lower, upper=robot.upper, task=task.name,
-            orientation_rows=task.rows - p, qdot=arrays["qdot"],
-            objectives=tuple(obj.name for obj in o.objectives), min_clearance=min_clearance,
-            min_clearance_time=min_clearance_time, max_velocity=robot.max_velocity,
-            joint_units=_chain_facts(robot)[1])
+            lower=robot.lower,
+            upper=robot.upper,
+            task=task.name,
+            orientation_rows=task.rows - p,
+            qdot=arrays["qdot"],
+            objectives=tuple(obj.name for obj in o.objectives),
+            min_clearance=min_clearance,
+            min_clearance_time=min_clearance_time,
+            max_velocity=robot.max_velocity,
+            joint_units=_chain_facts(robot)[1],
+        )
 
     try:
-        arrays = _core.plan(robot._core, desired, velocity, rotation, omega, q0, o,
-                            interruptible=threading.current_thread() is threading.main_thread())
+        arrays = _core.plan(
+            robot._core,
+            desired,
+            velocity,
+            rotation,
+            omega,
+            q0,
+            o,
+            interruptible=threading.current_thread() is threading.main_thread(),
+        )
     except (DivergenceError, SingularityError, JointLimitError, KeyboardInterrupt) as exc:
         # the rows computed before the run stopped, as a Result
         if hasattr(exc, "partial_arrays"):
@@ -275,9 +355,20 @@ def plan_samples(robot: Robot, desired, velocity, q0, sigma: float, h: float = 0
     return wrap(arrays)
 
 
-def plan(robot: Robot, path: Path, q0, sigma: float = 0.01, h: float = 0.2,
-         scheme="taylor", *, axes=None, task=None, duration: float | None = None,
-         anchor: bool = True, **options) -> Result:
+def plan(
+    robot: Robot,
+    path: Path,
+    q0,
+    sigma: float = 0.01,
+    h: float = 0.2,
+    scheme="taylor",
+    *,
+    axes=None,
+    task=None,
+    duration: float | None = None,
+    anchor: bool = True,
+    **options,
+) -> Result:
     """Plan a joint trajectory that makes the tip of ``robot`` follow ``path``.
 
     Runs q_{k+1} = Σ c_j q_{k−j} + J⁺(q_k)(b σ ṗ_k − h e_k) (paper Eq. 8 for
@@ -316,8 +407,9 @@ def plan(robot: Robot, path: Path, q0, sigma: float = 0.01, h: float = 0.2,
     duration = path.duration if duration is None else _number(duration, "duration", "s", positive=True)
     if task is None:
         planar = axes is None and robot.is_planar(q0)
-        task = PositionTask(_letters(("x", "y") if planar else ("x", "y", "z")) if axes is None
-                            else _letters(axes))
+        task = PositionTask(
+            _letters(("x", "y") if planar else ("x", "y", "z")) if axes is None else _letters(axes)
+        )
     task = _task(task)
     f = formula(scheme)
     steps = np.ceil(duration / sigma - 1e-9)  # the last sample at or just after the duration
@@ -326,7 +418,8 @@ def plan(robot: Robot, path: Path, q0, sigma: float = 0.01, h: float = 0.2,
         raise InvalidInputError(
             f"duration = {duration} s with sigma = {sigma} s gives {int(steps)} steps; formula "
             f"'{f.name}' needs at least {f.steps} (its {f.steps - 1} start-up steps and one "
-            f"of its own): lengthen the duration or shorten sigma")
+            f"of its own): lengthen the duration or shorten sigma"
+        )
 
     t = np.arange(int(steps) + 1, dtype=np.float64) * sigma
     with np.errstate(all="ignore"):  # an overflowing path shows up as non-finite samples below
@@ -334,8 +427,10 @@ def plan(robot: Robot, path: Path, q0, sigma: float = 0.01, h: float = 0.2,
     position, velocity = s.position, s.velocity
     for name, a in (("position", position), ("velocity", velocity)):
         if not (isinstance(a, np.ndarray) and a.shape == (t.size, 3)):
-            raise InvalidInputError(f"path {path.name!r}: its {name} gave shape "
-                                    f"{getattr(a, 'shape', type(a).__name__)}, expected ({t.size}, 3)")
+            raise InvalidInputError(
+                f"path {path.name!r}: its {name} gave shape "
+                f"{getattr(a, 'shape', type(a).__name__)}, expected ({t.size}, 3)"
+            )
     if anchor:
         with np.errstate(all="ignore"):
             position += robot.position(q0) - position[0]  # row 0 is t = 0: the path's start
@@ -358,12 +453,24 @@ def plan(robot: Robot, path: Path, q0, sigma: float = 0.01, h: float = 0.2,
     if cols != [0, 1, 2]:
         position, velocity = position[:, cols], velocity[:, cols]
     try:
-        return plan_samples(robot, position, velocity, q0, sigma, h, f, task=task,
-                            orientation=orientation, angular_velocity=omega, **options)
+        return plan_samples(
+            robot,
+            position,
+            velocity,
+            q0,
+            sigma,
+            h,
+            f,
+            task=task,
+            orientation=orientation,
+            angular_velocity=omega,
+            **options,
+        )
     except DivergenceError as exc:  # the core's message says what blew up; add why it may have
         far = _farthest(everything, cols)[1]
-        exc.args = (f"{exc.args[0] if exc.args else exc}"
-                    f"{_divergence_hint(robot, q0, task, far, reach, sigma, h)}",) + exc.args[1:]
+        exc.args = (
+            f"{exc.args[0] if exc.args else exc}{_divergence_hint(robot, q0, task, far, reach, sigma, h)}",
+        ) + exc.args[1:]
         raise
 
 
@@ -382,7 +489,8 @@ def _check_axes(path: Path, position: np.ndarray, cols: list[int]) -> None:
             raise InvalidInputError(
                 f"axes = {letters!r} leaves out {name}, in which path {path.name!r} moves by "
                 f"{hi - lo:.4g} m (from {lo:.6g} to {hi:.6g} m): the plan would ignore that motion. "
-                f"Add {name} to the axes, or hold it on purpose with path.projected({letters!r})")
+                f"Add {name} to the axes, or hold it on purpose with path.projected({letters!r})"
+            )
 
 
 _FACTS: dict = {}
@@ -429,8 +537,7 @@ def _farthest(position: np.ndarray, cols: list[int]) -> tuple[int, float]:
     return k, float(np.sqrt(d2[k])) if np.isfinite(d2[k]) else float("nan")
 
 
-def _check_reach(path: Path, position: np.ndarray, cols: list[int], t: np.ndarray,
-                 reach: float) -> None:
+def _check_reach(path: Path, position: np.ndarray, cols: list[int], t: np.ndarray, reach: float) -> None:
     """InvalidInputError when a path point on the task axes is beyond the reach bound."""
     # first the corner of the bounding box, farther than any point: a handful of reductions
     # instead of a distance per sample, which was a sixth of plan()'s time outside the core
@@ -444,22 +551,28 @@ def _check_reach(path: Path, position: np.ndarray, cols: list[int], t: np.ndarra
         raise InvalidInputError(
             f"path {path.name!r} is out of reach: its point at t = {t[k]:g} s, ({point}) m, is "
             f"{far:.4g} m from the base origin, beyond the arm's reach of {reach:.4g} m (the sum of "
-            f"its link lengths): make the path smaller or move it towards the base")
+            f"its link lengths): make the path smaller or move it towards the base"
+        )
 
 
-def _divergence_hint(robot: Robot, q0: np.ndarray, task, far: float, reach: float,
-                     sigma: float, h: float) -> str:
+def _divergence_hint(
+    robot: Robot, q0: np.ndarray, task, far: float, reach: float, sigma: float, h: float
+) -> str:
     lines = []
     if np.isfinite(far) and np.isfinite(reach) and reach > 0:
-        lines.append(f"the path comes to {far:.4g} m from the base, {100 * far / reach:.0f}% of the "
-                     f"arm's reach bound {reach:.4g} m: near the edge of the workspace the arm "
-                     f"stretches into a singular pose (make the path smaller or move it inwards)")
+        lines.append(
+            f"the path comes to {far:.4g} m from the base, {100 * far / reach:.0f}% of the "
+            f"arm's reach bound {reach:.4g} m: near the edge of the workspace the arm "
+            f"stretches into a singular pose (make the path smaller or move it inwards)"
+        )
     try:
         J = robot.jacobian(q0)
         rows = list(task.position_axes) + ([3, 4, 5] if task.needs_rotation else [])
         smallest = float(np.linalg.svd(J[rows], compute_uv=False).min())
-        lines.append(f"the start: the task Jacobian's smallest singular value at q0 is "
-                     f"{smallest:.3g} m/rad (near 0: a singular start; bend the arm, or damping=)")
+        lines.append(
+            f"the start: the task Jacobian's smallest singular value at q0 is "
+            f"{smallest:.3g} m/rad (near 0: a singular start; bend the arm, or damping=)"
+        )
     except Exception:  # a hint must never hide the error it explains
         pass
     big = np.abs(q0).max() if q0.size else 0.0
@@ -483,8 +596,9 @@ class Stepper(_core.Stepper):
     ``reset(q0)``. ``error`` (e_k), ``status``, ``steps``, ``q``,
     ``min_singular_value`` report the state."""
 
-    def __init__(self, robot: Robot, q0, sigma: float = 0.01, h: float = 0.2, scheme="taylor", *,
-                 task=None, **options):
+    def __init__(
+        self, robot: Robot, q0, sigma: float = 0.01, h: float = 0.2, scheme="taylor", *, task=None, **options
+    ):
         if not isinstance(robot, Robot):
             raise InvalidInputError(f"robot must be a taylorik.Robot, not {type(robot).__name__}")
         q0 = as_vector(q0, robot.dof, "q0")

@@ -16,8 +16,7 @@ from .errors import TaylorIKError
 from .result import Result
 from .robot import Robot
 
-__all__ = ["motion", "error", "figure", "joints", "animate", "convergence", "pose_convergence",
-           "eq3"]
+__all__ = ["motion", "error", "figure", "joints", "animate", "convergence", "pose_convergence", "eq3"]
 
 DESIRED = dict(color="tab:red", lw=1.6, ls="--", label="desired path")
 ACTUAL = dict(color="tab:blue", lw=1.0, label="actual path")
@@ -52,9 +51,9 @@ def _draw_motion(ax, result: Result, robot: Robot, count: int, host=None) -> Non
     ax.set_xlabel(f"{names[0]} (m)")
     ax.set_ylabel(f"{names[1]} (m)")
     if three_d:
-        for axis in (ax.xaxis, ax.yaxis, ax.zaxis):   # at most 4 ticks: no overlapping labels
+        for axis in (ax.xaxis, ax.yaxis, ax.zaxis):  # at most 4 ticks: no overlapping labels
             axis.set_major_locator(MaxNLocator(4))
-        ax.set_xlabel(f"{names[0]} (m)", labelpad=10)   # clear of the tick labels
+        ax.set_xlabel(f"{names[0]} (m)", labelpad=10)  # clear of the tick labels
         ax.set_ylabel(f"{names[1]} (m)", labelpad=12)
         ax.set_zlabel("z (m)", labelpad=8)
         lo = np.minimum(ax.get_xlim3d()[0], 0), ax.get_ylim3d()[0], ax.get_zlim3d()[0]
@@ -64,8 +63,9 @@ def _draw_motion(ax, result: Result, robot: Robot, count: int, host=None) -> Non
         ax.set_box_aspect(np.subtract(hi, lo), zoom=0.88)
     else:
         ax.set_aspect("equal", adjustable="datalim")
-    (host or ax.figure).legend(handles=ax.get_lines()[-2:], loc="outside lower center", ncol=2,
-                               fontsize="small", frameon=False)
+    (host or ax.figure).legend(
+        handles=ax.get_lines()[-2:], loc="outside lower center", ncol=2, fontsize="small", frameon=False
+    )
 
 
 def _draw_error(ax_components, ax_norm, result: Result) -> None:
@@ -76,8 +76,7 @@ def _draw_error(ax_components, ax_norm, result: Result) -> None:
     ax_components.ticklabel_format(axis="y", style="sci", scilimits=(-2, 2))
     norm = np.where(result.error_norm > 0, result.error_norm, np.nan)
     ax_norm.semilogy(result.t, norm, color="k", lw=1.0, label=r"$\|e\|_2$")
-    ax_norm.axhline(result.max_error, color="tab:red", lw=0.8, ls=":",
-                    label=f"max {result.max_error:.3e} m")
+    ax_norm.axhline(result.max_error, color="tab:red", lw=0.8, ls=":", label=f"max {result.max_error:.3e} m")
     ax_norm.set_xlabel("t (s)")
     ax_norm.set_ylabel(r"$\|e\|_2$ (m)")
     ax_norm.legend(loc="best", fontsize="small")
@@ -135,9 +134,18 @@ def joints(result: Result) -> Figure:
             left.axhline(v, color="tab:red", ls="--", lw=0.8)
         if finite:
             with np.errstate(invalid="ignore"):
-                margin = np.nanmin(np.minimum(result.q[:, j] - result.lower[j], result.upper[j] - result.q[:, j]))
-            left.text(0.99, 0.05, f"closest to a limit: {margin:.3g}", transform=left.transAxes,
-                      ha="right", va="bottom", fontsize="x-small")
+                margin = np.nanmin(
+                    np.minimum(result.q[:, j] - result.lower[j], result.upper[j] - result.q[:, j])
+                )
+            left.text(
+                0.99,
+                0.05,
+                f"closest to a limit: {margin:.3g}",
+                transform=left.transAxes,
+                ha="right",
+                va="bottom",
+                fontsize="x-small",
+            )
         if speed is not None:
             right.plot(result.t, speed[:, j], color="tab:green", lw=1.0)
             vmax = np.inf if result.max_velocity is None else result.max_velocity[j]
@@ -145,12 +153,26 @@ def joints(result: Result) -> Figure:
             if np.isfinite(vmax):
                 for v in (-vmax, vmax):
                     right.axhline(v, color="tab:red", ls="--", lw=0.8)
-                right.text(0.99, 0.05, f"peak {peak:.3g} of {vmax:.3g} {units[j]}/s",
-                           transform=right.transAxes, ha="right", va="bottom", fontsize="x-small")
+                right.text(
+                    0.99,
+                    0.05,
+                    f"peak {peak:.3g} of {vmax:.3g} {units[j]}/s",
+                    transform=right.transAxes,
+                    ha="right",
+                    va="bottom",
+                    fontsize="x-small",
+                )
             right.set_ylabel(f"({units[j]}/s)", fontsize="small")
         else:
-            right.text(0.5, 0.5, "no joint velocities in this result", ha="center", va="center",
-                       transform=right.transAxes, fontsize="small")
+            right.text(
+                0.5,
+                0.5,
+                "no joint velocities in this result",
+                ha="center",
+                va="center",
+                transform=right.transAxes,
+                fontsize="small",
+            )
         for ax in (left, right):
             ax.grid(True, alpha=0.3)
             ax.yaxis.set_major_locator(MaxNLocator(4))
@@ -164,8 +186,7 @@ def joints(result: Result) -> Figure:
     return fig
 
 
-def animate(result: Result, robot: Robot, path: str | os.PathLike, frames: int = 60,
-            fps: int = 15) -> None:
+def animate(result: Result, robot: Robot, path: str | os.PathLike, frames: int = 60, fps: int = 15) -> None:
     """Write the arm's motion as an animated GIF (matplotlib's PillowWriter; needs
     Pillow): the stick figure at ``frames`` regular instants with the tip path so far.
     The file appears whole or not at all."""
@@ -181,15 +202,15 @@ def animate(result: Result, robot: Robot, path: str | os.PathLike, frames: int =
     ax = fig.add_subplot(projection="3d" if three_d else None)
     ks = _instants(result, max(int(frames), 2))
     every = [robot.link_positions(q) for q in result.q[ks]]
-    cols = ax_ids if len(ax_ids) > 1 else [0, 1]          # the plotted base coordinates
-    desired = np.full((len(result.t), 3), np.nan)          # in base coordinates, NaN off the task
+    cols = ax_ids if len(ax_ids) > 1 else [0, 1]  # the plotted base coordinates
+    desired = np.full((len(result.t), 3), np.nan)  # in base coordinates, NaN off the task
     actual = desired.copy()
     desired[:, ax_ids], actual[:, ax_ids] = result.desired, result.actual
     stack = np.concatenate(every + [desired])[:, cols]
     if len(ax_ids) > 1:
         ax.plot(*[desired[:, c] for c in cols], **DESIRED)
-    arm, = ax.plot(*([[]] * len(cols)), color="0.3", lw=1.6, marker="o", ms=3)
-    tip, = ax.plot(*([[]] * len(cols)), **ACTUAL)
+    (arm,) = ax.plot(*([[]] * len(cols)), color="0.3", lw=1.6, marker="o", ms=3)
+    (tip,) = ax.plot(*([[]] * len(cols)), **ACTUAL)
     lo, hi = np.nanmin(stack, axis=0), np.nanmax(stack, axis=0)
     pad = 0.05 * max(float(np.max(hi - lo)), 1e-3)
     # every axis spans at least 40% of the widest, about its middle: equal scales, and room
@@ -248,21 +269,40 @@ def convergence(studies, title: str = "") -> Figure:
     ax = fig.add_subplot()
     markers = "osD^v<>"
     for i, st in enumerate(studies):
-        line, = ax.loglog(st.sigmas, st.max_errors, marker=markers[i % 7], lw=1.2,
-                          label=f"{st.label} (slope {st.slope:.2f})")
+        (line,) = ax.loglog(
+            st.sigmas,
+            st.max_errors,
+            marker=markers[i % 7],
+            lw=1.2,
+            label=f"{st.label} (slope {st.slope:.2f})",
+        )
         if (~st.used).any():
-            ax.loglog(st.sigmas[~st.used], st.max_errors[~st.used], marker=markers[i % 7], ls="none",
-                      mfc="white", color=line.get_color())
+            ax.loglog(
+                st.sigmas[~st.used],
+                st.max_errors[~st.used],
+                marker=markers[i % 7],
+                ls="none",
+                mfc="white",
+                color=line.get_color(),
+            )
     s = np.array([min(st.sigmas.min() for st in studies), max(st.sigmas.max() for st in studies)])
     for order, ls in ((2, ":"), (4, "--")):
         # through a point 4x above the largest-σ point of a study of that order
         match = [st for st in studies if st.order == order] or studies
         anchor = 4 * max(st.max_errors[np.argmax(st.sigmas)] for st in match)
-        ax.loglog(s, anchor * (s / s[-1]) ** order, color="grey", ls=ls, lw=1,
-                  label=rf"$\propto\sigma^{order}$")
+        ax.loglog(
+            s, anchor * (s / s[-1]) ** order, color="grey", ls=ls, lw=1, label=rf"$\propto\sigma^{order}$"
+        )
     if any((~st.used).any() for st in studies):
-        ax.plot([], [], marker="o", ls="none", mfc="white", color="grey",
-                label="open: left out of the fit (rounding floor)")
+        ax.plot(
+            [],
+            [],
+            marker="o",
+            ls="none",
+            mfc="white",
+            color="grey",
+            label="open: left out of the fit (rounding floor)",
+        )
     ax.set_xlabel(r"$\sigma$ (s)")
     ax.set_ylabel("maximum error (m)")
     ax.grid(True, which="both", alpha=0.3)
@@ -278,10 +318,21 @@ def pose_convergence(studies, title: str = "") -> Figure:
     fig = Figure(figsize=(6.5, 5), layout="constrained")
     ax = fig.add_subplot()
     for st, marker in zip(studies, "osD^"):
-        ax.loglog(st.sigmas, st.position_errors, marker=marker, lw=1.2,
-                  label=f"{st.label}: position, m (slope {st.position_slope:.2f})")
-        ax.loglog(st.sigmas, st.orientation_errors, marker=marker, lw=1.2, ls="-.",
-                  label=f"{st.label}: orientation, rad (slope {st.orientation_slope:.2f})")
+        ax.loglog(
+            st.sigmas,
+            st.position_errors,
+            marker=marker,
+            lw=1.2,
+            label=f"{st.label}: position, m (slope {st.position_slope:.2f})",
+        )
+        ax.loglog(
+            st.sigmas,
+            st.orientation_errors,
+            marker=marker,
+            lw=1.2,
+            ls="-.",
+            label=f"{st.label}: orientation, rad (slope {st.orientation_slope:.2f})",
+        )
     s = np.array([min(st.sigmas.min() for st in studies), max(st.sigmas.max() for st in studies)])
     anchor = 4 * max(st.position_errors.max() for st in studies)
     ax.loglog(s, anchor * (s / s[-1]) ** 4, color="grey", ls="--", lw=1, label=r"$\propto\sigma^4$")
@@ -301,10 +352,21 @@ def eq3(drift, limits, obstacle) -> Figure:
     fig = Figure(figsize=(13, 4), layout="constrained")
     a, b, c = fig.subplots(1, 3)
     for (key, (free, rep)), color in zip(drift.items(), ("tab:blue", "tab:orange", "tab:green")):
-        a.semilogy(free.t, np.linalg.norm(free.q - free.q[0], axis=1) + 1e-16, color=color, lw=1,
-                   label=f"{key}, u = 0")
-        a.semilogy(rep.t, np.linalg.norm(rep.q - rep.q[0], axis=1) + 1e-16, color=color, lw=1, ls="--",
-                   label=f"{key}, RepetitiveMotion")
+        a.semilogy(
+            free.t,
+            np.linalg.norm(free.q - free.q[0], axis=1) + 1e-16,
+            color=color,
+            lw=1,
+            label=f"{key}, u = 0",
+        )
+        a.semilogy(
+            rep.t,
+            np.linalg.norm(rep.q - rep.q[0], axis=1) + 1e-16,
+            color=color,
+            lw=1,
+            ls="--",
+            label=f"{key}, RepetitiveMotion",
+        )
     a.set_xlabel("t (s)")
     a.set_ylabel(r"$\|q_k - q_0\|$ (rad)")
     a.set_title("joint drift")

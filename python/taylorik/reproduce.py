@@ -72,10 +72,20 @@ def reproduce(out: str | Path = "results", quick: bool = False, progress=print) 
         res.save(out / f"{key}.npz")
         _save(plots.figure(res, setup.robot, FIGURE_TITLES[key]), out / f"{key}.png")
         paper = experiments.PAPER_FIGURE_ERRORS.get(key)
-        rows.append(Row(FIGURE_TITLES[key].split(":")[0] if key != "ur5" else "UR5",
-                        setup.scheme, setup.sigma, setup.h, res.max_error, paper))
-        say(f"[figures {i}/{len(setups)}] {key}: {setup.name}, {setup.scheme}, sigma = {setup.sigma:g} s, "
-            f"h = {setup.h:g}: max error {res.max_error:.4e} m ({time.perf_counter() - t0:.1f} s)")
+        rows.append(
+            Row(
+                FIGURE_TITLES[key].split(":")[0] if key != "ur5" else "UR5",
+                setup.scheme,
+                setup.sigma,
+                setup.h,
+                res.max_error,
+                paper,
+            )
+        )
+        say(
+            f"[figures {i}/{len(setups)}] {key}: {setup.name}, {setup.scheme}, sigma = {setup.sigma:g} s, "
+            f"h = {setup.h:g}: max error {res.max_error:.4e} m ({time.perf_counter() - t0:.1f} s)"
+        )
 
     # Table 1
     table = {}
@@ -92,22 +102,30 @@ def reproduce(out: str | Path = "results", quick: bool = False, progress=print) 
 
     # Convergence: both schemes on each arm
     sigmas = QUICK_SIGMAS if quick else FULL_SIGMAS
-    arms = {"planar5": experiments.five_link, "puma560": experiments.puma560,
-            "ur5": experiments.ur5}
+    arms = {"planar5": experiments.five_link, "puma560": experiments.puma560, "ur5": experiments.ur5}
     conv: dict[tuple[str, str], studies.Convergence] = {}
     for arm, make in arms.items():
         for scheme in ("euler", "taylor"):
             setup = make(scheme=scheme)
             conv[(arm, scheme)] = studies.convergence(
-                setup.robot, setup.path, setup.q0, sigmas, h=setup.h, scheme=scheme,
-                label=f"{setup.name}, {scheme}")
+                setup.robot,
+                setup.path,
+                setup.q0,
+                sigmas,
+                h=setup.h,
+                scheme=scheme,
+                label=f"{setup.name}, {scheme}",
+            )
             c = conv[(arm, scheme)]
-            say(f"[convergence] {arm}, {scheme}: slope {c.slope:.3f} over {c.used.sum()} of "
-                f"{len(c.sigmas)} points" + ("" if c.follows_order else
-                                            f"  WARNING: expected {c.order}"))
+            say(
+                f"[convergence] {arm}, {scheme}: slope {c.slope:.3f} over {c.used.sum()} of "
+                f"{len(c.sigmas)} points" + ("" if c.follows_order else f"  WARNING: expected {c.order}")
+            )
         pair = [conv[(arm, "euler")], conv[(arm, "taylor")]]
-        _save(plots.convergence(pair, f"Convergence, {make().name}, h = {make().h:g}"),
-              out / f"convergence_{arm}.png")
+        _save(
+            plots.convergence(pair, f"Convergence, {make().name}, h = {make().h:g}"),
+            out / f"convergence_{arm}.png",
+        )
     with open(out / "convergence.csv", "w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(["arm", "scheme", "h", "sigma_s", "max_error_m", "in_fit"])
@@ -119,14 +137,18 @@ def reproduce(out: str | Path = "results", quick: bool = False, progress=print) 
     pose = {}
     panda = load_robot("panda")
     for key, task in (("pose", PoseTask()), ("free_z", PoseTask(free_axis="z"))):
-        pose[key] = studies.pose_convergence(panda, paths.astroid(a=0.1),
-                                             experiments.PANDA_Q0, task, h=0.3,
-                                             label=f"Panda, {task.name}")
+        pose[key] = studies.pose_convergence(
+            panda, paths.astroid(a=0.1), experiments.PANDA_Q0, task, h=0.3, label=f"Panda, {task.name}"
+        )
         c = pose[key]
-        say(f"[pose] {c.label}: position slope {c.position_slope:.3f}, orientation slope "
-            f"{c.orientation_slope:.3f}")
-    _save(plots.pose_convergence(list(pose.values()), "Pose tasks, Panda, astroid a = 0.1 m, "
-                                 "Taylor, h = 0.3"), out / "pose_panda.png")
+        say(
+            f"[pose] {c.label}: position slope {c.position_slope:.3f}, orientation slope "
+            f"{c.orientation_slope:.3f}"
+        )
+    _save(
+        plots.pose_convergence(list(pose.values()), "Pose tasks, Panda, astroid a = 0.1 m, Taylor, h = 0.3"),
+        out / "pose_panda.png",
+    )
 
     # Eq. 3: null-space objectives
     from . import eq3
@@ -135,40 +157,46 @@ def reproduce(out: str | Path = "results", quick: bool = False, progress=print) 
     limits = eq3.joint_limit_runs()
     obstacle = eq3.obstacle_runs()
     _save(plots.eq3(drift, limits, obstacle), out / "eq3.png")
-    say(f"[eq. 3] drift, joint limits and obstacle runs done")
+    say("[eq. 3] drift, joint limits and obstacle runs done")
 
     elapsed = time.perf_counter() - started
-    _write_report(out / "report.md", rows, table, conv, quick, elapsed, pose,
-                  (drift, limits, obstacle))
+    _write_report(out / "report.md", rows, table, conv, quick, elapsed, pose, (drift, limits, obstacle))
     _print_summary(rows, table, conv, say)
     say(f"wrote {out}/report.md, figures and tables in {elapsed:.1f} s")
     return {"figures": rows, "table1": table, "convergence": conv, "elapsed": elapsed}
 
 
-def _write_report(path: Path, rows, table, conv, quick: bool, elapsed: float, pose=None,
-                  eq3=None) -> None:
+def _write_report(path: Path, rows, table, conv, quick: bool, elapsed: float, pose=None, eq3=None) -> None:
     L = []
     L.append("# taylorik: reproduction of the paper\n")
-    L.append("*Design of High-Precision Motion Planning and Optimization Strategies Based on "
-             "Redundant Robot Arms*: the pseudo-inverse scheme (Eq. 4) discretised by Euler "
-             "(Eq. 6, error O(σ²)) and by the 5-step Taylor-type formula (Eq. 8, started by "
-             "Eq. 9, error O(σ⁴)).\n")
-    L.append(f"taylorik {__version__}, Python {platform.python_version()}, "
-             f"{platform.machine()}; {'quick' if quick else 'full'} run, {elapsed:.1f} s. "
-             "Set-ups as in docs/experiments.md: time warp φ(t) = 2π sin²(πt/2T), T = 10 s; paths anchored "
-             "at the tip's start, in the base x-y plane.\n")
+    L.append(
+        "*Design of High-Precision Motion Planning and Optimization Strategies Based on "
+        "Redundant Robot Arms*: the pseudo-inverse scheme (Eq. 4) discretised by Euler "
+        "(Eq. 6, error O(σ²)) and by the 5-step Taylor-type formula (Eq. 8, started by "
+        "Eq. 9, error O(σ⁴)).\n"
+    )
+    L.append(
+        f"taylorik {__version__}, Python {platform.python_version()}, "
+        f"{platform.machine()}; {'quick' if quick else 'full'} run, {elapsed:.1f} s. "
+        "Set-ups as in docs/experiments.md: time warp φ(t) = 2π sin²(πt/2T), T = 10 s; paths anchored "
+        "at the tip's start, in the base x-y plane.\n"
+    )
     L.append("## Figures 1-5 (and the UR5)\n")
     L.append("| case | scheme | σ (s) | h | max error (m) | paper (m) | ratio | figure |")
     L.append("|---|---|---|---|---|---|---|---|")
     for key, r in zip(["fig1", "fig2", "fig3", "fig4", "fig5", "ur5"], rows):
         paper = "order 1e-11" if key == "fig3" else _fmt(r.paper)
         ratio = "—" if key == "fig3" else _fmt(r.ratio, ".3f")
-        L.append(f"| {r.case} | {r.scheme} | {r.sigma:g} | {r.h:g} | {r.max_error:.4e} | {paper} | "
-                 f"{ratio} | [{key}.png]({key}.png) |")
-    L.append("\nEach figure: (a) the arm as a stick figure at regular instants (light early, dark "
-             "late), the desired path dashed red, the actual path blue; (b) the error components "
-             "and, below, its norm on a log scale. The paper gives no set-up for the UR5 its "
-             "abstract names; taylorik's: tricuspid a = 0.1 m, q0 = (π, −π/3, π/2, −2π/3, −π/2, 0).\n")
+        L.append(
+            f"| {r.case} | {r.scheme} | {r.sigma:g} | {r.h:g} | {r.max_error:.4e} | {paper} | "
+            f"{ratio} | [{key}.png]({key}.png) |"
+        )
+    L.append(
+        "\nEach figure: (a) the arm as a stick figure at regular instants (light early, dark "
+        "late), the desired path dashed red, the actual path blue; (b) the error components "
+        "and, below, its norm on a log scale. The paper gives no set-up for the UR5 its "
+        "abstract names; taylorik's: tricuspid a = 0.1 m, q0 = (π, −π/3, π/2, −2π/3, −π/2, 0).\n"
+    )
     L.append("## Table 1: PUMA560, Taylor, maximum error (m)\n")
     L.append("Each cell: taylorik / paper (ratio).\n")
     L.append("| | " + " | ".join(f"σ = {s:g}" for s in experiments.TABLE1_SIGMAS) + " |")
@@ -180,34 +208,46 @@ def _write_report(path: Path, rows, table, conv, quick: bool, elapsed: float, po
             cells.append(f"{ours:.4e} / {paper:.4e} ({ours / paper:.2f})")
         L.append(f"| h = {h:g} | " + " | ".join(cells) + " |")
     ratios = np.array([table[k] / experiments.PAPER_TABLE1[k] for k in table])
-    L.append(f"\nRatios range from {ratios.min():.2f} to {ratios.max():.2f}. As in the paper, "
-             "each tenfold cut of σ cuts the error by about 10⁴, and a larger h lowers it.\n")
+    L.append(
+        f"\nRatios range from {ratios.min():.2f} to {ratios.max():.2f}. As in the paper, "
+        "each tenfold cut of σ cuts the error by about 10⁴, and a larger h lowers it.\n"
+    )
     L.append("## Convergence\n")
-    L.append("Least-squares slope of log10(max error) against log10(σ). Expected: 2 for Euler, "
-             "4 for Taylor. Points at the double-precision rounding floor (10 ε times the path's "
-             "size) or where the error stops following σ^order are left out of the fit.\n")
+    L.append(
+        "Least-squares slope of log10(max error) against log10(σ). Expected: 2 for Euler, "
+        "4 for Taylor. Points at the double-precision rounding floor (10 ε times the path's "
+        "size) or where the error stops following σ^order are left out of the fit.\n"
+    )
     L.append("| arm | scheme | h | σ grid (s) | slope | expected | left out of the fit | figure |")
     L.append("|---|---|---|---|---|---|---|---|")
     for (arm, scheme), c in conv.items():
         left = ", ".join(f"σ = {s:.3g} ({e:.1e} m)" for s, e in zip(c.sigmas[~c.used], c.max_errors[~c.used]))
-        L.append(f"| {arm} | {scheme} | {c.h:g} | {c.sigmas.max():g} … {c.sigmas.min():.3g} | "
-                 f"{c.slope:.3f} | {c.order} | {left or 'none'} | "
-                 f"[convergence_{arm}.png](convergence_{arm}.png) |")
+        L.append(
+            f"| {arm} | {scheme} | {c.h:g} | {c.sigmas.max():g} … {c.sigmas.min():.3g} | "
+            f"{c.slope:.3f} | {c.order} | {left or 'none'} | "
+            f"[convergence_{arm}.png](convergence_{arm}.png) |"
+        )
     if pose:
         L.append("\n## Pose tasks (beyond the paper)\n")
-        L.append("Panda from q0 = Franka's ready pose, astroid a = 0.1 m in the base x-y plane, "
-                 "the tool's orientation at q0 held (`PoseTask()`, 6 rows) or only its z axis's "
-                 "direction (`PoseTask(free_axis='z')`, 5 rows), Taylor, h = 0.3. Both errors "
-                 "should fall as σ⁴.\n")
-        L.append("| task | σ (s) | position error (m) | orientation error (rad) | slopes (position, "
-                 "orientation) | figure |")
+        L.append(
+            "Panda from q0 = Franka's ready pose, astroid a = 0.1 m in the base x-y plane, "
+            "the tool's orientation at q0 held (`PoseTask()`, 6 rows) or only its z axis's "
+            "direction (`PoseTask(free_axis='z')`, 5 rows), Taylor, h = 0.3. Both errors "
+            "should fall as σ⁴.\n"
+        )
+        L.append(
+            "| task | σ (s) | position error (m) | orientation error (rad) | slopes (position, "
+            "orientation) | figure |"
+        )
         L.append("|---|---|---|---|---|---|")
         for c in pose.values():
             sig = " / ".join(f"{s:g}" for s in c.sigmas)
             pe = " / ".join(f"{e:.3e}" for e in c.position_errors)
             oe = " / ".join(f"{e:.3e}" for e in c.orientation_errors)
-            L.append(f"| {c.label} | {sig} | {pe} | {oe} | {c.position_slope:.3f}, "
-                     f"{c.orientation_slope:.3f} | [pose_panda.png](pose_panda.png) |")
+            L.append(
+                f"| {c.label} | {sig} | {pe} | {oe} | {c.position_slope:.3f}, "
+                f"{c.orientation_slope:.3f} | [pose_panda.png](pose_panda.png) |"
+            )
     if eq3:
         drift, limits, obstacle = eq3
         L.append("\n## Eq. 3: objectives in the null space (figure [eq3.png](eq3.png))\n")
@@ -215,22 +255,35 @@ def _write_report(path: Path, rows, table, conv, quick: bool, elapsed: float, po
         L.append("|---|---|---|")
         for key, (free, rep) in drift.items():
             d0, d1 = (float(np.linalg.norm(r.q[-1] - r.q[0])) for r in (free, rep))
-            L.append(f"| {key}: final drift ‖q_N − q_0‖ (rad), RepetitiveMotion(gain=5) | {d0:.3e} | "
-                     f"{d1:.3e} |")
+            L.append(
+                f"| {key}: final drift ‖q_N − q_0‖ (rad), RepetitiveMotion(gain=5) | {d0:.3e} | {d1:.3e} |"
+            )
             L.append(f"| {key}: max tracking error (m) | {free.max_error:.3e} | {rep.max_error:.3e} |")
         j = limits.robot.joint_names[limits.joint]
-        L.append(f"| Panda circle, {j} lower limit raised to {limits.robot.lower[limits.joint]:.4f} rad: "
-                 f"joints leaving their limits, JointLimits() | {', '.join(limits.free.limit_violations) or 'none'} "
-                 f"| {', '.join(limits.limited.limit_violations) or 'none'} |")
-        L.append(f"| the same: max tracking error (m) | {limits.free.max_error:.3e} | "
-                 f"{limits.limited.max_error:.3e} |")
-        L.append(f"| Panda circle, sphere r = {obstacle.sphere[1]:.3f} m at the elbow's mid-run position: "
-                 f"smallest clearance (m), Obstacles(margin=0.02, gain=0.05) | {np.nanmin(obstacle.free_clearance):.4f} | "
-                 f"{obstacle.avoided.min_clearance:.4f} at t = {obstacle.avoided.min_clearance_time:.2f} s |")
-        L.append(f"| the same: max tracking error (m) | {obstacle.free.max_error:.3e} | "
-                 f"{obstacle.avoided.max_error:.3e} |")
-    L.append("\nRaw numbers: `table1.csv`, `convergence.csv`; every run of the figures as "
-             "`<case>.npz` (load with `taylorik.Result.load`).\n")
+        L.append(
+            f"| Panda circle, {j} lower limit raised to {limits.robot.lower[limits.joint]:.4f} rad: "
+            "joints leaving their limits, JointLimits() | "
+            f"{', '.join(limits.free.limit_violations) or 'none'} "
+            f"| {', '.join(limits.limited.limit_violations) or 'none'} |"
+        )
+        L.append(
+            f"| the same: max tracking error (m) | {limits.free.max_error:.3e} | "
+            f"{limits.limited.max_error:.3e} |"
+        )
+        L.append(
+            f"| Panda circle, sphere r = {obstacle.sphere[1]:.3f} m at the elbow's mid-run position: "
+            "smallest clearance (m), Obstacles(margin=0.02, gain=0.05) | "
+            f"{np.nanmin(obstacle.free_clearance):.4f} | "
+            f"{obstacle.avoided.min_clearance:.4f} at t = {obstacle.avoided.min_clearance_time:.2f} s |"
+        )
+        L.append(
+            f"| the same: max tracking error (m) | {obstacle.free.max_error:.3e} | "
+            f"{obstacle.avoided.max_error:.3e} |"
+        )
+    L.append(
+        "\nRaw numbers: `table1.csv`, `convergence.csv`; every run of the figures as "
+        "`<case>.npz` (load with `taylorik.Result.load`).\n"
+    )
     path.write_text("\n".join(L) + "\n")
 
 
@@ -241,7 +294,9 @@ def _print_summary(rows, table, conv, say) -> None:
         paper = "order 1e-11" if r.case == "Fig. 3" else _fmt(r.paper)
         say(f"{r.case:<12} {r.scheme:<7} {r.sigma:>7g} {r.h:>5g} {r.max_error:>14.4e} {paper:>12}")
     for (s, h), err in table.items():
-        say(f"{'Table 1':<12} {'taylor':<7} {s:>7g} {h:>5g} {err:>14.4e} "
-            f"{experiments.PAPER_TABLE1[(s, h)]:>12.4e}")
+        say(
+            f"{'Table 1':<12} {'taylor':<7} {s:>7g} {h:>5g} {err:>14.4e} "
+            f"{experiments.PAPER_TABLE1[(s, h)]:>12.4e}"
+        )
     for (arm, scheme), c in conv.items():
         say(f"slope {arm:<8} {scheme:<7} {c.slope:6.3f} (expected {c.order})")

@@ -74,12 +74,15 @@ FILE_FIELDS = {
     "min_clearance": ("real", ()),
     "min_clearance_time": ("real", ()),
     "max_velocity": ("real", ("dof",)),  # URDF speed limits, inf where none
-    "joint_units": ("text", ("dof",)),   # or empty: "rad" or "m" per joint
+    "joint_units": ("text", ("dof",)),  # or empty: "rad" or "m" per joint
 }
 _SMALLEST = {"N+1": 1, "m": 1}  # a result has at least row 0 and one task axis
 _KINDS = {"real": "fiu", "int": "iu", "text": "U"}  # numpy dtype kinds each accepts
-_KIND_NAMES = {"real": ("a real number", "real numbers"), "int": ("an integer", "integers"),
-               "text": ("text", "text")}
+_KIND_NAMES = {
+    "real": ("a real number", "real numbers"),
+    "int": ("an integer", "integers"),
+    "text": ("text", "text"),
+}
 
 
 def _check_values(name: str, value) -> None:
@@ -96,9 +99,11 @@ def _check_values(name: str, value) -> None:
 def _check_rows(out: dict) -> None:
     rows = out["error"].shape[1] - len(out["axes"])
     if rows != out.get("orientation_rows", 0) or rows not in (0, 2, 3):
-        raise InvalidInputError(f"error has {out['error'].shape[1]} columns for {len(out['axes'])} "
-                                f"position rows and orientation_rows = "
-                                f"{out.get('orientation_rows', 0)}: they do not add up")
+        raise InvalidInputError(
+            f"error has {out['error'].shape[1]} columns for {len(out['axes'])} "
+            f"position rows and orientation_rows = "
+            f"{out.get('orientation_rows', 0)}: they do not add up"
+        )
 
 
 def _checked_fields(arrays: dict) -> dict:
@@ -114,15 +119,17 @@ def _checked_fields(arrays: dict) -> dict:
             raise InvalidInputError(f"{name} is missing")
         a = arrays[name]
         if a.dtype.kind not in _KINDS[kind]:
-            raise InvalidInputError(f"{name} must be {_KIND_NAMES[kind][bool(shape)]}, "
-                                    f"not an array of dtype {a.dtype}")
+            raise InvalidInputError(
+                f"{name} must be {_KIND_NAMES[kind][bool(shape)]}, not an array of dtype {a.dtype}"
+            )
         if not (name in ("joint_names", "joint_units") and a.shape == (0,)):
             if a.ndim == len(shape):
                 for symbol, n in zip(shape, a.shape):
                     if symbol not in sizes:
                         if n < _SMALLEST.get(symbol, 0):
-                            raise InvalidInputError(f"{name} has shape {a.shape}: {symbol} must be "
-                                                    f"at least {_SMALLEST[symbol]}")
+                            raise InvalidInputError(
+                                f"{name} has shape {a.shape}: {symbol} must be at least {_SMALLEST[symbol]}"
+                            )
                         sizes[symbol] = n
             want = tuple(sizes.get(symbol, symbol) for symbol in shape)
             if a.shape != want:
@@ -233,8 +240,11 @@ class Result:
         if self.qdot is None:
             return None
         if len(self.t) < 3:
-            return np.zeros_like(self.qdot) if len(self.t) < 2 else \
-                np.repeat(np.diff(self.qdot, axis=0) / self.sigma, 2, axis=0)
+            return (
+                np.zeros_like(self.qdot)
+                if len(self.t) < 2
+                else np.repeat(np.diff(self.qdot, axis=0) / self.sigma, 2, axis=0)
+            )
         return np.gradient(self.qdot, self.sigma, axis=0, edge_order=2)
 
     @property
@@ -288,13 +298,15 @@ class Result:
         InvalidInputError naming the file and the field. Arrays a newer taylorik
         may add and this one does not know are ignored."""
         if not isinstance(path, (str, bytes, os.PathLike)):  # an int would be taken as a descriptor
-            raise InvalidInputError(f"path must be a file path (str or os.PathLike), not "
-                                    f"{type(path).__name__}")
+            raise InvalidInputError(
+                f"path must be a file path (str or os.PathLike), not {type(path).__name__}"
+            )
         shown = os.fsdecode(os.fspath(path))
 
         def refused(reason: str) -> InvalidInputError:
-            return InvalidInputError(f"{shown!r} is not a readable taylorik result (.npz from "
-                                     f"Result.save): {reason}")
+            return InvalidInputError(
+                f"{shown!r} is not a readable taylorik result (.npz from Result.save): {reason}"
+            )
 
         try:
             with open(path, "rb") as fh:  # our own handle: closed even when numpy fails half-way
@@ -316,12 +328,22 @@ class Result:
         """Column names of :meth:`to_csv`, each with its unit in brackets."""
         names, units = self._names(), self._units()
         ax = self.axis_names
-        turn = {0: [], 2: ["error_tilt1 [1]", "error_tilt2 [1]"],   # sines of the tilt
-                3: ["error_rx [rad]", "error_ry [rad]", "error_rz [rad]"]}
+        turn = {
+            0: [],
+            2: ["error_tilt1 [1]", "error_tilt2 [1]"],  # sines of the tilt
+            3: ["error_rx [rad]", "error_ry [rad]", "error_rz [rad]"],
+        }
         speeds = [] if self.qdot is None else [f"qdot_{n} [{u}/s]" for n, u in zip(names, units)]
-        return (["t [s]"] + [f"q_{n} [{u}]" for n, u in zip(names, units)] + speeds
-                + [f"desired_{a} [m]" for a in ax] + [f"actual_{a} [m]" for a in ax]
-                + [f"error_{a} [m]" for a in ax] + turn[self.orientation_rows] + ["error_norm [m]"])
+        return (
+            ["t [s]"]
+            + [f"q_{n} [{u}]" for n, u in zip(names, units)]
+            + speeds
+            + [f"desired_{a} [m]" for a in ax]
+            + [f"actual_{a} [m]" for a in ax]
+            + [f"error_{a} [m]" for a in ax]
+            + turn[self.orientation_rows]
+            + ["error_norm [m]"]
+        )
 
     def to_csv(self, path: str | os.PathLike) -> None:
         """Write t (s), q (rad or m), q̇ (rad/s or m/s; when the result has it), desired,
@@ -329,8 +351,9 @@ class Result:
         row per step, under one header line of :meth:`csv_header` (names with units,
         quoted where a joint name needs it). Doubles as %.17g: they read back exactly."""
         speeds = [] if self.qdot is None else [self.qdot]
-        table = np.column_stack([self.t, self.q, *speeds, self.desired, self.actual, self.error,
-                                 self.error_norm])
+        table = np.column_stack(
+            [self.t, self.q, *speeds, self.desired, self.actual, self.error, self.error_norm]
+        )
         with atomic_write(path, "w", newline="", encoding="utf-8") as fh:
             # the csv module quotes a name holding a comma or a quote; "\n" as savetxt ends rows
             csv.writer(fh, lineterminator="\n").writerow(self.csv_header())
@@ -344,19 +367,28 @@ class Result:
         differences) too when asked. ``stride``: every stride-th sample (the last one
         always). A result with non-finite rows (a failed run's) is refused."""
         from .export import joint_trajectory
+
         return joint_trajectory(self, stride=stride, accelerations=accelerations)
 
-    def to_ros_yaml(self, path: str | os.PathLike, *, stride: int = 1,
-                    accelerations: bool = False) -> None:
+    def to_ros_yaml(self, path: str | os.PathLike, *, stride: int = 1, accelerations: bool = False) -> None:
         """Write :meth:`to_joint_trajectory` as YAML (for ``ros2 topic pub`` or a
         FollowJointTrajectory goal's ``trajectory``), atomically."""
         from .export import write_yaml
-        write_yaml(path, self.to_joint_trajectory(stride=stride, accelerations=accelerations),
-                   comment=f"trajectory_msgs/msg/JointTrajectory from taylorik: {self!r}")
+
+        write_yaml(
+            path,
+            self.to_joint_trajectory(stride=stride, accelerations=accelerations),
+            comment=f"trajectory_msgs/msg/JointTrajectory from taylorik: {self!r}",
+        )
 
     def __repr__(self) -> str:
-        turn = ("" if self.max_orientation_error is None
-                else f", max_orientation_error={self.max_orientation_error:.4e} rad")
+        turn = (
+            ""
+            if self.max_orientation_error is None
+            else f", max_orientation_error={self.max_orientation_error:.4e} rad"
+        )
         what = f"task={self.task}" if self.task else f"axes={self.axis_names!r}"
-        return (f"Result(scheme={self.scheme!r}, sigma={self.sigma:g}, h={self.h:g}, "
-                f"steps={len(self.t) - 1}, {what}, max_error={self.max_error:.4e} m{turn})")
+        return (
+            f"Result(scheme={self.scheme!r}, sigma={self.sigma:g}, h={self.h:g}, "
+            f"steps={len(self.t) - 1}, {what}, max_error={self.max_error:.4e} m{turn})"
+        )

@@ -34,7 +34,9 @@ def as_vector(value, size: int, name: str) -> np.ndarray:
     if v.ndim != 1 or v.shape[0] != size:
         raise InvalidInputError(
             f"{name} has shape {v.shape}; expected ({size},): one value per joint (dof = {size})"
-            if size else f"{name} has shape {v.shape}; expected ({size},)")
+            if size
+            else f"{name} has shape {v.shape}; expected ({size},)"
+        )
     if not np.all(np.isfinite(v)):
         bad = int(np.flatnonzero(~np.isfinite(v))[0])
         raise InvalidInputError(f"{name}[{bad}] is {v[bad]}: values must be finite")
@@ -81,8 +83,7 @@ class Robot:
         if isinstance(urdf, str) and _without_bom(urdf).startswith("<"):
             return cls.from_urdf_string(urdf, base, tip)
         if not isinstance(urdf, (str, os.PathLike)):
-            raise InvalidInputError(
-                f"urdf must be a file path or URDF XML text, not {type(urdf).__name__}")
+            raise InvalidInputError(f"urdf must be a file path or URDF XML text, not {type(urdf).__name__}")
         return cls.from_urdf_file(urdf, base, tip)
 
     @classmethod
@@ -91,8 +92,9 @@ class Robot:
         read once: the robot (and its pickles) keep that text, whatever becomes of the file."""
         _check_links(base, tip)
         if not isinstance(path, (str, bytes, os.PathLike)):
-            raise InvalidInputError(f"path must be a file path (str or os.PathLike), not "
-                                    f"{type(path).__name__}")
+            raise InvalidInputError(
+                f"path must be a file path (str or os.PathLike), not {type(path).__name__}"
+            )
         # bytes: a path that is not valid UTF-8 still reaches the file system as it is
         raw = os.fsencode(path)
         shown = os.fsdecode(raw)
@@ -116,8 +118,10 @@ class Robot:
         mark is dropped)."""
         _check_links(base, tip)
         if not isinstance(xml, str):
-            raise InvalidInputError(f"xml must be URDF XML text (str), not {type(xml).__name__}; "
-                                    f"for a file use Robot.from_urdf_file")
+            raise InvalidInputError(
+                f"xml must be URDF XML text (str), not {type(xml).__name__}; "
+                f"for a file use Robot.from_urdf_file"
+            )
         try:  # surrogateescape: text decoded that way goes back to its own bytes
             data = xml.encode("utf-8", "surrogateescape")
         except UnicodeEncodeError as exc:
@@ -129,7 +133,7 @@ class Robot:
         # urdfdom accepts a byte-order mark only at the very start: drop it and what precedes it
         head = xml.lstrip()
         if head.startswith(codecs.BOM_UTF8):
-            xml = head[len(codecs.BOM_UTF8):]
+            xml = head[len(codecs.BOM_UTF8) :]
         return cls(_core.Robot.from_urdf_string(xml, base, tip), xml, source)
 
     @property
@@ -226,8 +230,7 @@ def load_robot(name: str) -> Robot:
     ``"iiwa14"`` (KUKA LBR iiwa 14 R820, base the mounting flange iiwa_link_0, tip the media
     flange iiwa_link_ee). Each URDF's header gives its parameters, frames and sources."""
     if name not in BUNDLED_ROBOTS:
-        raise InvalidInputError(
-            f"robot {name!r} is not bundled; choose one of {', '.join(BUNDLED_ROBOTS)}")
+        raise InvalidInputError(f"robot {name!r} is not bundled; choose one of {', '.join(BUNDLED_ROBOTS)}")
     file, base, tip = BUNDLED_ROBOTS[name]
     path = resources.files("taylorik") / "urdf" / file
     return Robot.from_urdf_file(str(path), base, tip)

@@ -9,8 +9,14 @@ import numpy as np
 from .errors import InvalidInputError
 from .planner import formula, plan
 
-__all__ = ["Convergence", "convergence", "DEFAULT_SIGMAS", "PoseConvergence", "pose_convergence",
-           "POSE_SIGMAS"]
+__all__ = [
+    "Convergence",
+    "convergence",
+    "DEFAULT_SIGMAS",
+    "PoseConvergence",
+    "pose_convergence",
+    "POSE_SIGMAS",
+]
 
 #: σ grid (s): halvings from 0.02 s, small enough to be in the asymptotic range
 #: and large enough that Taylor's error stays above the rounding floor.
@@ -56,8 +62,17 @@ def rounding_floor(scale: float) -> float:
     return 10 * np.finfo(float).eps * max(scale, 1.0)
 
 
-def convergence(robot, path, q0, sigmas=DEFAULT_SIGMAS, h: float = 0.15, scheme="taylor",
-                label: str = "", progress=None, **options) -> Convergence:
+def convergence(
+    robot,
+    path,
+    q0,
+    sigmas=DEFAULT_SIGMAS,
+    h: float = 0.15,
+    scheme="taylor",
+    label: str = "",
+    progress=None,
+    **options,
+) -> Convergence:
     """Run ``plan`` at every σ in ``sigmas`` (s) and fit the slope of the maximum
     error against σ on log-log axes. Points below the rounding floor, or no
     falling by less than the square root of the expected factor (σ_i/σ_{i-1})^order
@@ -87,8 +102,18 @@ def convergence(robot, path, q0, sigmas=DEFAULT_SIGMAS, h: float = 0.15, scheme=
         slope, intercept = np.polyfit(np.log10(sigmas[used]), np.log10(errors[used]), 1)
     else:
         slope = intercept = float("nan")
-    return Convergence(label or f.name, f.name, float(h), sigmas, errors, used, float(slope),
-                       float(intercept), f.order, floor)
+    return Convergence(
+        label or f.name,
+        f.name,
+        float(h),
+        sigmas,
+        errors,
+        used,
+        float(slope),
+        float(intercept),
+        f.order,
+        floor,
+    )
 
 
 #: σ grid (s) of the pose-task study: the range over which the issue asks for slope 4.
@@ -108,8 +133,9 @@ class PoseConvergence:
     orientation_slope: float
 
 
-def pose_convergence(robot, path, q0, task, sigmas=POSE_SIGMAS, h: float = 0.3, scheme="taylor",
-                     label: str = "", **options) -> PoseConvergence:
+def pose_convergence(
+    robot, path, q0, task, sigmas=POSE_SIGMAS, h: float = 0.3, scheme="taylor", label: str = "", **options
+) -> PoseConvergence:
     """Run ``plan(task=task)`` at every σ and fit both errors' slopes (all
     points: the grid is meant to stay above the rounding floor)."""
     sigmas = np.array(sorted((float(s) for s in sigmas), reverse=True))

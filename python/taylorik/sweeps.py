@@ -67,8 +67,9 @@ class _Progress:
             if self.enabled:
                 width = 30
                 filled = width * self.done // self.total
-                sys.stderr.write(f"\r[sweep] [{'#' * filled}{'.' * (width - filled)}] "
-                                 f"{self.done}/{self.total}")
+                sys.stderr.write(
+                    f"\r[sweep] [{'#' * filled}{'.' * (width - filled)}] {self.done}/{self.total}"
+                )
                 if self.done == self.total:
                     sys.stderr.write("\n")
                 sys.stderr.flush()
@@ -84,18 +85,24 @@ class _Progress:
 
 def _name_case(exc: BaseException, i: int, case: Case) -> None:
     if hasattr(exc, "add_note"):  # Python >= 3.11
-        exc.add_note(f"in sweep case {i}: {case.path.name}, {case.scheme}, "
-                     f"sigma = {case.sigma}, h = {case.h}")
+        exc.add_note(
+            f"in sweep case {i}: {case.path.name}, {case.scheme}, sigma = {case.sigma}, h = {case.h}"
+        )
 
 
 def _finished(futures) -> list:
     """Results of the futures that finished without error, None for the others."""
-    return [f.result() if f.done() and not f.cancelled() and f.exception() is None else None
-            for f in futures]
+    return [f.result() if f.done() and not f.cancelled() and f.exception() is None else None for f in futures]
 
 
-def sweep(cases, executor: Executor | None = None, workers: int | None = None,
-          summary: bool = False, progress: bool | None = None, errors: str = "raise") -> list:
+def sweep(
+    cases,
+    executor: Executor | None = None,
+    workers: int | None = None,
+    summary: bool = False,
+    progress: bool | None = None,
+    errors: str = "raise",
+) -> list:
     """Run every :class:`Case` and return their Results (or Summaries with
     ``summary=True``) in the order given.
 

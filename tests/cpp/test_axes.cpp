@@ -34,9 +34,9 @@ std::string num(double v) {
 std::string one_joint_urdf(const Axis& a, const char* type) {
   return std::string("<robot name='t'><link name='base'/><link name='l1'/><link name='tool'/>") +
          "<joint name='j' type='" + type + "'><parent link='base'/><child link='l1'/>" +
-         "<origin xyz='0.3 -0.2 0.5' rpy='" + num(a.rpy[0]) + " " + num(a.rpy[1]) + " " +
-         num(a.rpy[2]) + "'/><axis xyz='" + num(a.xyz[0]) + " " + num(a.xyz[1]) + " " +
-         num(a.xyz[2]) + "'/><limit lower='-3' upper='3' effort='1' velocity='1'/></joint>" +
+         "<origin xyz='0.3 -0.2 0.5' rpy='" + num(a.rpy[0]) + " " + num(a.rpy[1]) + " " + num(a.rpy[2]) +
+         "'/><axis xyz='" + num(a.xyz[0]) + " " + num(a.xyz[1]) + " " + num(a.xyz[2]) +
+         "'/><limit lower='-3' upper='3' effort='1' velocity='1'/></joint>" +
          "<joint name='f' type='fixed'><parent link='l1'/><child link='tool'/>" +
          "<origin xyz='0.2 0.1 -0.4' rpy='0.3 -0.2 0.1'/></joint></robot>";
 }
@@ -78,8 +78,8 @@ std::vector<Axis> axes() {
 
 // gtest prints a failing parameter with this instead of its bytes
 void PrintTo(const Axis& a, std::ostream* os) {
-  *os << a.name << " (rpy " << a.rpy[0] << " " << a.rpy[1] << " " << a.rpy[2] << ", axis " << a.xyz[0]
-      << " " << a.xyz[1] << " " << a.xyz[2] << ")";
+  *os << a.name << " (rpy " << a.rpy[0] << " " << a.rpy[1] << " " << a.rpy[2] << ", axis " << a.xyz[0] << " "
+      << a.xyz[1] << " " << a.xyz[2] << ")";
 }
 
 class AxisDirection : public ::testing::TestWithParam<Axis> {};

@@ -11,8 +11,7 @@ using taylorik::Robot;
 namespace {
 
 Robot bundled(const std::string& name) {
-  return Robot::from_urdf_file(std::string(TAYLORIK_URDF_DIR) + "/" + name + ".urdf", "base_link",
-                               "tool0");
+  return Robot::from_urdf_file(std::string(TAYLORIK_URDF_DIR) + "/" + name + ".urdf", "base_link", "tool0");
 }
 
 Eigen::VectorXd random_q(const Robot& r, std::mt19937& gen) {
@@ -33,7 +32,8 @@ taylorik::Jacobian finite_difference_jacobian(const Robot& r, const Eigen::Vecto
     qm(i) -= eps;
     const Eigen::Matrix4d Tp = r.pose(qp), Tm = r.pose(qm);
     J.block<3, 1>(0, i) = (Tp.topRightCorner<3, 1>() - Tm.topRightCorner<3, 1>()) / (2 * eps);
-    const Eigen::Matrix3d W = (Tp.topLeftCorner<3, 3>() - Tm.topLeftCorner<3, 3>()) / (2 * eps) * R.transpose();
+    const Eigen::Matrix3d W =
+        (Tp.topLeftCorner<3, 3>() - Tm.topLeftCorner<3, 3>()) / (2 * eps) * R.transpose();
     J.block<3, 1>(3, i) << W(2, 1), W(0, 2), W(1, 0);
   }
   return J;
@@ -42,10 +42,7 @@ taylorik::Jacobian finite_difference_jacobian(const Robot& r, const Eigen::Vecto
 Eigen::Matrix4d dh(double a, double d, double alpha, double theta) {
   Eigen::Matrix4d T;
   const double ct = std::cos(theta), st = std::sin(theta), ca = std::cos(alpha), sa = std::sin(alpha);
-  T << ct, -st * ca, st * sa, a * ct,
-       st, ct * ca, -ct * sa, a * st,
-       0, sa, ca, d,
-       0, 0, 0, 1;
+  T << ct, -st * ca, st * sa, a * ct, st, ct * ca, -ct * sa, a * st, 0, sa, ca, d, 0, 0, 0, 1;
   return T;
 }
 
@@ -67,7 +64,9 @@ TEST_P(BundledArm, JacobianMatchesCentralDifferencesOfPose) {
 }
 
 INSTANTIATE_TEST_SUITE_P(All, BundledArm, ::testing::Values("planar5", "puma560", "ur5"),
-                         [](const ::testing::TestParamInfo<const char*>& info) { return std::string(info.param); });
+                         [](const ::testing::TestParamInfo<const char*>& info) {
+                           return std::string(info.param);
+                         });
 
 struct DH {
   const char* arm;
@@ -91,13 +90,18 @@ TEST_P(StandardDH, PoseIsTheDHProduct) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Bundled, StandardDH,
-    ::testing::Values(DH{"puma560", {0, 0.4318, 0.0203, 0, 0, 0}, {0, 0, 0.15005, 0.4318, 0, 0},
-                         {M_PI / 2, 0, -M_PI / 2, M_PI / 2, -M_PI / 2, 0}},
-                      DH{"ur5", {0, -0.425, -0.39225, 0, 0, 0}, {0.089159, 0, 0, 0.10915, 0.09465, 0.0823},
-                         {M_PI / 2, 0, 0, M_PI / 2, -M_PI / 2, 0}}),
-    [](const ::testing::TestParamInfo<DH>& info) { return std::string(info.param.arm); });
+INSTANTIATE_TEST_SUITE_P(Bundled, StandardDH,
+                         ::testing::Values(DH{"puma560",
+                                              {0, 0.4318, 0.0203, 0, 0, 0},
+                                              {0, 0, 0.15005, 0.4318, 0, 0},
+                                              {M_PI / 2, 0, -M_PI / 2, M_PI / 2, -M_PI / 2, 0}},
+                                           DH{"ur5",
+                                              {0, -0.425, -0.39225, 0, 0, 0},
+                                              {0.089159, 0, 0, 0.10915, 0.09465, 0.0823},
+                                              {M_PI / 2, 0, 0, M_PI / 2, -M_PI / 2, 0}}),
+                         [](const ::testing::TestParamInfo<DH>& info) {
+                           return std::string(info.param.arm);
+                         });
 
 TEST(Kinematics, PlanarArmTipIsTheSumOfLinks) {
   const Robot r = bundled("planar5");
@@ -135,9 +139,15 @@ TEST_P(EveryUrdf, OnePassEqualsKdl) {
     // per metre of chain (the tip's reach at q = 0 bounds the lever arms within
     // a factor of a few); the public arms below include axes near −z (SO-100,
     // Kinova) that once cost 1e-10.
-    const double tol = 1e-15 * (2.0 + 2.0 * r.pose(Eigen::VectorXd::Zero(r.dof())).topRightCorner<3, 1>().norm());
-    EXPECT_LE((r.pose(q, taylorik::Backend::onepass) - r.pose(q, taylorik::Backend::kdl)).cwiseAbs().maxCoeff(), tol);
-    EXPECT_LE((r.jacobian(q, taylorik::Backend::onepass) - r.jacobian(q, taylorik::Backend::kdl)).cwiseAbs().maxCoeff(), tol);
+    const double tol =
+        1e-15 * (2.0 + 2.0 * r.pose(Eigen::VectorXd::Zero(r.dof())).topRightCorner<3, 1>().norm());
+    EXPECT_LE(
+        (r.pose(q, taylorik::Backend::onepass) - r.pose(q, taylorik::Backend::kdl)).cwiseAbs().maxCoeff(),
+        tol);
+    EXPECT_LE((r.jacobian(q, taylorik::Backend::onepass) - r.jacobian(q, taylorik::Backend::kdl))
+                  .cwiseAbs()
+                  .maxCoeff(),
+              tol);
   }
 }
 

@@ -101,7 +101,8 @@ Eigen::VectorXd minus_gradient(const Potential& phi, const Eigen::VectorXd& q, d
 struct Samples {
   RowMatrix p, pdot;
 };
-Samples circle(const Robot& r, const Eigen::VectorXd& q0, double sigma, double radius = 0.1, double T = 10.0) {
+Samples circle(const Robot& r, const Eigen::VectorXd& q0, double sigma, double radius = 0.1,
+               double T = 10.0) {
   const auto N = static_cast<Eigen::Index>(std::llround(T / sigma));
   const Eigen::Vector3d start = r.pose(q0).topRightCorner<3, 1>();
   Samples s{RowMatrix(N + 1, 3), RowMatrix(N + 1, 3)};
@@ -115,7 +116,8 @@ Samples circle(const Robot& r, const Eigen::VectorXd& q0, double sigma, double r
   return s;
 }
 
-PlanOptions position_options(double sigma, double h, std::vector<std::shared_ptr<const taylorik::Objective>> obj) {
+PlanOptions position_options(double sigma, double h,
+                             std::vector<std::shared_ptr<const taylorik::Objective>> obj) {
   PlanOptions o;
   o.sigma = sigma;
   o.h = h;
@@ -262,7 +264,8 @@ TEST(ObjectiveGradient, JointLimitsPushDescendsItsPotential) {
   const auto phi = [&](const Eigen::VectorXd& q) {
     double s = 0;
     for (int i = 0; i < r.dof(); ++i) {
-      s += quartic((r.lower()(i) + margin - q(i)) / margin) + quartic((q(i) - (r.upper()(i) - margin)) / margin);
+      s += quartic((r.lower()(i) + margin - q(i)) / margin) +
+           quartic((q(i) - (r.upper()(i) - margin)) / margin);
     }
     return gain * margin * margin / 4 * s;
   };
@@ -278,13 +281,14 @@ TEST(ObjectiveGradient, JointLimitsPushDescendsItsPotential) {
 }
 
 // Obstacles: a sphere beside the middle of the Panda's elbow segment (link4 -> link5 origins),
-// within the margin of that segment only. The clearance c(q) is then that segment's, and
-// u = gain·ramp((m − c)/m)·Jₓᵀn with n the unit vector from the centre to the closest point x
-// and Jₓ the Jacobian of x as a point of the link = −∇Φ(q), Φ = gain·m/4·((m − c)/m)⁴.
+// within the push's band (margin m to m + influence I) of that segment only. The clearance
+// c(q) is then that segment's, and u = w(c)·Jₓᵀn, w = gain·x³/(1 − x), x = (m + I − c)/I,
+// with n the unit vector from the centre to the closest point x and Jₓ the Jacobian of x as a
+// point of the link: u = −∇Φ(q), Φ = gain·I·(−x³/3 − x²/2 − x − ln(1 − x)) (dΦ/dc = −w).
 TEST(ObjectiveGradient, ObstacleRepulsionDescendsItsPotential) {
   const Robot r = panda();
   std::mt19937 gen(17);
-  const double margin = 0.1, gain = 3.0, radius = 0.05;
+  const double margin = 0.01, influence = 0.1, gain = 3.0, radius = 0.05;
   int checked = 0;
   for (int trial = 0; trial < 200 && checked < 10; ++trial) {
     // a q near the ready pose, and a sphere 0.02-0.08 m clear of the segment's middle
@@ -299,20 +303,25 @@ TEST(ObjectiveGradient, ObstacleRepulsionDescendsItsPotential) {
     std::uniform_real_distribution<double> gap(0.02, 0.08);
     const double g = gap(gen);
     const Eigen::Vector3d centre = mid + (radius + g) * side;
-    const ob::Obstacles obj(std::vector<ob::Sphere>{ob::Sphere{centre, radius}}, margin, gain);
+    const ob::Obstacles obj(std::vector<ob::Sphere>{ob::Sphere{centre, radius}}, margin, gain, 0.0,
+                            influence);
     // only this segment within the margin (every other segment of the stick figure farther)
     bool alone = true;
     for (int i = 0; i + 1 < L.rows(); ++i) {
       if (i == seg) continue;
       const Eigen::Vector3d p = L.row(i).transpose(), d = L.row(i + 1).transpose() - p;
-      const double s = d.squaredNorm() > 0 ? std::clamp((centre - p).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
-      alone = alone && (p + s * d - centre).norm() - radius > margin + 0.01;
+      const double s =
+          d.squaredNorm() > 0 ? std::clamp((centre - p).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
+      alone = alone && (p + s * d - centre).norm() - radius > margin + influence + 0.01;
     }
     if (!alone) continue;
     // the model's segments are the link origins' stick figure: its clearance is ours
     ASSERT_NEAR(obj.clearance(r, q.data()), g, 1e-12);
     const auto clearance = [&](const Eigen::VectorXd& x) { return obj.clearance(r, x.data()); };
-    const auto phi = [&](const Eigen::VectorXd& x) { return gain * margin / 4 * std::pow((margin - clearance(x)) / margin, 4); };
+    const auto phi = [&](const Eigen::VectorXd& q_) {
+      const double x = (margin + influence - clearance(q_)) / influence;
+      return gain * influence * (-x * x * x / 3 - x * x / 2 - x - std::log(1 - x));
+    };
     const Eigen::VectorXd u = velocity(obj, r, q, q);
     ASSERT_GT(u.norm(), 0.0);
     // central differences of step 1e-6 rad on c ~ 0.05 m: rounding ~ε·c/1e-6 ~ 1e-10·|u|
@@ -331,7 +340,8 @@ TEST(ObjectiveGradient, ObstacleRepulsionDescendsItsPotential) {
       const Eigen::Vector3d xd = Ld.row(seg).transpose() + s * (Ld.row(seg + 1) - Ld.row(seg)).transpose();
       Jx.col(j) = (xu - xd) / 2e-6;
     }
-    const Eigen::VectorXd expected = gain * std::pow((margin - g) / margin, 3) * Jx.transpose() * n;
+    const double xg = (margin + influence - g) / influence;
+    const Eigen::VectorXd expected = gain * std::pow(xg, 3) / (1 - xg) * Jx.transpose() * n;
     EXPECT_LE((u - expected).norm(), 1e-6 * u.norm());
     // the direction: a small step along u increases the clearance (by ~|u|·ε to first order)
     const double eps = 1e-4;
@@ -378,7 +388,7 @@ TEST(ObjectivePlan, JointLimitsKeepATightenedPandaInside) {
   ASSERT_DOUBLE_EQ(tight.lower()(1), q0(1) - excursion / 2);
   const auto crossed = taylorik::plan(tight, s.p, s.pdot, q0, o);
   ASSERT_LT(crossed.q.col(1).minCoeff(), tight.lower()(1));  // without the objective: crossed
-  for (const double margin : {0.2, 0.0}) {  // the push and saturation; saturation alone
+  for (const double margin : {0.2, 0.0}) {                   // the push and saturation; saturation alone
     o.objectives = {std::make_shared<ob::JointLimits>(margin, 20.0)};
     const auto res = taylorik::plan(tight, s.p, s.pdot, q0, o);
     for (Eigen::Index k = 0; k < res.q.rows(); ++k) {

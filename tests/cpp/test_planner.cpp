@@ -77,8 +77,8 @@ TEST(Planner, MatchesAStraightforwardImplementationOfEq8) {
     if (k < 4) {
       q.push_back(q[k] + Jpinv * (sigma * task.pdot.row(k).transpose() - h * e));
     } else {
-      q.push_back(5.0 / 24 * q[k] + 0.5 * q[k - 1] + 0.25 * q[k - 2] + q[k - 3] / 6.0 -
-                  q[k - 4] / 8.0 + Jpinv * (2 * sigma * task.pdot.row(k).transpose() - h * e));
+      q.push_back(5.0 / 24 * q[k] + 0.5 * q[k - 1] + 0.25 * q[k - 2] + q[k - 3] / 6.0 - q[k - 4] / 8.0 +
+                  Jpinv * (2 * sigma * task.pdot.row(k).transpose() - h * e));
     }
     // Two ways of solving a well-conditioned 2×5 least-norm problem agree to
     // rounding; 300 stable steps amplify that by little.

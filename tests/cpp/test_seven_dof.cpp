@@ -20,10 +20,7 @@ namespace {
 Eigen::Matrix4d dh(double a, double d, double alpha, double theta) {
   Eigen::Matrix4d T;
   const double ct = std::cos(theta), st = std::sin(theta), ca = std::cos(alpha), sa = std::sin(alpha);
-  T << ct, -st * ca, st * sa, a * ct,
-       st, ct * ca, -ct * sa, a * st,
-       0, sa, ca, d,
-       0, 0, 0, 1;
+  T << ct, -st * ca, st * sa, a * ct, st, ct * ca, -ct * sa, a * st, 0, sa, ca, d, 0, 0, 0, 1;
   return T;
 }
 
@@ -31,10 +28,7 @@ Eigen::Matrix4d dh(double a, double d, double alpha, double theta) {
 Eigen::Matrix4d mdh(double a, double d, double alpha, double theta) {
   Eigen::Matrix4d T;
   const double ct = std::cos(theta), st = std::sin(theta), ca = std::cos(alpha), sa = std::sin(alpha);
-  T << ct, -st, 0, a,
-       st * ca, ct * ca, -sa, -d * sa,
-       st * sa, ct * sa, ca, d * ca,
-       0, 0, 0, 1;
+  T << ct, -st, 0, a, st * ca, ct * ca, -sa, -d * sa, st * sa, ct * sa, ca, d * ca, 0, 0, 0, 1;
   return T;
 }
 
@@ -49,7 +43,8 @@ taylorik::Jacobian finite_difference_jacobian(const Robot& r, const Eigen::Vecto
     qm(i) -= eps;
     const Eigen::Matrix4d Tp = r.pose(qp), Tm = r.pose(qm);
     J.block<3, 1>(0, i) = (Tp.topRightCorner<3, 1>() - Tm.topRightCorner<3, 1>()) / (2 * eps);
-    const Eigen::Matrix3d W = (Tp.topLeftCorner<3, 3>() - Tm.topLeftCorner<3, 3>()) / (2 * eps) * R.transpose();
+    const Eigen::Matrix3d W =
+        (Tp.topLeftCorner<3, 3>() - Tm.topLeftCorner<3, 3>()) / (2 * eps) * R.transpose();
     J.block<3, 1>(3, i) << W(2, 1), W(0, 2), W(1, 0);
   }
   return J;
@@ -74,7 +69,7 @@ struct SevenDof {
     Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
     for (int i = 0; i < 7; ++i)
       T = T * (convention == Convention::modified ? mdh(a[i], d[i], alpha[i], q(i))
-                                                   : dh(a[i], d[i], alpha[i], q(i)));
+                                                  : dh(a[i], d[i], alpha[i], q(i)));
     Eigen::Matrix4d F = Eigen::Matrix4d::Identity();
     F(2, 3) = flange;
     return T * F;
@@ -83,21 +78,26 @@ struct SevenDof {
 
 // Franka's modified DH table (frankaemika.github.io/docs/control_parameters.html), flange
 // 0.107 m beyond joint 7; limits from Franka's datasheet.
-const SevenDof kPanda{
-    "panda", "panda_link0", "panda_link8", Convention::modified,
-    {0, 0, 0, 0.0825, -0.0825, 0, 0.088},
-    {0.333, 0, 0.316, 0, 0.384, 0, 0},
-    {0, -M_PI / 2, M_PI / 2, M_PI / 2, -M_PI / 2, M_PI / 2, M_PI / 2},
-    0.107,
-    {-2.8973, -1.7628, -2.8973, -3.0718, -2.8973, -0.0175, -2.8973},
-    {2.8973, 1.7628, 2.8973, -0.0698, 2.8973, 3.7525, 2.8973},
-    {"panda_joint1", "panda_joint2", "panda_joint3", "panda_joint4", "panda_joint5", "panda_joint6",
-     "panda_joint7"}};
+const SevenDof kPanda{"panda",
+                      "panda_link0",
+                      "panda_link8",
+                      Convention::modified,
+                      {0, 0, 0, 0.0825, -0.0825, 0, 0.088},
+                      {0.333, 0, 0.316, 0, 0.384, 0, 0},
+                      {0, -M_PI / 2, M_PI / 2, M_PI / 2, -M_PI / 2, M_PI / 2, M_PI / 2},
+                      0.107,
+                      {-2.8973, -1.7628, -2.8973, -3.0718, -2.8973, -0.0175, -2.8973},
+                      {2.8973, 1.7628, 2.8973, -0.0698, 2.8973, 3.7525, 2.8973},
+                      {"panda_joint1", "panda_joint2", "panda_joint3", "panda_joint4", "panda_joint5",
+                       "panda_joint6", "panda_joint7"}};
 
 // KUKA LBR iiwa 14 R820, standard DH (d7 = 0.126 m is the media flange); limits in degrees
 // from KUKA's datasheet.
 const SevenDof kIiwa14{
-    "iiwa14", "iiwa_link_0", "iiwa_link_ee", Convention::standard,
+    "iiwa14",
+    "iiwa_link_0",
+    "iiwa_link_ee",
+    Convention::standard,
     {0, 0, 0, 0, 0, 0, 0},
     {0.36, 0, 0.42, 0, 0.40, 0, 0.126},
     {-M_PI / 2, M_PI / 2, M_PI / 2, -M_PI / 2, -M_PI / 2, M_PI / 2, 0},
@@ -108,8 +108,7 @@ const SevenDof kIiwa14{
      "iiwa_joint_7"}};
 
 Robot load(const SevenDof& arm) {
-  return Robot::from_urdf_file(std::string(TAYLORIK_URDF_DIR) + "/" + arm.name + ".urdf", arm.base,
-                               arm.tip);
+  return Robot::from_urdf_file(std::string(TAYLORIK_URDF_DIR) + "/" + arm.name + ".urdf", arm.base, arm.tip);
 }
 
 // Uniform within the datasheet limits (not the URDF's: those are under test).
@@ -194,5 +193,7 @@ TEST(SevenDof, PandaFlangeAtZeroIsFrankas) {
   const Eigen::Matrix4d T = r.pose(Eigen::VectorXd::Zero(7));
   EXPECT_LT((T.topRightCorner<3, 1>() - Eigen::Vector3d(0.088, 0, 0.926)).cwiseAbs().maxCoeff(), 1e-15);
   EXPECT_LT((T.topLeftCorner<3, 3>() - Eigen::Vector3d(1, -1, -1).asDiagonal().toDenseMatrix())
-                .cwiseAbs().maxCoeff(), 1e-15);
+                .cwiseAbs()
+                .maxCoeff(),
+            1e-15);
 }

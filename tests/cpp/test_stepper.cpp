@@ -16,6 +16,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <kdl/jntarray.hpp>
 #include <limits>
 #include <memory>
 #include <new>
@@ -24,8 +25,6 @@
 #include <string>
 #include <type_traits>
 #include <vector>
-
-#include <kdl/jntarray.hpp>
 
 #include "taylorik/plan.hpp"
 #include "taylorik/stepper.hpp"
@@ -163,8 +162,8 @@ using taylorik::RowMatrix;
 using taylorik::Startup;
 using taylorik::Status;
 using taylorik::StepInput;
-using taylorik::Stepper;
 using taylorik::StepOutput;
+using taylorik::Stepper;
 
 namespace {
 
@@ -211,7 +210,8 @@ Samples astroid(const Robot& r, const Eigen::VectorXd& q0, double a, double sigm
   const Eigen::Matrix4d T0 = r.pose(q0);
   const Eigen::Vector3d start = T0.topRightCorner<3, 1>();
   const Eigen::Matrix<double, 3, 3, Eigen::RowMajor> R0 = T0.topLeftCorner<3, 3>();
-  Samples s{RowMatrix::Zero(N + 1, 3), RowMatrix::Zero(N + 1, 3), RowMatrix(N + 1, 9), RowMatrix::Zero(N + 1, 3)};
+  Samples s{RowMatrix::Zero(N + 1, 3), RowMatrix::Zero(N + 1, 3), RowMatrix(N + 1, 9),
+            RowMatrix::Zero(N + 1, 3)};
   for (Eigen::Index k = 0; k <= N; ++k) {
     const double tk = double(k) * sigma;
     const double phi = 2 * M_PI * std::pow(std::sin(M_PI * tk / (2 * T)), 2);
@@ -285,7 +285,8 @@ struct Trace {
 template <class Measure>
 Trace step_through(Stepper& s, const Samples& smp, bool rotation, Measure measure) {
   const Eigen::Index N = smp.rows() - 1;
-  Trace run{RowMatrix(N + 1, s.robot().dof()), RowMatrix(N + 1, s.options().task->rows()), RowMatrix(N + 1, 3)};
+  Trace run{RowMatrix(N + 1, s.robot().dof()), RowMatrix(N + 1, s.options().task->rows()),
+            RowMatrix(N + 1, 3)};
   StepInput in;
   StepOutput out = s.make_output();
   Eigen::VectorXd qk = s.q();
@@ -317,7 +318,9 @@ Trace step_through(Stepper& s, const Samples& smp, bool rotation, Measure measur
   return run;
 }
 
-Trace step_through(Stepper& s, const Samples& smp, bool rotation) { return step_through(s, smp, rotation, nullptr); }
+Trace step_through(Stepper& s, const Samples& smp, bool rotation) {
+  return step_through(s, smp, rotation, nullptr);
+}
 
 // First row where A and B differ in any bit (operator==), or −1.
 Eigen::Index first_difference(const RowMatrix& A, const RowMatrix& B) {
@@ -356,9 +359,9 @@ TEST_P(StepperRun, StepsGivePlansRowsBitForBit) {
   EXPECT_EQ(run.min_singular_value, batch.min_singular_value);
   EXPECT_EQ(run.min_singular_step, batch.min_singular_step);
   EXPECT_EQ(s.steps(), smp.rows() - 1);
-  std::printf("[ info     ] %s: %ld steps, max |e| %.3g, min singular value %.4g at step %ld\n", c.label.c_str(),
-              long(s.steps()), batch.error.rowwise().norm().maxCoeff(), batch.min_singular_value,
-              long(batch.min_singular_step));
+  std::printf("[ info     ] %s: %ld steps, max |e| %.3g, min singular value %.4g at step %ld\n",
+              c.label.c_str(), long(s.steps()), batch.error.rowwise().norm().maxCoeff(),
+              batch.min_singular_value, long(batch.min_singular_step));
 }
 
 TEST_P(StepperRun, ClosedLoopOnItsOwnQIsOpenLoop) {
@@ -434,9 +437,10 @@ TEST_P(StepperRun, ClosedLoopOnNoisyMeasurementsDiffersAndStaysBounded) {
   const double bound = 2 * (open_max + G * max_Jdelta);
   EXPECT_LE(closed_max, bound);
   EXPECT_GT(closed_max, open_max);  // the noise, not the scheme's truncation, dominates
-  std::printf("[ info     ] %s: open-loop max |e| %.3g, noisy closed loop %.3g <= bound %.3g (G = %.3g, "
-              "max |J delta| %.3g)\n",
-              c.label.c_str(), open_max, closed_max, bound, G, max_Jdelta);
+  std::printf(
+      "[ info     ] %s: open-loop max |e| %.3g, noisy closed loop %.3g <= bound %.3g (G = %.3g, "
+      "max |J delta| %.3g)\n",
+      c.label.c_str(), open_max, closed_max, bound, G, max_Jdelta);
 }
 
 TEST_P(StepperRun, ResetReproducesTheFirstRun) {
@@ -497,11 +501,13 @@ TEST_P(StepperRun, MinSingularValueIsThatOfTheTaskJacobianMet) {
   const double reported = s.min_singular_value();
   EXPECT_NEAR(reported, sigma_min(s.min_singular_step()), 1e-12)
       << "at the reported step " << s.min_singular_step();
-  EXPECT_NEAR(reported, lowest, 1e-12) << "lowest at step " << at << ", reported step " << s.min_singular_step();
-  std::printf("[ info     ] %s: reported min singular value %.6g at step %ld; SVD of the task Jacobian there "
-              "%.6g, lowest over the run %.6g at step %ld\n",
-              c.label.c_str(), reported, long(s.min_singular_step()), sigma_min(s.min_singular_step()), lowest,
-              long(at));
+  EXPECT_NEAR(reported, lowest, 1e-12)
+      << "lowest at step " << at << ", reported step " << s.min_singular_step();
+  std::printf(
+      "[ info     ] %s: reported min singular value %.6g at step %ld; SVD of the task Jacobian there "
+      "%.6g, lowest over the run %.6g at step %ld\n",
+      c.label.c_str(), reported, long(s.min_singular_step()), sigma_min(s.min_singular_step()), lowest,
+      long(at));
 }
 
 TEST_P(StepperRun, OnlyTheRk4StartupReadsNext) {
@@ -579,9 +585,10 @@ TEST(StepperSingularValue, FreeToolAxisAlongABaseAxisIsNotReportedSingular) {
   // for the diagnosis: the same J formed with a default Reference (R_d = I)
   o.task->evaluate(ws, Reference(), e.data(), v.data(), J.data());
   const double with_identity = Eigen::JacobiSVD<Eigen::MatrixXd>(J).singularValues().minCoeff();
-  std::printf("[ info     ] smallest singular value of PoseTask('x')'s Jacobian %.6g (%.6g with R_d = I); "
-              "Stepper reports %.6g, plan() %.6g\n",
-              truth, with_identity, s.min_singular_value(), res.min_singular_value);
+  std::printf(
+      "[ info     ] smallest singular value of PoseTask('x')'s Jacobian %.6g (%.6g with R_d = I); "
+      "Stepper reports %.6g, plan() %.6g\n",
+      truth, with_identity, s.min_singular_value(), res.min_singular_value);
 }
 
 // ---- failures ----
@@ -772,18 +779,18 @@ TEST(StepperAllocation, TheCounterSeesEveryKindOfAllocation) {
 
 INSTANTIATE_TEST_SUITE_P(
     Taylor, StepperAllocation,
-    ::testing::Values(AllocCase{"puma560_PositionTask_xyz", false, Startup::euler, false, Backend::onepass},
-                      AllocCase{"panda_PoseTask_full", true, Startup::euler, false, Backend::onepass},
-                      AllocCase{"puma560_PositionTask_xyz_rk4", false, Startup::rk4, false, Backend::onepass},
-                      AllocCase{"panda_PoseTask_full_rk4", true, Startup::rk4, false, Backend::onepass},
-                      AllocCase{"puma560_PositionTask_xyz_closed_loop", false, Startup::euler, true,
-                                Backend::onepass},
-                      AllocCase{"panda_PoseTask_full_closed_loop", true, Startup::euler, true, Backend::onepass},
-                      AllocCase{"puma560_PositionTask_xyz_kdl", false, Startup::euler, false, Backend::kdl},
-                      AllocCase{"panda_PoseTask_full_kdl", true, Startup::euler, false, Backend::kdl},
-                      // The puma560's smallest singular value on this path is 0.146 (at t = 5 s):
-                      // with singular_threshold = 0.1 the run carries on (0.146 > 0.1) but every
-                      // step with σ_min < 2·0.1 takes the exact-SVD branch.
-                      AllocCase{"puma560_PositionTask_xyz_near_threshold", false, Startup::euler, false,
-                                Backend::onepass, 0.1}),
+    ::testing::Values(
+        AllocCase{"puma560_PositionTask_xyz", false, Startup::euler, false, Backend::onepass},
+        AllocCase{"panda_PoseTask_full", true, Startup::euler, false, Backend::onepass},
+        AllocCase{"puma560_PositionTask_xyz_rk4", false, Startup::rk4, false, Backend::onepass},
+        AllocCase{"panda_PoseTask_full_rk4", true, Startup::rk4, false, Backend::onepass},
+        AllocCase{"puma560_PositionTask_xyz_closed_loop", false, Startup::euler, true, Backend::onepass},
+        AllocCase{"panda_PoseTask_full_closed_loop", true, Startup::euler, true, Backend::onepass},
+        AllocCase{"puma560_PositionTask_xyz_kdl", false, Startup::euler, false, Backend::kdl},
+        AllocCase{"panda_PoseTask_full_kdl", true, Startup::euler, false, Backend::kdl},
+        // The puma560's smallest singular value on this path is 0.146 (at t = 5 s):
+        // with singular_threshold = 0.1 the run carries on (0.146 > 0.1) but every
+        // step with σ_min < 2·0.1 takes the exact-SVD branch.
+        AllocCase{"puma560_PositionTask_xyz_near_threshold", false, Startup::euler, false, Backend::onepass,
+                  0.1}),
     [](const ::testing::TestParamInfo<AllocCase>& info) { return info.param.label; });

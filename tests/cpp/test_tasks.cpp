@@ -267,7 +267,8 @@ TEST_P(TaskConformance, ErrorIsZeroAtTheToolsOwnPose) {
     // v = −∂e/∂t is zero for a reference at rest
     EXPECT_EQ(r.v.cwiseAbs().maxCoeff(), 0.0);
   }
-  std::printf("[ info     ] %s: largest orientation error at the own pose %.3g\n", task_->name().c_str(), worst);
+  std::printf("[ info     ] %s: largest orientation error at the own pose %.3g\n", task_->name().c_str(),
+              worst);
 }
 
 TEST_P(TaskConformance, JacobianMatchesCentralDifferencesOfTheError) {
@@ -286,7 +287,8 @@ TEST_P(TaskConformance, JacobianMatchesCentralDifferencesOfTheError) {
     const double diff = (at.J - Jfd).cwiseAbs().maxCoeff();
     worst = std::max(worst, diff);
     EXPECT_LE(diff, kFdTol) << "at q = " << q.transpose() << "\ne = " << at.e.transpose() << "\nJ =\n"
-                            << at.J << "\ncentral differences =\n" << Jfd;
+                            << at.J << "\ncentral differences =\n"
+                            << Jfd;
   }
   std::printf("[ info     ] %s on %s: largest |J - FD| %.3g\n", task_->name().c_str(), GetParam().arm.name,
               worst);
@@ -362,7 +364,8 @@ TEST(PositionTaskUpdates, PositionOnlyAndFullUpdatesAgree) {
       const Reference ref = nearby_reference(*task, r, q, gen);
       const Eval lean = evaluate(*task, lean_ws, q, ref);  // update(q, false)
       full_ws.update(q.data(), true);
-      Eval full{Eigen::VectorXd(task->rows()), Eigen::VectorXd(task->rows()), Eigen::MatrixXd(task->rows(), r.dof())};
+      Eval full{Eigen::VectorXd(task->rows()), Eigen::VectorXd(task->rows()),
+                Eigen::MatrixXd(task->rows(), r.dof())};
       task->evaluate(full_ws, ref, full.e.data(), full.v.data(), full.J.data());
       EXPECT_LE((lean.e - full.e).cwiseAbs().maxCoeff(), 1e-15) << c.label();
       EXPECT_EQ(lean.v, full.v) << c.label();
@@ -404,7 +407,8 @@ TEST(TaskArguments, BadAxesAndFreeAxesAreRefusedNamingTheParameter) {
 
 TEST(TaskArguments, MoreRowsThanJointsIsRefusedByStepperAndPlan) {
   // PoseTask() has 6 rows; the planar arm has 5 joints.
-  const Robot r = Robot::from_urdf_file(std::string(TAYLORIK_URDF_DIR) + "/planar5.urdf", "base_link", "tool0");
+  const Robot r =
+      Robot::from_urdf_file(std::string(TAYLORIK_URDF_DIR) + "/planar5.urdf", "base_link", "tool0");
   ASSERT_EQ(r.dof(), 5);
   const Eigen::VectorXd q0 = Eigen::VectorXd::Constant(5, M_PI / 18);
   PlanOptions o;

@@ -19,8 +19,7 @@ const std::string kFeatures = std::string(TAYLORIK_TEST_DATA_DIR) + "/features.u
 Eigen::Isometry3d origin(double x, double y, double z, double r, double p, double yaw) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.translate(Eigen::Vector3d(x, y, z));
-  T.rotate(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
-           Eigen::AngleAxisd(p, Eigen::Vector3d::UnitY()) *
+  T.rotate(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(p, Eigen::Vector3d::UnitY()) *
            Eigen::AngleAxisd(r, Eigen::Vector3d::UnitX()));
   return T;
 }
@@ -37,13 +36,12 @@ Eigen::Isometry3d slide(const Eigen::Vector3d& axis, double q) {
 
 // features.urdf's world -> tool0, written out from the file by hand.
 Eigen::Matrix4d features_pose(const Eigen::VectorXd& q) {
-  const Eigen::Isometry3d T =
-      origin(0.5, -0.25, 0, 0, 0, 0.7) * origin(0.1, 0.2, 0.3, 0.1, -0.2, 0.3) *
-      origin(0, 0, 0.4, 0, 0.5, 0) * turn(Eigen::Vector3d::UnitZ(), q(0)) *
-      origin(0.3, 0, 0, 0.2, 0, 0.1) * turn(Eigen::Vector3d::UnitY(), q(1)) *
-      origin(0, 0.1, 0.2, 0, 0, 0) * slide(Eigen::Vector3d::UnitX(), q(2)) *
-      origin(0.2, 0, 0, -0.3, 0.4, 0.5) * turn(Eigen::Vector3d(0, 0.6, 0.8), q(3)) *
-      origin(0.05, 0, 0.1, 0, 0, 1.0);
+  const Eigen::Isometry3d T = origin(0.5, -0.25, 0, 0, 0, 0.7) * origin(0.1, 0.2, 0.3, 0.1, -0.2, 0.3) *
+                              origin(0, 0, 0.4, 0, 0.5, 0) * turn(Eigen::Vector3d::UnitZ(), q(0)) *
+                              origin(0.3, 0, 0, 0.2, 0, 0.1) * turn(Eigen::Vector3d::UnitY(), q(1)) *
+                              origin(0, 0.1, 0.2, 0, 0, 0) * slide(Eigen::Vector3d::UnitX(), q(2)) *
+                              origin(0.2, 0, 0, -0.3, 0.4, 0.5) * turn(Eigen::Vector3d(0, 0.6, 0.8), q(3)) *
+                              origin(0.05, 0, 0.1, 0, 0, 1.0);
   return T.matrix();
 }
 
@@ -99,17 +97,17 @@ TEST(Urdf, BadInputsThrowNamedErrors) {
   struct Case {
     const char *base, *tip, *message;
   };
-  for (const Case& c : {Case{"world", "nope", "tip link 'nope' is not in the URDF; its links are: base_link, camera, finger"},
-                        Case{"tool0", "l2", "is not below base link"},
-                        Case{"base_link", "camera", "no movable joint"},
-                        Case{"l4", "finger", "mimic"},
-                        Case{"world", "free_body", "floating"}}) {
+  for (const Case& c :
+       {Case{"world", "nope", "tip link 'nope' is not in the URDF; its links are: base_link, camera, finger"},
+        Case{"tool0", "l2", "is not below base link"}, Case{"base_link", "camera", "no movable joint"},
+        Case{"l4", "finger", "mimic"}, Case{"world", "free_body", "floating"}}) {
     const std::string what =
         message_of<taylorik::UrdfError>([&] { Robot::from_urdf_file(kFeatures, c.base, c.tip); });
     EXPECT_NE(what.find(c.message), std::string::npos) << c.base << " -> " << c.tip << ": " << what;
   }
-  EXPECT_NE(message_of<taylorik::UrdfError>([] { Robot::from_urdf_string("not xml at all <", "a", "b"); })
-                .find("urdfdom rejected the URDF"),
+  EXPECT_NE(message_of<taylorik::UrdfError>([] {
+              Robot::from_urdf_string("not xml at all <", "a", "b");
+            }).find("urdfdom rejected the URDF"),
             std::string::npos);
   EXPECT_THROW(Robot::from_urdf_string("<?xml version=\"1.0\"?><html/>", "a", "b"), taylorik::UrdfError);
   EXPECT_THROW(Robot(Robot::from_urdf_file(kFeatures, "world", "tool0")).pose(Eigen::VectorXd::Zero(3)),
@@ -142,8 +140,9 @@ TEST(Urdf, DeepNestingIsRefusedBeforeParsing) {
   for (int i = 0; i < 50000; ++i) deep += "<x>";
   for (int i = 0; i < 50000; ++i) deep += "</x>";
   deep += "</robot>";
-  EXPECT_NE(message_of<taylorik::UrdfError>([&] { Robot::from_urdf_string(deep, "a", "a"); })
-                .find("nests elements more than 1000 deep"),
+  EXPECT_NE(message_of<taylorik::UrdfError>([&] {
+              Robot::from_urdf_string(deep, "a", "a");
+            }).find("nests elements more than 1000 deep"),
             std::string::npos);
   // tags inside comments, CDATA and attribute values do not count
   std::string commented = links_and_joints({{"a", "b"}}, {"a", "b"});
@@ -157,13 +156,15 @@ TEST(Urdf, DeepNestingIsRefusedBeforeParsing) {
 TEST(Urdf, CycleAwayFromTheRootIsAnError) {
   // root -> a; b -> c -> b is a cycle that urdfdom's root search does not see
   const std::string xml = links_and_joints({{"root", "a"}, {"b", "c"}, {"c", "b"}}, {"root", "a", "b", "c"});
-  const std::string what = message_of<taylorik::UrdfError>([&] { Robot::from_urdf_string(xml, "root", "b"); });
+  const std::string what =
+      message_of<taylorik::UrdfError>([&] { Robot::from_urdf_string(xml, "root", "b"); });
   EXPECT_NE(what.find("cycle"), std::string::npos) << what;
 }
 
 TEST(Urdf, LinkWithTwoParentJointsIsAnError) {
   const std::string xml = links_and_joints({{"root", "a"}, {"root", "b"}, {"a", "b"}}, {"root", "a", "b"});
-  const std::string what = message_of<taylorik::UrdfError>([&] { Robot::from_urdf_string(xml, "root", "b"); });
+  const std::string what =
+      message_of<taylorik::UrdfError>([&] { Robot::from_urdf_string(xml, "root", "b"); });
   EXPECT_NE(what.find("link 'b' is the child of two joints"), std::string::npos) << what;
 }
 
@@ -177,13 +178,13 @@ TEST(Urdf, LongChainLoadsForKdlAndNamesTheLimitForOnePass) {
   const Robot r = Robot::from_urdf_string(links_and_joints(joints, links), "l0", "l70");
   EXPECT_EQ(r.dof(), 70);
   EXPECT_TRUE(r.pose(Eigen::VectorXd::Zero(70), taylorik::Backend::kdl).allFinite());
-  const std::string what =
-      message_of<taylorik::InvalidArgument>([&] { r.pose(Eigen::VectorXd::Zero(70)); });
+  const std::string what = message_of<taylorik::InvalidArgument>([&] { r.pose(Eigen::VectorXd::Zero(70)); });
   EXPECT_NE(what.find("use backend = 'kdl'"), std::string::npos) << what;
 }
 
 TEST(Urdf, VelocityLimitsAreRead) {
-  const Robot r = Robot::from_urdf_file(std::string(TAYLORIK_URDF_DIR) + "/puma560.urdf", "base_link", "tool0");
+  const Robot r =
+      Robot::from_urdf_file(std::string(TAYLORIK_URDF_DIR) + "/puma560.urdf", "base_link", "tool0");
   ASSERT_EQ(r.max_velocity().size(), 6);
   EXPECT_TRUE((r.max_velocity().array() > 0).all());
 }

@@ -8,8 +8,9 @@ Hardening classes after them: deeply nested XML, a cycle in the link graph
 away from the root and a link with two parent joints must each be a
 URDFError, loaded in a child process so that a crash or a runaway load is a
 failure, not the end of the run (TAYLORIK_FUZZ_EXAMPLES / 100 examples for the
-nesting, / 50 for each of the other two, at least 5); chains with joint axes at, near and around ±z must give the same
-kinematics from the one-pass evaluation as from KDL (TAYLORIK_FUZZ_EXAMPLES).
+nesting, / 50 for each of the other two, at least 5); chains with joint axes at,
+near and around ±z must give the same kinematics from the one-pass evaluation
+as from KDL (TAYLORIK_FUZZ_EXAMPLES).
 """
 
 import math
@@ -23,17 +24,51 @@ from hypothesis import strategies as st
 import taylorik as tk
 
 EXAMPLES = int(os.environ.get("TAYLORIK_FUZZ_EXAMPLES", "2500"))
-FUZZ = settings(max_examples=EXAMPLES, deadline=None, derandomize=False,
-                suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+FUZZ = settings(
+    max_examples=EXAMPLES,
+    deadline=None,
+    derandomize=False,
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much],
+)
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 SEEDS = [p.read_text() for p in sorted((ROOT / "urdf").glob("*.urdf"))]
 SEEDS.append((ROOT / "tests" / "data" / "features.urdf").read_text())
-LINKS = ["base_link", "tool0", "world", "link1", "link3", "l2", "l4", "finger", "camera",
-         "free_body", "", "nope", "link6"]
+LINKS = [
+    "base_link",
+    "tool0",
+    "world",
+    "link1",
+    "link3",
+    "l2",
+    "l4",
+    "finger",
+    "camera",
+    "free_body",
+    "",
+    "nope",
+    "link6",
+]
 NUMBERS = ["nan", "inf", "-inf", "1e308", "-1e308", "1e-320", "0", "-0", "abc", "1 2", "", "3.14.15"]
-TOKENS = ["<", ">", "/>", "</joint>", "<joint>", '"', "=", " type=\"floating\"", " type=\"planar\"",
-          "<mimic joint=\"j1\"/>", "<limit/>", "&amp;", "&bogus;", "\x00", "é", "<!--", "]]>"]
+TOKENS = [
+    "<",
+    ">",
+    "/>",
+    "</joint>",
+    "<joint>",
+    '"',
+    "=",
+    ' type="floating"',
+    ' type="planar"',
+    '<mimic joint="j1"/>',
+    "<limit/>",
+    "&amp;",
+    "&bogus;",
+    "\x00",
+    "é",
+    "<!--",
+    "]]>",
+]
 
 
 @st.composite
@@ -54,7 +89,7 @@ def mutated_urdf(draw):
             if k >= 0:
                 end = text.find('"', k + 1)
                 if end > k:
-                    text = text[:k + 1] + draw(st.sampled_from(NUMBERS)) + text[end:]
+                    text = text[: k + 1] + draw(st.sampled_from(NUMBERS)) + text[end:]
         else:
             text = text[:i] + draw(st.sampled_from(TOKENS)) + text[i:]
     return text
@@ -66,8 +101,12 @@ def _check_robot(robot, q):
 
 
 @FUZZ
-@given(text=mutated_urdf(), base=st.sampled_from(LINKS), tip=st.sampled_from(LINKS),
-       q=st.lists(st.floats(-10, 10), min_size=0, max_size=8))
+@given(
+    text=mutated_urdf(),
+    base=st.sampled_from(LINKS),
+    tip=st.sampled_from(LINKS),
+    q=st.lists(st.floats(-10, 10), min_size=0, max_size=8),
+)
 def test_mutated_urdf_raises_only_taylorik_errors(text, base, tip, q):
     try:
         robot = tk.Robot.from_urdf(text, base, tip)
@@ -89,8 +128,10 @@ def test_random_text_raises_only_taylorik_errors(text, base, tip):
 
 
 ROBOTS = {name: tk.load_robot(name) for name in ("planar5", "puma560", "ur5")}
-ODD_FLOATS = st.one_of(st.floats(allow_nan=True, allow_infinity=True),
-                       st.sampled_from([0.0, -0.0, -1.0, 1e-300, 1e300, 0.5, 0.2, 0.01, 2 / 3]))
+ODD_FLOATS = st.one_of(
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.sampled_from([0.0, -0.0, -1.0, 1e-300, 1e300, 0.5, 0.2, 0.01, 2 / 3]),
+)
 ANY_VALUE = st.one_of(ODD_FLOATS, st.integers(-5, 5), st.text(max_size=3), st.none(), st.booleans())
 
 
@@ -99,16 +140,20 @@ def plan_arguments(draw):
     name = draw(st.sampled_from(sorted(ROBOTS)))
     robot = ROBOTS[name]
     dof = draw(st.sampled_from([robot.dof, robot.dof, robot.dof - 1, robot.dof + 1, 0]))
-    q0 = draw(st.one_of(
-        st.lists(st.floats(-4, 4), min_size=dof, max_size=dof),
-        st.lists(ODD_FLOATS, min_size=dof, max_size=dof),
-        ANY_VALUE))
+    q0 = draw(
+        st.one_of(
+            st.lists(st.floats(-4, 4), min_size=dof, max_size=dof),
+            st.lists(ODD_FLOATS, min_size=dof, max_size=dof),
+            ANY_VALUE,
+        )
+    )
     sigma = draw(st.one_of(st.sampled_from([0.1, 0.05, 0.02, 0.01]), ANY_VALUE))
     h = draw(st.one_of(st.floats(-0.5, 2.5), ANY_VALUE))
     kw = dict(scheme=draw(st.sampled_from(["taylor", "euler", "rk4", 3, None])))
     if draw(st.booleans()):
-        kw["axes"] = draw(st.one_of(st.sampled_from(["xy", "xyz", "z", "xx", "", "q", (0, 5), [1]]),
-                                    st.text(max_size=4)))
+        kw["axes"] = draw(
+            st.one_of(st.sampled_from(["xy", "xyz", "z", "xx", "", "q", (0, 5), [1]]), st.text(max_size=4))
+        )
     if draw(st.booleans()):
         kw["duration"] = draw(st.one_of(st.floats(0.01, 20), ANY_VALUE))
     if draw(st.booleans()):
@@ -145,8 +190,15 @@ def test_random_plan_arguments_raise_only_taylorik_errors(args):
 
 
 @FUZZ
-@given(rows=st.integers(0, 40), cols=st.integers(0, 4), axes=st.sampled_from(["x", "xy", "xyz"]),
-       fill=ODD_FLOATS, sigma=ODD_FLOATS, h=st.floats(-1, 1), vshape=st.booleans())
+@given(
+    rows=st.integers(0, 40),
+    cols=st.integers(0, 4),
+    axes=st.sampled_from(["x", "xy", "xyz"]),
+    fill=ODD_FLOATS,
+    sigma=ODD_FLOATS,
+    h=st.floats(-1, 1),
+    vshape=st.booleans(),
+)
 def test_random_sample_arrays_raise_only_taylorik_errors(rows, cols, axes, fill, sigma, h, vshape):
     robot = ROBOTS["puma560"]
     desired = np.full((rows, cols), fill) + np.resize(robot.position(np.zeros(6)), cols)
@@ -168,7 +220,10 @@ ARM_LINKS = ["base", "l1", "l2", "tip"]
 
 def _arm_elements():
     return [
-        '<link name="base"/>', '<link name="l1"/>', '<link name="l2"/>', '<link name="tip"/>',
+        '<link name="base"/>',
+        '<link name="l1"/>',
+        '<link name="l2"/>',
+        '<link name="tip"/>',
         '<joint name="j1" type="revolute"><parent link="base"/><child link="l1"/>'
         '<origin xyz="0 0 0.3" rpy="0 0 0"/><axis xyz="0 0 1"/>'
         '<limit lower="-2" upper="2" effort="1" velocity="1"/></joint>',
@@ -207,8 +262,13 @@ def _load_in_subprocess(text, base, tip, timeout=120):
     import sys
 
     try:
-        proc = subprocess.run([sys.executable, "-c", _LOAD_CHILD], capture_output=True, text=True,
-                              input=json.dumps({"text": text, "base": base, "tip": tip}), timeout=timeout)
+        proc = subprocess.run(
+            [sys.executable, "-c", _LOAD_CHILD],
+            capture_output=True,
+            text=True,
+            input=json.dumps({"text": text, "base": base, "tip": tip}),
+            timeout=timeout,
+        )
     except subprocess.TimeoutExpired:
         return None, "", f"no answer within {timeout} s"
     return proc.returncode, proc.stdout.strip(), proc.stderr[-2000:]
@@ -218,7 +278,9 @@ def _assert_urdf_error_in_subprocess(text, base, tip, what):
     code, out, err = _load_in_subprocess(text, base, tip)
     # A negative code is the signal that killed the child (-11: SIGSEGV).
     assert code == 0, f"{what}: the loading process died (code {code}): {err}\n{text[:3000]}"
-    assert out == "URDFError", f"{what}: expected URDFError, got {out!r} (base {base!r}, tip {tip!r})\n{text[:3000]}"
+    assert out == "URDFError", (
+        f"{what}: expected URDFError, got {out!r} (base {base!r}, tip {tip!r})\n{text[:3000]}"
+    )
 
 
 @st.composite
@@ -272,8 +334,10 @@ def cyclic_urdf(draw):
     parts = _arm_elements() + [f'<link name="{n}"/>' for n in names]
     limit = '<limit lower="-1" upper="1" effort="1" velocity="1"/>'
     for i, name in enumerate(names):  # c_i -> c_{i+1}, the last back to c_0 (size 1: a self-loop)
-        parts.append(f'<joint name="cyc{i}" type="{kind}"><parent link="{name}"/>'
-                     f'<child link="{names[(i + 1) % size]}"/><axis xyz="0 0 1"/>{limit}</joint>')
+        parts.append(
+            f'<joint name="cyc{i}" type="{kind}"><parent link="{name}"/>'
+            f'<child link="{names[(i + 1) % size]}"/><axis xyz="0 0 1"/>{limit}</joint>'
+        )
     parts = draw(st.permutations(parts))
     base = draw(st.sampled_from(ARM_LINKS + names))
     tip = draw(st.sampled_from(ARM_LINKS + names))
@@ -295,11 +359,15 @@ def two_parent_urdf(draw):
     child = draw(st.sampled_from(ARM_LINKS[1:]))
     parent = draw(st.sampled_from(ARM_LINKS + ["extra"]))
     kind = draw(st.sampled_from(["fixed", "revolute", "continuous", "prismatic"]))
-    parts = _arm_elements() + ['<link name="extra"/>', '<joint name="to_extra" type="fixed">'
-                               '<parent link="base"/><child link="extra"/></joint>']  # one root only
-    parts.append(f'<joint name="second" type="{kind}"><parent link="{parent}"/><child link="{child}"/>'
-                 '<origin xyz="0.1 0.2 0.3"/><axis xyz="1 0 0"/>'
-                 '<limit lower="-1" upper="1" effort="1" velocity="1"/></joint>')
+    parts = _arm_elements() + [
+        '<link name="extra"/>',
+        '<joint name="to_extra" type="fixed"><parent link="base"/><child link="extra"/></joint>',
+    ]  # one root only
+    parts.append(
+        f'<joint name="second" type="{kind}"><parent link="{parent}"/><child link="{child}"/>'
+        '<origin xyz="0.1 0.2 0.3"/><axis xyz="1 0 0"/>'
+        '<limit lower="-1" upper="1" effort="1" velocity="1"/></joint>'
+    )
     parts = draw(st.permutations(parts))
     base = draw(st.sampled_from(ARM_LINKS + ["extra"]))
     tip = draw(st.sampled_from(ARM_LINKS + ["extra"]))
@@ -313,18 +381,29 @@ def test_link_with_two_parent_joints_raises_urdf_error(case):
     _assert_urdf_error_in_subprocess(text, base, tip, "a link with two parent joints")
 
 
-NEAR_PI = st.builds(lambda sign, exp, u: sign * (math.pi - u * 10.0 ** -exp),
-                    st.sampled_from([1.0, -1.0]), st.integers(1, 16), st.floats(-1, 1))
-NEAR_ZERO = st.builds(lambda exp, u: u * 10.0 ** -exp, st.integers(1, 16), st.floats(-1, 1))
-ANGLE = st.one_of(NEAR_PI, NEAR_ZERO, st.sampled_from([0.0, math.pi, -math.pi, math.pi / 2, -math.pi / 2,
-                                                      3.14158, 3.14159, 3.1416, 3.1415, 3.14, 3.141]),
-                  st.floats(-math.pi, math.pi))
+NEAR_PI = st.builds(
+    lambda sign, exp, u: sign * (math.pi - u * 10.0**-exp),
+    st.sampled_from([1.0, -1.0]),
+    st.integers(1, 16),
+    st.floats(-1, 1),
+)
+NEAR_ZERO = st.builds(lambda exp, u: u * 10.0**-exp, st.integers(1, 16), st.floats(-1, 1))
+ANGLE = st.one_of(
+    NEAR_PI,
+    NEAR_ZERO,
+    st.sampled_from(
+        [0.0, math.pi, -math.pi, math.pi / 2, -math.pi / 2, 3.14158, 3.14159, 3.1416, 3.1415, 3.14, 3.141]
+    ),
+    st.floats(-math.pi, math.pi),
+)
 TINY = st.one_of(st.just(0.0), NEAR_ZERO)
 AXIS = st.one_of(
-    st.builds(lambda a, b, s: (a, b, s), TINY, TINY, st.sampled_from([1.0, -1.0])),   # near ±z
+    st.builds(lambda a, b, s: (a, b, s), TINY, TINY, st.sampled_from([1.0, -1.0])),  # near ±z
     st.sampled_from([(1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (-1.0, 0.0, 0.0), (0.0, -1.0, 0.0)]),
     st.tuples(st.floats(-1, 1), st.floats(-1, 1), st.floats(-1, 1)).filter(
-        lambda v: 0.1 < math.sqrt(v[0] ** 2 + v[1] ** 2 + v[2] ** 2)))
+        lambda v: 0.1 < math.sqrt(v[0] ** 2 + v[1] ** 2 + v[2] ** 2)
+    ),
+)
 OFFSET = st.tuples(*[st.floats(-0.5, 0.5)] * 3)
 
 
@@ -348,9 +427,15 @@ def near_z_chain(draw):
             f'<joint name="j{i}" type="{kind}"><parent link="l{i}"/><child link="l{i + 1}"/>'
             f'<origin xyz="{" ".join(map(f, xyz))}" rpy="{" ".join(map(f, rpy))}"/>'
             f'<axis xyz="{" ".join(map(f, axis))}"/>'
-            '<limit lower="-3.2" upper="3.2" effort="1" velocity="1"/></joint>')
-    qs = draw(st.lists(st.lists(st.one_of(st.floats(-2 * math.pi, 2 * math.pi), NEAR_PI),
-                                min_size=n, max_size=n), min_size=1, max_size=4))
+            '<limit lower="-3.2" upper="3.2" effort="1" velocity="1"/></joint>'
+        )
+    qs = draw(
+        st.lists(
+            st.lists(st.one_of(st.floats(-2 * math.pi, 2 * math.pi), NEAR_PI), min_size=n, max_size=n),
+            min_size=1,
+            max_size=4,
+        )
+    )
     # a prismatic joint moves at most |q| ≤ 2π m
     size += sum(2 * math.pi for k in kinds if k == "prismatic")
     return '<robot name="near_z">' + "".join(parts) + "</robot>", f"l{n + 1}", n, size, qs
@@ -360,7 +445,7 @@ def near_z_chain(draw):
 @given(case=near_z_chain())
 def test_axes_near_z_onepass_equals_kdl(case):
     text, tip, n, size, qs = case
-    robot = tk.Robot.from_urdf(text, "l0", tip)   # a valid chain: it must load
+    robot = tk.Robot.from_urdf(text, "l0", tip)  # a valid chain: it must load
     # Rounding only: a few ulps per joint of the unit entries and of the size (m).
     tol = 1e-15 * (1 + size) * n
     for q in qs:

@@ -23,6 +23,7 @@ def run(capsys, *args):
 def no_planning(monkeypatch):
     def refuse(*a, **k):
         raise AssertionError("plan() was called")
+
     monkeypatch.setattr(cli, "plan", refuse)
 
 
@@ -34,7 +35,7 @@ def test_the_defaults_work_on_real_arms(capsys, tmp_path, robot):
     res = tk.Result.load(tmp_path / "result.npz")
     assert res.max_error < 1e-6 and res.limit_violations == {} and res.velocity_violations == {}
     # the default tricuspid is a twentieth of the reach bound: 0.066 m (Panda), 0.051 m (PUMA560)
-    x = res.desired[:, 0]   # the tricuspid spans 4.5 a in x (from −1.5 a to 3 a); sampled at 10 ms
+    x = res.desired[:, 0]  # the tricuspid spans 4.5 a in x (from −1.5 a to 3 a); sampled at 10 ms
     assert x.max() - x.min() == pytest.approx(4.5 * cli._reach(tk.load_robot(robot)) / 20, rel=1e-3)
 
 
@@ -44,18 +45,31 @@ def test_urdf_arm_gets_a_start_inside_its_limits(capsys, tmp_path):
     q0 = cli.default_q0(robot)
     assert np.all((q0 > robot.lower) & (q0 < robot.upper))
     assert np.linalg.norm(robot.position(q0)) <= 0.6 * cli._reach(robot)
-    np.testing.assert_array_equal(q0, cli.default_q0(robot))   # seeded: the same every time
-    code, out, err = run(capsys, "--urdf", robot.source, "--base", "base_link", "--tip", "tool0",
-                         "--out", tmp_path)
+    np.testing.assert_array_equal(q0, cli.default_q0(robot))  # seeded: the same every time
+    code, out, err = run(
+        capsys, "--urdf", robot.source, "--base", "base_link", "--tip", "tool0", "--out", tmp_path
+    )
     assert code == 0, err
 
 
 def test_q0_with_a_leading_minus(capsys, tmp_path):
-    args = cli.build_parser().parse_args(cli._numbers_after_options(
-        ["plan", "--q0", "-0.1,0.2,-0.3", "--start", "-1,0,0", "--end=-2,0,0"]))
+    args = cli.build_parser().parse_args(
+        cli._numbers_after_options(["plan", "--q0", "-0.1,0.2,-0.3", "--start", "-1,0,0", "--end=-2,0,0"])
+    )
     assert args.q0 == [-0.1, 0.2, -0.3] and args.start == [-1, 0, 0] and args.end == [-2, 0, 0]
-    code, out, err = run(capsys, "--robot", "puma560", "--q0", "-0.1,0.1,0.1,0,-0.2,0", "--path", "astroid",
-                         "--duration", "2", "--out", tmp_path)
+    code, out, err = run(
+        capsys,
+        "--robot",
+        "puma560",
+        "--q0",
+        "-0.1,0.1,0.1,0,-0.2,0",
+        "--path",
+        "astroid",
+        "--duration",
+        "2",
+        "--out",
+        tmp_path,
+    )
     assert code == 0, err
     np.testing.assert_array_equal(tk.Result.load(tmp_path / "result.npz").q[0], [-0.1, 0.1, 0.1, 0, -0.2, 0])
 
@@ -75,13 +89,14 @@ def test_unwritable_out_fails_before_planning(capsys, tmp_path, monkeypatch):
     code, out, err = run(capsys, "--robot", "puma560", "--out", a_file)
     assert code == 1 and "exists and is not a folder" in err and "Traceback" not in err
     assert a_file.read_text() == "keep me"
-    code, out, err = run(capsys, "--robot", "puma560", "--out", a_file / "below")   # under a file
+    code, out, err = run(capsys, "--robot", "puma560", "--out", a_file / "below")  # under a file
     assert code == 1 and "Not a directory" in err
 
 
 def test_a_failed_plan_leaves_no_empty_output_folder(capsys, tmp_path):
-    code, out, err = run(capsys, "--robot", "puma560", "--path", "tricuspid", "--size", "0.2",
-                         "--out", tmp_path / "o")
+    code, out, err = run(
+        capsys, "--robot", "puma560", "--path", "tricuspid", "--size", "0.2", "--out", tmp_path / "o"
+    )
     assert code == 2 and "diverged" in err and "Likely causes:" in err and "reach bound" in err
     assert not (tmp_path / "o").exists()
 
@@ -92,10 +107,27 @@ def test_a_path_file_with_orientations_and_a_pose_task(capsys, tmp_path):
     t = np.linspace(0, 4, 9)
     quat = np.column_stack([np.zeros((9, 2)), np.sin(0.05 * t), np.cos(0.05 * t)])  # about z
     pts = tip + np.outer(np.sin(np.pi * t / 8), [0.05, 0.02, -0.03])
-    np.savetxt(tmp_path / "wp.csv", np.column_stack([t, pts, quat]), delimiter=",", fmt="%.17g",
-               header="t,x,y,z,qx,qy,qz,qw", comments="")
-    code, out, err = run(capsys, "--robot", "panda", "--path-file", tmp_path / "wp.csv", "--task", "pose",
-                         "--startup", "rk4", "--out", tmp_path / "o")
+    np.savetxt(
+        tmp_path / "wp.csv",
+        np.column_stack([t, pts, quat]),
+        delimiter=",",
+        fmt="%.17g",
+        header="t,x,y,z,qx,qy,qz,qw",
+        comments="",
+    )
+    code, out, err = run(
+        capsys,
+        "--robot",
+        "panda",
+        "--path-file",
+        tmp_path / "wp.csv",
+        "--task",
+        "pose",
+        "--startup",
+        "rk4",
+        "--out",
+        tmp_path / "o",
+    )
     assert code == 0, err
     res = tk.Result.load(tmp_path / "o" / "result.npz")
     assert res.task == "PoseTask()" and res.max_orientation_error < 1e-8 and res.max_error < 1e-6
@@ -113,8 +145,18 @@ def test_a_line_between_two_points(capsys, tmp_path):
     panda = tk.load_robot("panda")
     start = panda.position(tk.experiments.PANDA_Q0)
     end = start + [0.1, -0.05, -0.1]
-    code, out, err = run(capsys, "--robot", "panda", "--path", "line", "--end", ",".join(repr(float(v)) for v in end),
-                         "--no-anchor", "--out", tmp_path)
+    code, out, err = run(
+        capsys,
+        "--robot",
+        "panda",
+        "--path",
+        "line",
+        "--end",
+        ",".join(repr(float(v)) for v in end),
+        "--no-anchor",
+        "--out",
+        tmp_path,
+    )
     assert code == 0, err
     res = tk.Result.load(tmp_path / "result.npz")
     np.testing.assert_allclose(res.desired[-1], end, atol=1e-15)
@@ -128,8 +170,9 @@ def test_axes_that_drop_the_paths_motion_are_refused(capsys, tmp_path):
 
 
 def test_animate_writes_a_gif(capsys, tmp_path):
-    code, out, err = run(capsys, "--robot", "planar5", "--duration", "2", "--animate", "--frames", "8",
-                         "--out", tmp_path)
+    code, out, err = run(
+        capsys, "--robot", "planar5", "--duration", "2", "--animate", "--frames", "8", "--out", tmp_path
+    )
     assert code == 0, err
     assert (tmp_path / "motion.gif").read_bytes()[:6] == b"GIF89a"
     assert sorted(os.listdir(tmp_path)) == sorted(OUTPUTS + ["motion.gif"])
@@ -137,6 +180,6 @@ def test_animate_writes_a_gif(capsys, tmp_path):
 
 def test_animate_without_pillow_says_so_before_planning(capsys, tmp_path, monkeypatch):
     no_planning(monkeypatch)
-    monkeypatch.setitem(sys.modules, "PIL", None)   # import PIL raises ImportError
+    monkeypatch.setitem(sys.modules, "PIL", None)  # import PIL raises ImportError
     code, out, err = run(capsys, "--robot", "planar5", "--animate", "--out", tmp_path / "o")
     assert code == 2 and "--animate needs Pillow" in err

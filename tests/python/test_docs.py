@@ -4,7 +4,7 @@ import pathlib
 import re
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-MISSING_DESIGN_NOTE = "DESIGN" + ".md"   # split, so this file does not cite it itself
+MISSING_DESIGN_NOTE = "DESIGN" + ".md"  # split, so this file does not cite it itself
 
 
 def product_files():

@@ -15,11 +15,14 @@ def urdf(body: str) -> str:
     return f'<?xml version="1.0"?><robot name="t">{body}</robot>'
 
 
-ONE_JOINT = ('<link name="a"/><link name="b"/><joint name="j" type="{type}"><parent link="a"/>'
-             '<child link="b"/><axis xyz="0 0 1"/>{extra}</joint>')
+ONE_JOINT = (
+    '<link name="a"/><link name="b"/><joint name="j" type="{type}"><parent link="a"/>'
+    '<child link="b"/><axis xyz="0 0 1"/>{extra}</joint>'
+)
 
 
 # ---- URDF ------------------------------------------------------------------
+
 
 def test_missing_file_is_file_not_found_with_the_path(tmp_path):
     missing = tmp_path / "nope.urdf"
@@ -30,12 +33,15 @@ def test_missing_file_is_file_not_found_with_the_path(tmp_path):
         tk.Robot.from_urdf(tmp_path, "a", "b")
 
 
-@pytest.mark.parametrize("text, match", [
-    ("<robot", "urdfdom rejected"),                                         # not XML
-    ("<html><body/></html>", "urdfdom rejected"),                         # XML, not a URDF
-    (urdf('<link name="a"/><link name="a"/>'), "urdfdom rejected"),       # duplicate link
-    (urdf(ONE_JOINT.format(type="revolute", extra="")), "limits"),         # urdfdom's own reason
-])
+@pytest.mark.parametrize(
+    "text, match",
+    [
+        ("<robot", "urdfdom rejected"),  # not XML
+        ("<html><body/></html>", "urdfdom rejected"),  # XML, not a URDF
+        (urdf('<link name="a"/><link name="a"/>'), "urdfdom rejected"),  # duplicate link
+        (urdf(ONE_JOINT.format(type="revolute", extra="")), "limits"),  # urdfdom's own reason
+    ],
+)
 def test_unreadable_urdf_passes_urdfdoms_message_on(text, match):
     with pytest.raises(tk.URDFError, match=match):
         tk.Robot.from_urdf(text, "a", "b")
@@ -49,20 +55,25 @@ def test_not_xml_file(tmp_path):
 
 
 def test_unknown_links_list_what_exists(features_urdf):
-    with pytest.raises(tk.URDFError, match=r"base link 'bse' is not in the URDF; its links are: base_link, camera"):
+    with pytest.raises(
+        tk.URDFError, match=r"base link 'bse' is not in the URDF; its links are: base_link, camera"
+    ):
         tk.Robot.from_urdf(features_urdf, "bse", "tool0")
     with pytest.raises(tk.URDFError, match="tip link 'tool9'"):
         tk.Robot.from_urdf(features_urdf, "world", "tool9")
 
 
-@pytest.mark.parametrize("base, tip, match", [
-    ("tool0", "world", "not below base"),
-    ("l2", "l1", "not below base"),
-    ("base_link", "camera", "no movable joint"),
-    ("l4", "l4", "no movable joint"),
-    ("world", "finger", "mimic"),
-    ("world", "free_body", "floating joints are not supported"),
-])
+@pytest.mark.parametrize(
+    "base, tip, match",
+    [
+        ("tool0", "world", "not below base"),
+        ("l2", "l1", "not below base"),
+        ("base_link", "camera", "no movable joint"),
+        ("l4", "l4", "no movable joint"),
+        ("world", "finger", "mimic"),
+        ("world", "free_body", "floating joints are not supported"),
+    ],
+)
 def test_unusable_chains(features_urdf, base, tip, match):
     with pytest.raises(tk.URDFError, match=match):
         tk.Robot.from_urdf(features_urdf, base, tip)
@@ -78,7 +89,7 @@ def test_root_inertia_and_warnings_load_quietly(features_urdf, capfd):
     robot = tk.Robot.from_urdf(features_urdf, "world", "tool0")
     with pytest.raises(tk.URDFError):
         tk.Robot.from_urdf("<robot", "a", "b")
-    out, err = capfd.readouterr()   # file-descriptor level: C++ output would show here
+    out, err = capfd.readouterr()  # file-descriptor level: C++ output would show here
     assert robot.dof == 4 and out == "" and err == ""
 
 
@@ -93,15 +104,19 @@ def test_urdf_argument_types():
 
 # ---- configurations -----------------------------------------------------------
 
-@pytest.mark.parametrize("q, match", [
-    (np.zeros(4), r"q has shape \(4,\); expected \(5,\).*dof = 5"),
-    (np.zeros((5, 1)), r"q has shape \(5, 1\)"),
-    ([0, 0, np.nan, 0, 0], r"q\[2\] is nan"),
-    ([0, 0, 0, np.inf, 0], r"q\[3\] is inf"),
-    (["a", 0, 0, 0, 0], "q must be a sequence of 5 numbers"),
-    (np.zeros(5, dtype=complex), "not complex"),
-    (None, r"q has shape \(\)"),
-])
+
+@pytest.mark.parametrize(
+    "q, match",
+    [
+        (np.zeros(4), r"q has shape \(4,\); expected \(5,\).*dof = 5"),
+        (np.zeros((5, 1)), r"q has shape \(5, 1\)"),
+        ([0, 0, np.nan, 0, 0], r"q\[2\] is nan"),
+        ([0, 0, 0, np.inf, 0], r"q\[3\] is inf"),
+        (["a", 0, 0, 0, 0], "q must be a sequence of 5 numbers"),
+        (np.zeros(5, dtype=complex), "not complex"),
+        (None, r"q has shape \(\)"),
+    ],
+)
 def test_bad_configurations(planar5, q, match):
     with pytest.raises(tk.InvalidInputError, match=match):
         planar5.pose(q)
@@ -113,36 +128,40 @@ def test_lists_and_ints_are_fine(planar5):
 
 # ---- plan arguments -------------------------------------------------------------
 
+
 def bad_plan(planar5, **kw):
     args = dict(robot=planar5, path=tk.paths.tricuspid(0.5), q0=Q0, sigma=0.01, h=0.15)
     args.update(kw)
     return tk.plan(**args)
 
 
-@pytest.mark.parametrize("kw, match", [
-    (dict(sigma=0), "sigma = 0 s: must be > 0"),
-    (dict(sigma=-0.1), "sigma = -0.1 s: must be > 0"),
-    (dict(sigma=np.nan), "sigma = nan s: must be finite"),
-    (dict(sigma=np.inf), "sigma = inf s: must be finite"),
-    (dict(sigma="0.01"), "sigma must be a real number"),
-    (dict(sigma=1.0, duration=3.0), "gives 3 steps; formula 'taylor' needs at least 5"),
-    (dict(sigma=1e-15), r"would need about .* GiB, more than this machine's"),
-    (dict(h=0.7), r"h = 0.7: formula 'taylor' converges only for 0 < h < 0.666667"),
-    (dict(h=0.0), "converges only for 0 < h"),
-    (dict(h=2.5, scheme="euler"), "formula 'euler' converges only for 0 < h < 2"),
-    (dict(h=np.nan), "h = nan : must be finite"),
-    (dict(scheme="rk4"), "formula 'rk4' is unknown; the built-in ones are 'euler', 'taylor'"),
-    (dict(scheme=3), "scheme must be"),
-    (dict(q0=np.zeros(6)), r"q0 has shape \(6,\); expected \(5,\)"),
-    (dict(axes="xq"), "axes entry 'q' is not one of"),
-    (dict(axes="xx"), "distinct"),
-    (dict(axes=""), "distinct"),
-    (dict(duration=-1.0), "duration = -1.0 s: must be > 0"),
-    (dict(damping=-0.1), "damping = -0.1 m: must be finite and >= 0"),
-    (dict(singular_threshold=np.nan), "singular_threshold = nan"),
-    (dict(robot="planar5"), "robot must be a taylorik.Robot"),
-    (dict(path=lambda t: t), "path must be a taylorik.paths.Path"),
-])
+@pytest.mark.parametrize(
+    "kw, match",
+    [
+        (dict(sigma=0), "sigma = 0 s: must be > 0"),
+        (dict(sigma=-0.1), "sigma = -0.1 s: must be > 0"),
+        (dict(sigma=np.nan), "sigma = nan s: must be finite"),
+        (dict(sigma=np.inf), "sigma = inf s: must be finite"),
+        (dict(sigma="0.01"), "sigma must be a real number"),
+        (dict(sigma=1.0, duration=3.0), "gives 3 steps; formula 'taylor' needs at least 5"),
+        (dict(sigma=1e-15), r"would need about .* GiB, more than this machine's"),
+        (dict(h=0.7), r"h = 0.7: formula 'taylor' converges only for 0 < h < 0.666667"),
+        (dict(h=0.0), "converges only for 0 < h"),
+        (dict(h=2.5, scheme="euler"), "formula 'euler' converges only for 0 < h < 2"),
+        (dict(h=np.nan), "h = nan : must be finite"),
+        (dict(scheme="rk4"), "formula 'rk4' is unknown; the built-in ones are 'euler', 'taylor'"),
+        (dict(scheme=3), "scheme must be"),
+        (dict(q0=np.zeros(6)), r"q0 has shape \(6,\); expected \(5,\)"),
+        (dict(axes="xq"), "axes entry 'q' is not one of"),
+        (dict(axes="xx"), "distinct"),
+        (dict(axes=""), "distinct"),
+        (dict(duration=-1.0), "duration = -1.0 s: must be > 0"),
+        (dict(damping=-0.1), "damping = -0.1 m: must be finite and >= 0"),
+        (dict(singular_threshold=np.nan), "singular_threshold = nan"),
+        (dict(robot="planar5"), "robot must be a taylorik.Robot"),
+        (dict(path=lambda t: t), "path must be a taylorik.paths.Path"),
+    ],
+)
 def test_bad_plan_arguments(planar5, kw, match):
     with pytest.raises(tk.InvalidInputError, match=match):
         bad_plan(planar5, **kw)
@@ -166,15 +185,18 @@ def test_bad_path_values(planar5):
         tk.paths.astroid(-1)
 
 
-@pytest.mark.parametrize("desired, velocity, axes, match", [
-    (np.zeros((100, 2)), np.zeros((99, 2)), "xy", r"velocity has shape \(99, 2\); expected \(100, 2\)"),
-    (np.zeros((100, 3)), np.zeros((100, 3)), "xy", r"desired has shape \(100, 3\); expected \(N\+1, 2\)"),
-    (np.zeros(100), np.zeros(100), "x", r"desired has shape \(100,\)"),
-    (np.zeros((3, 2)), np.zeros((3, 2)), "xy", "needs at least 6"),
-    (np.full((10, 2), np.inf), np.zeros((10, 2)), "xy", "desired row 0"),
-    (np.zeros((10, 2)), [[0, 0]] * 9 + [[0, np.nan]], "xy", "velocity row 9"),
-    ([["a", "b"]] * 10, np.zeros((10, 2)), "xy", "desired must be an array of numbers"),
-])
+@pytest.mark.parametrize(
+    "desired, velocity, axes, match",
+    [
+        (np.zeros((100, 2)), np.zeros((99, 2)), "xy", r"velocity has shape \(99, 2\); expected \(100, 2\)"),
+        (np.zeros((100, 3)), np.zeros((100, 3)), "xy", r"desired has shape \(100, 3\); expected \(N\+1, 2\)"),
+        (np.zeros(100), np.zeros(100), "x", r"desired has shape \(100,\)"),
+        (np.zeros((3, 2)), np.zeros((3, 2)), "xy", "needs at least 6"),
+        (np.full((10, 2), np.inf), np.zeros((10, 2)), "xy", "desired row 0"),
+        (np.zeros((10, 2)), [[0, 0]] * 9 + [[0, np.nan]], "xy", "velocity row 9"),
+        ([["a", "b"]] * 10, np.zeros((10, 2)), "xy", "desired must be an array of numbers"),
+    ],
+)
 def test_bad_sample_arrays(planar5, desired, velocity, axes, match):
     with pytest.raises(tk.InvalidInputError, match=match):
         tk.plan_samples(planar5, desired, velocity, Q0, sigma=0.01, h=0.15, axes=axes)
@@ -183,9 +205,12 @@ def test_bad_sample_arrays(planar5, desired, velocity, axes, match):
 def test_core_checks_arrays_too(planar5):
     # the native layer checks the samples itself, for C++ users and direct calls
     from taylorik import _core
+
     o = _core.PlanOptions()
     o.sigma, o.h, o.task = 0.01, 0.15, tk.PositionTask("xy")
-    with pytest.raises(tk.InvalidInputError, match=r"desired has 3 columns but task PositionTask\('xy'\) has 2"):
+    with pytest.raises(
+        tk.InvalidInputError, match=r"desired has 3 columns but task PositionTask\('xy'\) has 2"
+    ):
         _core.plan(planar5._core, np.zeros((10, 3)), np.zeros((10, 3)), None, None, Q0, o)
     with pytest.raises(tk.InvalidInputError, match="velocity row 2 has a non-finite"):
         v = np.zeros((10, 2))
@@ -197,6 +222,7 @@ def test_core_checks_arrays_too(planar5):
 
 
 # ---- during a run --------------------------------------------------------------
+
 
 def test_stretched_planar_arm_stops_with_a_singularity_error(planar5):
     with pytest.raises(tk.SingularityError, match="singular at step 0") as info:
@@ -215,12 +241,18 @@ def test_damping_carries_on_through_the_singularity(planar5):
     assert res.error_norm[-100:].max() < 1e-3
 
 
-@pytest.mark.parametrize("arm, axes, path", [
-    ("puma560", "xyz", tk.paths.astroid(0.15)), ("ur5", "xyz", tk.paths.astroid(0.15)),
-    ("puma560", "xy", tk.paths.astroid(0.15)), ("planar5", "xy", tk.paths.circle(0.3)),
-    # a one-axis task on a path that moves in x too: held in x on purpose (plan() refuses to drop it)
-    ("puma560", "y", tk.paths.astroid(0.15).projected("y")),
-    ("planar5", "y", tk.paths.astroid(0.15).projected("y"))])
+@pytest.mark.parametrize(
+    "arm, axes, path",
+    [
+        ("puma560", "xyz", tk.paths.astroid(0.15)),
+        ("ur5", "xyz", tk.paths.astroid(0.15)),
+        ("puma560", "xy", tk.paths.astroid(0.15)),
+        ("planar5", "xy", tk.paths.circle(0.3)),
+        # a one-axis task on a path that moves in x too: held in x on purpose (plan() refuses to drop it)
+        ("puma560", "y", tk.paths.astroid(0.15).projected("y")),
+        ("planar5", "y", tk.paths.astroid(0.15).projected("y")),
+    ],
+)
 def test_min_singular_value_is_recorded(arm, axes, path):
     # every task size (1 to 3 rows), each with its minimum inside the run
     # (steps 194 to 768 of 1000): the loop's division-free gate and its λ_min
@@ -261,21 +293,21 @@ def test_joint_limits_are_reported(planar5):
 
 # ---- sharing -------------------------------------------------------------------
 
+
 def test_robot_is_immutable(planar5):
     with pytest.raises(AttributeError):
         planar5.dof = 3
     with pytest.raises(ValueError):
-        planar5.lower[0] = 0.0   # a read-only view
+        planar5.lower[0] = 0.0  # a read-only view
 
 
-@pytest.mark.parametrize("backend", ["onepass", "kdl"])   # KDL joints cache poses: the kdl one races if shared
+@pytest.mark.parametrize("backend", ["onepass", "kdl"])  # KDL joints cache poses: the kdl one races if shared
 def test_one_robot_shared_by_threads_gives_identical_results(puma560, backend):
     ref = tk.plan(puma560, tk.paths.astroid(0.15), np.zeros(6), sigma=0.001, h=0.2, backend=backend).q
     out = [None] * 4
 
     def work(i):
-        out[i] = tk.plan(puma560, tk.paths.astroid(0.15), np.zeros(6), sigma=0.001, h=0.2,
-                         backend=backend).q
+        out[i] = tk.plan(puma560, tk.paths.astroid(0.15), np.zeros(6), sigma=0.001, h=0.2, backend=backend).q
 
     threads = [threading.Thread(target=work, args=(i,)) for i in range(4)]
     for t in threads:
@@ -289,11 +321,13 @@ def test_one_robot_shared_by_threads_gives_identical_results(puma560, backend):
 def test_robot_outlives_its_loader():
     robot = tk.Robot.from_urdf(tk.load_robot("ur5").source, "base_link", "tool0")
     import gc
+
     gc.collect()
     assert robot.jacobian(np.zeros(6)).shape == (6, 6)
 
 
 # ---- found in review ----------------------------------------------------------
+
 
 def test_partial_result_rows_are_all_computed(planar5):
     with pytest.raises(tk.DivergenceError) as info:
@@ -306,8 +340,9 @@ def test_partial_result_rows_are_all_computed(planar5):
 def test_min_singular_value_matches_svd_near_a_singularity(planar5):
     # nearly stretched: σ_min ≈ 1e-5, where the eigenvalue of JJᵀ alone is good to only ~1e-6
     q0 = np.full(5, 2e-6)
-    res = tk.plan(planar5, tk.paths.circle(0.01), q0, sigma=0.01, h=0.15, duration=0.1,
-                  damping=1e-3, startup="rk4")
+    res = tk.plan(
+        planar5, tk.paths.circle(0.01), q0, sigma=0.01, h=0.15, duration=0.1, damping=1e-3, startup="rk4"
+    )
     svals = [np.linalg.svd(planar5.jacobian(q)[:2], compute_uv=False).min() for q in res.q[:-1]]
     k = int(np.argmin(svals))
     assert res.min_singular_value == pytest.approx(svals[k], rel=1e-9)  # SVD against SVD: rounding
@@ -320,8 +355,9 @@ def test_bad_joint_axes_and_limits():
     zero_axis = urdf(ONE_JOINT.format(type="continuous", extra="").replace('xyz="0 0 1"', 'xyz="0 0 0"'))
     with pytest.raises(tk.URDFError, match="axis must be a finite, non-zero vector"):
         tk.Robot.from_urdf(zero_axis, "a", "b")
-    swapped = urdf(ONE_JOINT.format(type="revolute",
-                                    extra='<limit lower="1" upper="-1" effort="1" velocity="1"/>'))
+    swapped = urdf(
+        ONE_JOINT.format(type="revolute", extra='<limit lower="1" upper="-1" effort="1" velocity="1"/>')
+    )
     with pytest.raises(tk.URDFError, match="lower = 1.* > upper = -1"):
         tk.Robot.from_urdf(swapped, "a", "b")
 

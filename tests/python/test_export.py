@@ -12,7 +12,7 @@ from taylorik import paths
 from taylorik.export import yaml_text
 
 try:
-    import yaml   # PyYAML: the reader `ros2 topic pub` uses (dask, a CI extra, brings it)
+    import yaml  # PyYAML: the reader `ros2 topic pub` uses (dask, a CI extra, brings it)
 except ImportError:
     yaml = None
 needs_yaml = pytest.mark.skipif(yaml is None, reason="PyYAML is not installed")
@@ -26,9 +26,8 @@ def run(puma560):
 def test_results_carry_speed_limits_and_units(run, puma560, features_urdf):
     np.testing.assert_array_equal(run.max_velocity, puma560.max_velocity)
     assert run.joint_units == ("rad",) * 6
-    robot = tk.Robot.from_urdf_file(features_urdf, "base_link", "tool0")   # j3 is prismatic
-    res = tk.plan(robot, paths.circle(0.01), np.array([0.1, 0.2, 0.1, 0.3]), sigma=0.01, h=0.2,
-                  duration=0.2)
+    robot = tk.Robot.from_urdf_file(features_urdf, "base_link", "tool0")  # j3 is prismatic
+    res = tk.plan(robot, paths.circle(0.01), np.array([0.1, 0.2, 0.1, 0.3]), sigma=0.01, h=0.2, duration=0.2)
     assert res.joint_units == ("rad", "rad", "m", "rad")
     assert res.csv_header()[1:5] == ["q_j1 [rad]", "q_j2 [rad]", "q_j3 [m]", "q_j4 [rad]"]
     assert res.csv_header()[7] == "qdot_j3 [m/s]"
@@ -38,18 +37,46 @@ def test_qddot_is_the_central_difference_of_qdot(run):
     np.testing.assert_array_equal(run.qddot, np.gradient(run.qdot, 0.01, axis=0, edge_order=2))
     # second-order differences are exact on a quadratic
     t = np.arange(6) * 0.1
-    res = tk.Result(t=t, q=np.zeros((6, 1)), desired=np.zeros((6, 1)), velocity=np.zeros((6, 1)),
-                    actual=np.zeros((6, 1)), error=np.zeros((6, 1)), axes=(0,), scheme="taylor",
-                    sigma=0.1, h=0.2, qdot=(3 * t**2 - t)[:, None])
+    res = tk.Result(
+        t=t,
+        q=np.zeros((6, 1)),
+        desired=np.zeros((6, 1)),
+        velocity=np.zeros((6, 1)),
+        actual=np.zeros((6, 1)),
+        error=np.zeros((6, 1)),
+        axes=(0,),
+        scheme="taylor",
+        sigma=0.1,
+        h=0.2,
+        qdot=(3 * t**2 - t)[:, None],
+    )
     np.testing.assert_allclose(res.qddot[:, 0], 6 * t - 1, atol=1e-13)
 
 
 def test_velocity_violations_name_joint_times_and_excess(run):
-    assert run.velocity_violations == {}     # PUMA560 at 3 rad/s: far inside on this path
-    slow = tk.Result(**{**{f: getattr(run, f) for f in ("t", "q", "desired", "velocity", "actual", "error",
-                                                         "axes", "scheme", "sigma", "h", "joint_names",
-                                                         "qdot")},
-                        "max_velocity": np.array([np.inf, 0.01, np.inf, np.inf, np.inf, np.inf])})
+    assert run.velocity_violations == {}  # PUMA560 at 3 rad/s: far inside on this path
+    slow = tk.Result(
+        **{
+            **{
+                f: getattr(run, f)
+                for f in (
+                    "t",
+                    "q",
+                    "desired",
+                    "velocity",
+                    "actual",
+                    "error",
+                    "axes",
+                    "scheme",
+                    "sigma",
+                    "h",
+                    "joint_names",
+                    "qdot",
+                )
+            },
+            "max_velocity": np.array([np.inf, 0.01, np.inf, np.inf, np.inf, np.inf]),
+        }
+    )
     v = slow.velocity_violations
     assert list(v) == [run.joint_names[1]]
     fast = np.flatnonzero(np.abs(run.qdot[:, 1]) > 0.01)
@@ -77,7 +104,7 @@ def test_joint_trajectory_has_the_ros2_message_shape(run):
     assert msg["points"][-1]["time_from_start"] == {"sec": 10, "nanosec": 0}
     thin = run.to_joint_trajectory(stride=300, accelerations=True)
     times = [q["time_from_start"]["sec"] + q["time_from_start"]["nanosec"] * 1e-9 for q in thin["points"]]
-    assert times == pytest.approx([0, 3, 6, 9, 10])   # every 300th sample and the last one
+    assert times == pytest.approx([0, 3, 6, 9, 10])  # every 300th sample and the last one
     assert thin["points"][1]["accelerations"] == run.qddot[300].tolist()
 
 
@@ -86,23 +113,27 @@ def test_ros_yaml_reads_back_exactly(run, tmp_path):
     target = tmp_path / "trajectory.yaml"
     run.to_ros_yaml(target, stride=7)
     loaded = yaml.safe_load(target.read_text())
-    assert loaded == run.to_joint_trajectory(stride=7)   # floats by repr: exact
+    assert loaded == run.to_joint_trajectory(stride=7)  # floats by repr: exact
     assert target.read_text().startswith("# trajectory_msgs/msg/JointTrajectory")
 
 
 @needs_yaml
 def test_yaml_floats_are_floats_for_yaml_1_1_readers():
-    text = yaml_text({"points": [{"positions": [1e-05, -2e+20, 0.5, 3.0, -0.0, 5e-324]}],
-                      "joint_names": ['a "quoted", name', "ü"]})
+    text = yaml_text(
+        {
+            "points": [{"positions": [1e-05, -2e20, 0.5, 3.0, -0.0, 5e-324]}],
+            "joint_names": ['a "quoted", name', "ü"],
+        }
+    )
     back = yaml.safe_load(text)
-    assert back["points"][0]["positions"] == [1e-05, -2e+20, 0.5, 3.0, -0.0, 5e-324]
+    assert back["points"][0]["positions"] == [1e-05, -2e20, 0.5, 3.0, -0.0, 5e-324]
     assert all(isinstance(v, float) for v in back["points"][0]["positions"])
     assert back["joint_names"] == ['a "quoted", name', "ü"]
 
 
 def test_a_failed_row_cannot_be_sent(run):
     qdot = run.qdot.copy()
-    qdot[57, 2] = np.nan                    # as a diverged run's last row
+    qdot[57, 2] = np.nan  # as a diverged run's last row
     fields = ("t", "q", "desired", "velocity", "actual", "error", "axes", "scheme", "sigma", "h")
     broken = tk.Result(**{f: getattr(run, f) for f in fields}, qdot=qdot)
     with pytest.raises(tk.InvalidInputError, match=r"velocities are not finite at row 57 \(t = 0.57 s\)"):
@@ -123,9 +154,10 @@ def test_csv_path_to_plan_to_csv_and_yaml_round_trip(tmp_path, puma560):
     path = paths.from_csv(tmp_path / "path.csv")
     direct = paths.waypoints(t, p)
     res = tk.plan(puma560, path, np.zeros(6), sigma=0.01, h=0.2, startup="rk4")
-    np.testing.assert_array_equal(res.desired, tk.plan(puma560, direct, np.zeros(6), sigma=0.01, h=0.2,
-                                                       startup="rk4").desired)
-    assert res.max_error < 1e-5   # σ = 10 ms; the spline stops at rest at both ends
+    np.testing.assert_array_equal(
+        res.desired, tk.plan(puma560, direct, np.zeros(6), sigma=0.01, h=0.2, startup="rk4").desired
+    )
+    assert res.max_error < 1e-5  # σ = 10 ms; the spline stops at rest at both ends
     res.to_csv(tmp_path / "out.csv")
     res.to_ros_yaml(tmp_path / "out.yaml")
     with open(tmp_path / "out.csv", newline="") as fh:
@@ -141,7 +173,7 @@ def test_csv_path_to_plan_to_csv_and_yaml_round_trip(tmp_path, puma560):
     msg = yaml.safe_load((tmp_path / "out.yaml").read_text())
     np.testing.assert_array_equal([pt["positions"] for pt in msg["points"]], res.q)
     np.testing.assert_array_equal([pt["velocities"] for pt in msg["points"]], res.qdot)
-    assert sorted(os.listdir(tmp_path)) == ["out.csv", "out.yaml", "path.csv"]   # no temporaries
+    assert sorted(os.listdir(tmp_path)) == ["out.csv", "out.yaml", "path.csv"]  # no temporaries
 
 
 def test_yaml_onto_a_missing_folder_fails_cleanly(run, tmp_path):

@@ -37,8 +37,7 @@ def test_ctrl_c_raises_keyboard_interrupt_within_0_1_s_with_the_partial_result()
     assert 0 < rows < len(t) and partial.q.shape == (rows, 6)
     assert np.all(np.isfinite(partial.q)) and np.all(np.isfinite(partial.error))
     # the rows done are the run's own: the same as a short run over those samples
-    short = tk.plan_samples(robot, desired[:rows], velocity[:rows], q0, setup.sigma, 0.2,
-                            backend="kdl")
+    short = tk.plan_samples(robot, desired[:rows], velocity[:rows], q0, setup.sigma, 0.2, backend="kdl")
     np.testing.assert_array_equal(short.q, partial.q)
 
 

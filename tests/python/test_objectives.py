@@ -63,8 +63,7 @@ def with_limits(robot, limits):
             attrs = m.group(2)
             for key, value in (("lower", lower), ("upper", upper)):
                 if value is not None:
-                    attrs, n = re.subn(r'%s="[^"]*"' % key, '%s="%s"' % (key, repr(float(value))),
-                                       attrs)
+                    attrs, n = re.subn(r'%s="[^"]*"' % key, '%s="%s"' % (key, repr(float(value))), attrs)
                     assert n == 1
             return m.group(1) + attrs + m.group(3)
 
@@ -74,6 +73,7 @@ def with_limits(robot, limits):
 
 
 # ---- 1. RepetitiveMotion ---------------------------------------------------------------------
+
 
 def test_repetitive_motion_five_link_tricuspid():
     setup = five_link(sigma=0.01, h=0.15)
@@ -120,6 +120,7 @@ def test_repetitive_motion_on_the_puma_changes_nothing_that_matters():
 
 
 # ---- 2. JointLimits --------------------------------------------------------------------------
+
 
 @pytest.fixture(scope="module")
 def tight_panda(panda, panda_free):
@@ -172,8 +173,7 @@ def caged_planar5():
     more, so saturation runs out of joints and the 2-row task cannot be held."""
     setup = five_link(sigma=0.01, h=0.15)
     robot = setup.robot
-    caged = with_limits(robot, {name: (q - 0.05, q + 0.05)
-                                for name, q in zip(robot.joint_names, setup.q0)})
+    caged = with_limits(robot, {name: (q - 0.05, q + 0.05) for name, q in zip(robot.joint_names, setup.q0)})
     np.testing.assert_allclose(caged.upper - caged.lower, 0.1, rtol=1e-12)
     return setup.replace(robot=caged)
 
@@ -242,31 +242,40 @@ def test_obstacle_is_cleared_and_the_order_kept(panda, sphere):
         # the issue's criterion: distance ≥ radius + margin at every sample. The push rises
         # from 0 at margin + influence and grows without bound at the margin (a barrier)
         assert res.min_clearance >= 0.05, (s, res.min_clearance)
-        assert res.min_clearance == pytest.approx(np.min(
-            Obstacles([(sphere, RADIUS)]).clearances(panda, res.q)), abs=1e-15)
+        assert res.min_clearance == pytest.approx(
+            np.min(Obstacles([(sphere, RADIUS)]).clearances(panda, res.q)), abs=1e-15
+        )
         assert res.limit_violations == {}
         errors.append(res.max_error)
     # measured 3.94; min clearance 0.083 m >= the 0.05 m margin
     assert slope(errors) == pytest.approx(4.0, abs=0.3), errors
 
 
-@pytest.mark.parametrize("spheres, match", [
-    ([((0.5, 0.5, 0.5), 0.0)], r"spheres\[0\] has radius 0"),
-    ([((0.5, 0.5, 0.5), 0.1), ((0.5, 0.5, 0.5), -0.1)], r"spheres\[1\] has radius -0.1"),
-    ([((0.5, np.nan, 0.5), 0.1)], r"spheres\[0\] has a non-finite centre"),
-    ([((0.5, 0.5, np.inf), 0.1)], r"spheres\[0\] has a non-finite centre"),
-    ([((0.5, 0.5), 0.1)], r"spheres\[0\] has a centre of shape \(2,\)"),
-    ([(0.5, 0.5, 0.5)], r"spheres\[0\] must be \(center, radius\)"),
-])
+@pytest.mark.parametrize(
+    "spheres, match",
+    [
+        ([((0.5, 0.5, 0.5), 0.0)], r"spheres\[0\] has radius 0"),
+        ([((0.5, 0.5, 0.5), 0.1), ((0.5, 0.5, 0.5), -0.1)], r"spheres\[1\] has radius -0.1"),
+        ([((0.5, np.nan, 0.5), 0.1)], r"spheres\[0\] has a non-finite centre"),
+        ([((0.5, 0.5, np.inf), 0.1)], r"spheres\[0\] has a non-finite centre"),
+        ([((0.5, 0.5), 0.1)], r"spheres\[0\] has a centre of shape \(2,\)"),
+        ([(0.5, 0.5, 0.5)], r"spheres\[0\] must be \(center, radius\)"),
+    ],
+)
 def test_obstacles_bad_spheres(spheres, match):
     with pytest.raises(tk.InvalidInputError, match=match):
         Obstacles(spheres)
 
 
-@pytest.mark.parametrize("kwargs, match", [
-    ({"margin": -0.01}, "margin = -0.01"), ({"gain": -1.0}, "gain = -1"),
-    ({"link_radius": -0.01}, "link_radius = -0.01"), ({"influence": 0.0}, "influence = 0"),
-])
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        ({"margin": -0.01}, "margin = -0.01"),
+        ({"gain": -1.0}, "gain = -1"),
+        ({"link_radius": -0.01}, "link_radius = -0.01"),
+        ({"influence": 0.0}, "influence = 0"),
+    ],
+)
 def test_obstacles_bad_parameters(kwargs, match):
     with pytest.raises(tk.InvalidInputError, match=match):
         Obstacles([((0.5, 0.5, 0.5), 0.1)], **kwargs)
@@ -279,6 +288,7 @@ def test_arm_inside_an_obstacle_at_q0(panda):
 
 
 # ---- 4. Manipulability -----------------------------------------------------------------------
+
 
 def test_manipulability_raises_the_smallest_singular_value(panda, panda_free):
     res = circle(panda, objectives=[Manipulability(gain=1.0)])
@@ -311,6 +321,7 @@ def test_manipulability_value_is_sqrt_det_j_jt(name, rng):
 
 # ---- 5. Custom -------------------------------------------------------------------------------
 
+
 def test_custom_matches_repetitive_motion(panda):
     q0 = PANDA_Q0.copy()
     built_in = circle(panda, objectives=[RepetitiveMotion(gain=5.0)])
@@ -321,12 +332,15 @@ def test_custom_matches_repetitive_motion(panda):
     assert custom.objectives == ("Custom(<lambda>)",)
 
 
-@pytest.mark.parametrize("fn, problem", [
-    (lambda q, t: np.zeros(3), r"it returned shape \(3,\), expected \(7,\)"),
-    (lambda q, t: np.zeros((7, 1)), r"it returned shape \(7, 1\), expected \(7,\)"),
-    (lambda q, t: np.full(7, np.nan) if t > 2.0 else np.zeros(7), "it returned a non-finite value"),
-    (lambda q, t: 1 / 0, "it raised ZeroDivisionError"),
-])
+@pytest.mark.parametrize(
+    "fn, problem",
+    [
+        (lambda q, t: np.zeros(3), r"it returned shape \(3,\), expected \(7,\)"),
+        (lambda q, t: np.zeros((7, 1)), r"it returned shape \(7, 1\), expected \(7,\)"),
+        (lambda q, t: np.full(7, np.nan) if t > 2.0 else np.zeros(7), "it returned a non-finite value"),
+        (lambda q, t: 1 / 0, "it raised ZeroDivisionError"),
+    ],
+)
 def test_custom_gone_wrong_is_a_divergence_naming_it(panda, fn, problem):
     obj = Custom(fn, name="my_objective")
     with pytest.raises(tk.DivergenceError) as info:
@@ -358,8 +372,7 @@ def test_custom_problem_is_not_carried_into_a_later_run(caged_planar5):
     bad["now"] = False
     with pytest.raises(tk.JointLimitError) as info:
         caged_planar5.run(objectives=[probe, JointLimits()])
-    assert not any("probe" in note for note in getattr(info.value, "__notes__", [])), \
-        info.value.__notes__
+    assert not any("probe" in note for note in getattr(info.value, "__notes__", [])), info.value.__notes__
 
 
 def test_custom_cost_per_step(panda):
@@ -368,40 +381,53 @@ def test_custom_cost_per_step(panda):
     7-14x."""
     q0 = PANDA_Q0.copy()
     cost = {}
-    for label, obj in (("RepetitiveMotion", RepetitiveMotion(gain=5.0)),
-                       ("Custom", Custom(lambda q, t: -5 * (q - q0)))):
+    for label, obj in (
+        ("RepetitiveMotion", RepetitiveMotion(gain=5.0)),
+        ("Custom", Custom(lambda q, t: -5 * (q - q0))),
+    ):
         start = time.perf_counter()
         res = circle(panda, 0.005, objectives=[obj])
         cost[label] = (time.perf_counter() - start) / (len(res.t) - 1) * 1e6
-    print(f"\nµs per step: RepetitiveMotion {cost['RepetitiveMotion']:.2f}, "
-          f"Custom {cost['Custom']:.2f} (x{cost['Custom'] / cost['RepetitiveMotion']:.1f})")
+    print(
+        f"\nµs per step: RepetitiveMotion {cost['RepetitiveMotion']:.2f}, "
+        f"Custom {cost['Custom']:.2f} (x{cost['Custom'] / cost['RepetitiveMotion']:.1f})"
+    )
 
 
 # ---- 6. Bad input ----------------------------------------------------------------------------
 
-@pytest.mark.parametrize("make, match", [
-    (lambda: RepetitiveMotion(gain=-1.0), "RepetitiveMotion: gain = -1"),
-    (lambda: RepetitiveMotion(gain=np.inf), "RepetitiveMotion: gain = inf"),
-    (lambda: RepetitiveMotion(q_home=np.full(7, np.nan)), "q_home must be finite"),
-    (lambda: RepetitiveMotion(q_home=np.zeros((7, 1))), "q_home must be a vector"),
-    (lambda: JointLimits(gain=-1.0), "JointLimits: gain = -1"),
-    (lambda: JointLimits(margin=-0.1), "JointLimits: margin = -0.1"),
-    (lambda: JointLimits(infeasible="x"), "infeasible = 'x'"),
-    (lambda: Manipulability(gain=-1.0), "Manipulability: gain = -1"),
-    (lambda: Custom(3), "Custom needs a callable"),
-])
+
+@pytest.mark.parametrize(
+    "make, match",
+    [
+        (lambda: RepetitiveMotion(gain=-1.0), "RepetitiveMotion: gain = -1"),
+        (lambda: RepetitiveMotion(gain=np.inf), "RepetitiveMotion: gain = inf"),
+        (lambda: RepetitiveMotion(q_home=np.full(7, np.nan)), "q_home must be finite"),
+        (lambda: RepetitiveMotion(q_home=np.zeros((7, 1))), "q_home must be a vector"),
+        (lambda: JointLimits(gain=-1.0), "JointLimits: gain = -1"),
+        (lambda: JointLimits(margin=-0.1), "JointLimits: margin = -0.1"),
+        (lambda: JointLimits(infeasible="x"), "infeasible = 'x'"),
+        (lambda: Manipulability(gain=-1.0), "Manipulability: gain = -1"),
+        (lambda: Custom(3), "Custom needs a callable"),
+    ],
+)
 def test_bad_objective_parameters(make, match):
     with pytest.raises(tk.InvalidInputError, match=match):
         make()
 
 
-@pytest.mark.parametrize("objectives, match", [
-    ([RepetitiveMotion(q_home=np.zeros(3))], "q_home has 3 entries; this robot has dof = 7"),
-    ([RepetitiveMotion(q_home=np.r_[PANDA_Q0[:3], -3.5, PANDA_Q0[4:]])],
-     r"q_home\[3\] = -3.5 is outside joint 'panda_joint4'"),
-    ([3], r"objectives\[0\] is 3"),
-    ([RepetitiveMotion(), "JointLimits"], r"objectives\[1\] is 'JointLimits'"),
-])
+@pytest.mark.parametrize(
+    "objectives, match",
+    [
+        ([RepetitiveMotion(q_home=np.zeros(3))], "q_home has 3 entries; this robot has dof = 7"),
+        (
+            [RepetitiveMotion(q_home=np.r_[PANDA_Q0[:3], -3.5, PANDA_Q0[4:]])],
+            r"q_home\[3\] = -3.5 is outside joint 'panda_joint4'",
+        ),
+        ([3], r"objectives\[0\] is 3"),
+        ([RepetitiveMotion(), "JointLimits"], r"objectives\[1\] is 'JointLimits'"),
+    ],
+)
 def test_bad_objectives_for_the_run(panda, objectives, match):
     with pytest.raises(tk.InvalidInputError, match=match):
         circle(panda, objectives=objectives)
@@ -419,8 +445,8 @@ def test_q0_outside_the_limits_with_joint_limits(tight_panda):
 
 # ---- 7. Stepper ------------------------------------------------------------------------------
 
-@pytest.mark.parametrize("label", ["repetitive", "limits", "obstacle", "manipulability", "all",
-                                   "custom"])
+
+@pytest.mark.parametrize("label", ["repetitive", "limits", "obstacle", "manipulability", "all", "custom"])
 def test_stepper_gives_plans_rows_bit_for_bit(label, tight_panda, sphere):
     q0 = PANDA_Q0.copy()
     objectives = {
@@ -428,14 +454,27 @@ def test_stepper_gives_plans_rows_bit_for_bit(label, tight_panda, sphere):
         "limits": [JointLimits(margin=0.0)],  # saturated steps: the SNS path
         "obstacle": [Obstacles([(sphere, RADIUS)], margin=0.1, gain=5.0)],
         "manipulability": [Manipulability(gain=1.0)],
-        "all": [RepetitiveMotion(gain=1.0), JointLimits(),
-                Obstacles([(sphere, RADIUS)], margin=0.1, gain=5.0), Manipulability(gain=1.0)],
+        "all": [
+            RepetitiveMotion(gain=1.0),
+            JointLimits(),
+            Obstacles([(sphere, RADIUS)], margin=0.1, gain=5.0),
+            Manipulability(gain=1.0),
+        ],
         "custom": [Custom(lambda q, t: -5 * (q - q0))],
     }[label]
-    res = tk.plan(tight_panda, CIRCLE, q0, sigma=0.02, h=0.2, task=tk.PositionTask("xyz"),
-                  startup="euler", objectives=objectives)
-    st = tk.Stepper(tight_panda, q0, 0.02, 0.2, task=tk.PositionTask("xyz"), startup="euler",
-                    objectives=objectives)
+    res = tk.plan(
+        tight_panda,
+        CIRCLE,
+        q0,
+        sigma=0.02,
+        h=0.2,
+        task=tk.PositionTask("xyz"),
+        startup="euler",
+        objectives=objectives,
+    )
+    st = tk.Stepper(
+        tight_panda, q0, 0.02, 0.2, task=tk.PositionTask("xyz"), startup="euler", objectives=objectives
+    )
     N = len(res.t) - 1
     q = np.empty((N + 1, 7))
     e = np.empty((N, 3))

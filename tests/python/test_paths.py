@@ -23,6 +23,7 @@ def test_starts_and_ends_at_rest_on_a_closed_shape(path):
 
 def test_shapes_are_the_papers():
     phi = np.linspace(0, 2 * np.pi, 9)
-    np.testing.assert_allclose(tk.paths.tricuspid(0.5).shape(phi)[:, 0],
-                               0.5 * (2 * np.cos(phi) + np.cos(2 * phi)))
+    np.testing.assert_allclose(
+        tk.paths.tricuspid(0.5).shape(phi)[:, 0], 0.5 * (2 * np.cos(phi) + np.cos(2 * phi))
+    )
     np.testing.assert_allclose(tk.paths.astroid(0.15).shape(phi)[:, 1], 0.15 * np.sin(phi) ** 3)

@@ -20,8 +20,9 @@ def central_difference(f, t, d=1e-5):
 
 def rate_from_rotations(path, t, d=1e-5):
     """ω from Ṙ Rᵀ by central differences (base frame)."""
-    W = np.einsum("kij,klj->kil", (path.orientation(t + d) - path.orientation(t - d)) / (2 * d),
-                  path.orientation(t))
+    W = np.einsum(
+        "kij,klj->kil", (path.orientation(t + d) - path.orientation(t - d)) / (2 * d), path.orientation(t)
+    )
     return np.stack([W[:, 2, 1], W[:, 0, 2], W[:, 1, 0]], axis=1)
 
 
@@ -32,16 +33,18 @@ ALL = {
     "arc": paths.arc(0.2, np.pi / 2, start_angle=0.3, center=(0.1, 0, 0.2), normal=(0, 1, 0)),
     "line": paths.line((0.1, 0.2, 0.3), (0.4, -0.1, 0.5)),
     "line-warp": paths.line((0, 0, 0), (0.2, 0, 0), timing="warp"),
-    "placed-astroid": paths.astroid(0.1).placed(origin=(0.4, 0, 0.3),
-                                                rotation=Rotation.from_rotvec([0.3, -0.2, 1.0])),
+    "placed-astroid": paths.astroid(0.1).placed(
+        origin=(0.4, 0, 0.3), rotation=Rotation.from_rotvec([0.3, -0.2, 1.0])
+    ),
 }
 
 
 @pytest.mark.parametrize("name", ALL)
 def test_velocity_is_the_derivative_of_position(name):
     path = ALL[name]
-    np.testing.assert_allclose(path.velocity(T_IN), central_difference(path.position, T_IN),
-                               atol=1e-8, rtol=0)
+    np.testing.assert_allclose(
+        path.velocity(T_IN), central_difference(path.position, T_IN), atol=1e-8, rtol=0
+    )
 
 
 @pytest.mark.parametrize("name", ["astroid-min-jerk", "arc", "line"])
@@ -88,25 +91,41 @@ def test_paper_curves_keep_their_numbers():
     dphi = (np.pi**2 / 10) * np.sin(np.pi * t / 10)
     a = 0.15
     want = np.stack([a * np.cos(phi) ** 3, a * np.sin(phi) ** 3, 0 * phi], axis=1)
-    dwant = np.stack([-3 * a * np.cos(phi) ** 2 * np.sin(phi), 3 * a * np.sin(phi) ** 2 * np.cos(phi),
-                      0 * phi], axis=1) * dphi[:, None]
+    dwant = (
+        np.stack(
+            [-3 * a * np.cos(phi) ** 2 * np.sin(phi), 3 * a * np.sin(phi) ** 2 * np.cos(phi), 0 * phi], axis=1
+        )
+        * dphi[:, None]
+    )
     s = paths.astroid(0.15).sample(t)
     np.testing.assert_array_equal(s.position, want)
     np.testing.assert_array_equal(s.velocity, dwant)
     assert s.orientation is None and s.angular_velocity is None
     a = 0.5
-    tri = np.stack([a * (2 * np.cos(phi) + np.cos(2 * phi)), a * (2 * np.sin(phi) - np.sin(2 * phi)),
-                    0 * phi], axis=1)
-    dtri = np.stack([a * (-2 * np.sin(phi) - 2 * np.sin(2 * phi)), a * (2 * np.cos(phi) - 2 * np.cos(2 * phi)),
-                     0 * phi], axis=1) * dphi[:, None]
+    tri = np.stack(
+        [a * (2 * np.cos(phi) + np.cos(2 * phi)), a * (2 * np.sin(phi) - np.sin(2 * phi)), 0 * phi], axis=1
+    )
+    dtri = (
+        np.stack(
+            [
+                a * (-2 * np.sin(phi) - 2 * np.sin(2 * phi)),
+                a * (2 * np.cos(phi) - 2 * np.cos(2 * phi)),
+                0 * phi,
+            ],
+            axis=1,
+        )
+        * dphi[:, None]
+    )
     np.testing.assert_array_equal(paths.tricuspid(0.5).position(t), tri)
     np.testing.assert_array_equal(paths.tricuspid(0.5).velocity(t), dtri)
     r = 0.1
-    np.testing.assert_array_equal(paths.circle(0.1).velocity(t),
-                                  np.stack([-r * np.sin(phi), r * np.cos(phi), 0 * phi], axis=1) * dphi[:, None])
+    np.testing.assert_array_equal(
+        paths.circle(0.1).velocity(t),
+        np.stack([-r * np.sin(phi), r * np.cos(phi), 0 * phi], axis=1) * dphi[:, None],
+    )
     assert paths.circle(0.1).period == 10.0 and paths.tricuspid().name == "tricuspid(a=0.5)"
     res = tk.experiments.puma560(sigma=0.01, h=0.2).run()
-    assert f"{res.max_error:.6e}" == "1.465498e-07"   # table1.csv's digits, as before
+    assert f"{res.max_error:.6e}" == "1.465498e-07"  # table1.csv's digits, as before
 
 
 def test_placement_composes_and_moves_orientation_too():
@@ -115,8 +134,9 @@ def test_placement_composes_and_moves_orientation_too():
     base = paths.circle(0.1).oriented(np.eye(3))
     twice = base.placed(origin=(1, 0, 0), rotation=R1).placed(origin=(0, 2, 0), rotation=R2)
     t = np.linspace(0, 10, 9)
-    np.testing.assert_allclose(twice.position(t), base.position(t) @ (R2 @ R1).T + R2 @ [1, 0, 0] + [0, 2, 0],
-                               atol=1e-15)
+    np.testing.assert_allclose(
+        twice.position(t), base.position(t) @ (R2 @ R1).T + R2 @ [1, 0, 0] + [0, 2, 0], atol=1e-15
+    )
     np.testing.assert_allclose(twice.velocity(t), base.velocity(t) @ (R2 @ R1).T, atol=1e-15)
     np.testing.assert_allclose(twice.orientation(t)[3], R2 @ R1, atol=1e-15)
     np.testing.assert_array_equal(twice.angular_velocity(t), 0)
@@ -171,24 +191,29 @@ def test_functions_whose_velocity_is_not_the_derivative_are_refused():
     paths.from_functions(function_p, lambda t: np.zeros((t.size, 3)), 5.0, check=False)
 
 
-@pytest.mark.parametrize("call, match", [
-    (lambda: paths.line((0, 0, 0), (0, 0, 0)), "start = end"),
-    (lambda: paths.line((0, 0), (1, 0, 0)), r"start has shape \(2,\)"),
-    (lambda: paths.line((0, 0, np.nan), (1, 0, 0)), "start = .*must be finite"),
-    (lambda: paths.line((0, 0, 0), (1, 0, 0), duration=0), "duration = 0 s"),
-    (lambda: paths.circle(0.1, timing="fast"), "timing = 'fast'"),
-    (lambda: paths.circle(-0.1), "radius = -0.1 m"),
-    (lambda: paths.arc(0.1, 0.0), "angle = 0.0 rad"),
-    (lambda: paths.astroid(0.1).placed(normal=(0, 0, 0)), "normal = \\[0, 0, 0\\]"),
-    (lambda: paths.astroid(0.1).placed(rotation=np.ones((3, 3))), "rotation is not a rotation"),
-    (lambda: paths.astroid(0.1).placed(rotation=np.eye(3), normal=(0, 0, 1)), "rotation or normal"),
-    (lambda: paths.astroid(0.1).oriented(np.eye(2)), r"rotation has shape \(2, 2\)"),
-    (lambda: paths.astroid(0.1).projected("xq"), "axes entry 'q'"),
-    (lambda: paths.from_functions(function_p, 3, 1.0), "velocity must be a function"),
-    (lambda: paths.from_functions(function_p, function_v, 1.0, function_R), "together"),
-    (lambda: paths.from_functions(lambda t: np.zeros((t.size, 2)), function_v, 1.0),
-     r"position gave shape \(41, 2\)"),
-])
+@pytest.mark.parametrize(
+    "call, match",
+    [
+        (lambda: paths.line((0, 0, 0), (0, 0, 0)), "start = end"),
+        (lambda: paths.line((0, 0), (1, 0, 0)), r"start has shape \(2,\)"),
+        (lambda: paths.line((0, 0, np.nan), (1, 0, 0)), "start = .*must be finite"),
+        (lambda: paths.line((0, 0, 0), (1, 0, 0), duration=0), "duration = 0 s"),
+        (lambda: paths.circle(0.1, timing="fast"), "timing = 'fast'"),
+        (lambda: paths.circle(-0.1), "radius = -0.1 m"),
+        (lambda: paths.arc(0.1, 0.0), "angle = 0.0 rad"),
+        (lambda: paths.astroid(0.1).placed(normal=(0, 0, 0)), "normal = \\[0, 0, 0\\]"),
+        (lambda: paths.astroid(0.1).placed(rotation=np.ones((3, 3))), "rotation is not a rotation"),
+        (lambda: paths.astroid(0.1).placed(rotation=np.eye(3), normal=(0, 0, 1)), "rotation or normal"),
+        (lambda: paths.astroid(0.1).oriented(np.eye(2)), r"rotation has shape \(2, 2\)"),
+        (lambda: paths.astroid(0.1).projected("xq"), "axes entry 'q'"),
+        (lambda: paths.from_functions(function_p, 3, 1.0), "velocity must be a function"),
+        (lambda: paths.from_functions(function_p, function_v, 1.0, function_R), "together"),
+        (
+            lambda: paths.from_functions(lambda t: np.zeros((t.size, 2)), function_v, 1.0),
+            r"position gave shape \(41, 2\)",
+        ),
+    ],
+)
 def test_bad_inputs_name_the_parameter(call, match):
     with pytest.raises(tk.InvalidInputError, match=match):
         call()
@@ -199,14 +224,21 @@ def test_paths_are_immutable():
         paths.astroid(0.1).period = 3
 
 
-@pytest.mark.parametrize("path", [
-    paths.astroid(0.15).placed(normal=(1, 0, 0)).oriented(np.eye(3)),
-    paths.line((0, 0, 0), (0.1, 0, 0)),
-    paths.arc(0.1, 1.0),
-    paths.waypoints([0, 1, 2, 3], [[0, 0, 0], [0.1, 0, 0], [0.1, 0.1, 0], [0, 0.1, 0.05]],
-                    Rotation.from_rotvec([[0, 0, 0], [0, 0, 0.3], [0.2, 0, 0.3], [0, 0.1, 0]])),
-    paths.from_functions(function_p, function_v, 2.0, function_R, function_w),
-], ids=["placed", "line", "arc", "waypoints", "functions"])
+@pytest.mark.parametrize(
+    "path",
+    [
+        paths.astroid(0.15).placed(normal=(1, 0, 0)).oriented(np.eye(3)),
+        paths.line((0, 0, 0), (0.1, 0, 0)),
+        paths.arc(0.1, 1.0),
+        paths.waypoints(
+            [0, 1, 2, 3],
+            [[0, 0, 0], [0.1, 0, 0], [0.1, 0.1, 0], [0, 0.1, 0.05]],
+            Rotation.from_rotvec([[0, 0, 0], [0, 0, 0.3], [0.2, 0, 0.3], [0, 0.1, 0]]),
+        ),
+        paths.from_functions(function_p, function_v, 2.0, function_R, function_w),
+    ],
+    ids=["placed", "line", "arc", "waypoints", "functions"],
+)
 def test_paths_pickle_for_process_pools(path):
     back = pickle.loads(pickle.dumps(path))
     t = np.linspace(0, path.duration, 7)

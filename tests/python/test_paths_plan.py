@@ -31,18 +31,22 @@ def small_line_velocity(t):
     return np.tile([0.005, 0.0, -0.003], (np.size(t), 1))
 
 
-@pytest.mark.parametrize("path", [
-    paths.line((1, 2, 3), (1.1, 2.05, 3.0), duration=2),
-    paths.circle(0.05, center=(5, 5, 5), normal=(0, 1, 0), period=2),
-    paths.waypoints([0, 1, 2], [[3, 0, 0], [3.05, 0.02, 0.01], [3.08, 0.0, 0.02]]),
-], ids=["line", "circle", "waypoints"])
+@pytest.mark.parametrize(
+    "path",
+    [
+        paths.line((1, 2, 3), (1.1, 2.05, 3.0), duration=2),
+        paths.circle(0.05, center=(5, 5, 5), normal=(0, 1, 0), period=2),
+        paths.waypoints([0, 1, 2], [[3, 0, 0], [3.05, 0.02, 0.01], [3.08, 0.0, 0.02]]),
+    ],
+    ids=["line", "circle", "waypoints"],
+)
 def test_anchoring_starts_any_path_at_the_tip(puma560, path):
     res = tk.plan(puma560, path, np.zeros(6), sigma=0.01, h=0.2, startup="rk4")
     # p(t) + (tip − p(0)), as taylorik 0.1 anchored: the start is the tip to rounding of p(0) (≤ 5 m)
     np.testing.assert_allclose(res.desired[0], puma560.position(np.zeros(6)), atol=4e-15, rtol=0)
     shift = puma560.position(np.zeros(6)) - path.start
     np.testing.assert_array_equal(res.desired, path.position(res.t) + shift)
-    assert res.max_error < 1e-5   # tracked (σ = 10 ms on these 2 s paths: 1e-7 to 5e-6 m)
+    assert res.max_error < 1e-5  # tracked (σ = 10 ms on these 2 s paths: 1e-7 to 5e-6 m)
 
 
 def test_pose_task_follows_the_paths_orientation(panda):
@@ -52,13 +56,22 @@ def test_pose_task_follows_the_paths_orientation(panda):
     tool = panda.pose(PANDA_Q0)[:3, :3]
     R = turning(res.t) @ tool
     p = small_line(res.t) + panda.position(PANDA_Q0) - small_line(np.zeros(1))[0]
-    ref = tk.plan_samples(panda, p, small_line_velocity(res.t), PANDA_Q0, 0.01, 0.2,
-                          task=tk.PoseTask(), orientation=R, angular_velocity=turning_rate(res.t),
-                          startup="rk4")
+    ref = tk.plan_samples(
+        panda,
+        p,
+        small_line_velocity(res.t),
+        PANDA_Q0,
+        0.01,
+        0.2,
+        task=tk.PoseTask(),
+        orientation=R,
+        angular_velocity=turning_rate(res.t),
+        startup="rk4",
+    )
     np.testing.assert_allclose(res.q, ref.q, atol=1e-14, rtol=0)  # R(t) R(0)ᵀ R_tool vs R(t) R_tool
     final = panda.pose(res.q[-1])[:3, :3]
     turned = Rotation.from_matrix(final @ tool.T).as_rotvec()
-    np.testing.assert_allclose(turned, [0, 0, 0.2], atol=1e-8)    # 4 s at 0.05 rad/s about z
+    np.testing.assert_allclose(turned, [0, 0, 0.2], atol=1e-8)  # 4 s at 0.05 rad/s about z
     assert res.max_orientation_error < 1e-8
 
 
@@ -66,31 +79,35 @@ def test_without_anchoring_the_orientation_is_the_paths_own(panda):
     down = panda.pose(PANDA_Q0)[:3, :3]
     start = panda.position(PANDA_Q0)
     path = paths.line(start, start + [0.05, 0, 0], duration=2).oriented(down)
-    res = tk.plan(panda, path, PANDA_Q0, sigma=0.01, h=0.2, task=tk.PoseTask(), anchor=False,
-                  startup="rk4")
+    res = tk.plan(panda, path, PANDA_Q0, sigma=0.01, h=0.2, task=tk.PoseTask(), anchor=False, startup="rk4")
     assert res.max_orientation_error < 1e-9 and res.max_error < 1e-6
 
 
 def test_a_path_without_orientation_holds_the_tools(panda):
     a = tk.plan(panda, paths.astroid(0.1), PANDA_Q0, sigma=0.01, h=0.2, task=tk.PoseTask())
-    b = tk.plan(panda, paths.astroid(0.1).oriented(np.eye(3)), PANDA_Q0, sigma=0.01, h=0.2,
-                task=tk.PoseTask())   # anchored: turned to the tool's, constant: the same samples
+    b = tk.plan(
+        panda, paths.astroid(0.1).oriented(np.eye(3)), PANDA_Q0, sigma=0.01, h=0.2, task=tk.PoseTask()
+    )  # anchored: turned to the tool's, constant: the same samples
     np.testing.assert_array_equal(a.q, b.q)
 
 
 def test_axes_that_drop_a_moving_coordinate_are_refused(puma560):
-    with pytest.raises(tk.InvalidInputError,
-                       match=r"axes = 'xz' leaves out y, in which path 'astroid\(a=0.15\)' moves by 0.3 m"):
+    with pytest.raises(
+        tk.InvalidInputError,
+        match=r"axes = 'xz' leaves out y, in which path 'astroid\(a=0.15\)' moves by 0.3 m",
+    ):
         tk.plan(puma560, paths.astroid(0.15), np.zeros(6), axes="xz")
     with pytest.raises(tk.InvalidInputError, match="leaves out z"):
-        tk.plan(puma560, paths.astroid(0.15).placed(normal=(1, 0, 0)), np.zeros(6),
-                task=tk.PositionTask("xy"))
+        tk.plan(
+            puma560, paths.astroid(0.15).placed(normal=(1, 0, 0)), np.zeros(6), task=tk.PositionTask("xy")
+        )
     # held on purpose: runs, and gives what the silent drop gave
     held = tk.plan(puma560, paths.astroid(0.15).projected("xz"), np.zeros(6), axes="xz")
     t = held.t
     p = paths.astroid(0.15).position(t) + (puma560.position(np.zeros(6)) - [0.15, 0, 0])
-    ref = tk.plan_samples(puma560, p[:, [0, 2]], paths.astroid(0.15).velocity(t)[:, [0, 2]],
-                          np.zeros(6), 0.01, 0.2, axes="xz")
+    ref = tk.plan_samples(
+        puma560, p[:, [0, 2]], paths.astroid(0.15).velocity(t)[:, [0, 2]], np.zeros(6), 0.01, 0.2, axes="xz"
+    )
     np.testing.assert_array_equal(held.q, ref.q)
 
 
@@ -106,7 +123,7 @@ def test_a_path_out_of_reach_is_refused_before_planning(panda):
 
 
 def test_divergence_says_what_may_have_caused_it(puma560):
-    with pytest.raises(tk.DivergenceError) as info:   # 90% of the reach: the arm stretches
+    with pytest.raises(tk.DivergenceError) as info:  # 90% of the reach: the arm stretches
         tk.plan(puma560, paths.tricuspid(0.2), np.zeros(6), sigma=0.01, h=0.2)
     text = str(info.value)
     assert text.startswith("the run diverged at step")
@@ -119,5 +136,12 @@ def test_divergence_says_what_may_have_caused_it(puma560):
 def test_divergence_with_q0_in_degrees_says_so(planar5):
     # 10° for every joint, given as 10 rad; made to diverge at once by a tiny max_joint_step
     with pytest.raises(tk.DivergenceError, match=r"q0 has values up to 10 rad: given in degrees\?"):
-        tk.plan(planar5, paths.tricuspid(0.5), np.full(5, 10.0), sigma=0.01, h=0.15, duration=2,
-                max_joint_step=1e-9)
+        tk.plan(
+            planar5,
+            paths.tricuspid(0.5),
+            np.full(5, 10.0),
+            sigma=0.01,
+            h=0.15,
+            duration=2,
+            max_joint_step=1e-9,
+        )

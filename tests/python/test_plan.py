@@ -29,9 +29,9 @@ def test_result_shapes_and_dtypes(planar5):
 
 
 def test_planar_magnitudes_of_the_paper(planar5):
-    assert run_planar(planar5, 0.01, "taylor").max_error < 1e-6     # paper Fig. 2: 4.85e-7 m
-    assert run_planar(planar5, 0.001, "taylor").max_error < 1e-9    # paper Fig. 3: order 1e-11
-    assert run_planar(planar5, 0.01, "euler").max_error > 1e-4      # paper Fig. 1: 8.33e-4 m
+    assert run_planar(planar5, 0.01, "taylor").max_error < 1e-6  # paper Fig. 2: 4.85e-7 m
+    assert run_planar(planar5, 0.001, "taylor").max_error < 1e-9  # paper Fig. 3: order 1e-11
+    assert run_planar(planar5, 0.01, "euler").max_error > 1e-4  # paper Fig. 1: 8.33e-4 m
     # and within a small factor of the paper's figures (the paper leaves path sizes open)
     assert 0.5 < run_planar(planar5, 0.01, "euler").max_error / 8.32672e-4 < 2
     assert 0.5 < run_planar(planar5, 0.01, "taylor").max_error / 4.85427e-7 < 2
@@ -59,10 +59,13 @@ def reference_eq8(robot, desired, velocity, q0, sigma, h, axes):
     return np.array(q)
 
 
-@pytest.mark.parametrize("name, path, q0, h", [
-    ("planar5", tk.paths.tricuspid(0.5), Q0_PLANAR, 0.15),
-    ("puma560", tk.paths.astroid(0.15), np.zeros(6), 0.2),
-])
+@pytest.mark.parametrize(
+    "name, path, q0, h",
+    [
+        ("planar5", tk.paths.tricuspid(0.5), Q0_PLANAR, 0.15),
+        ("puma560", tk.paths.astroid(0.15), np.zeros(6), 0.2),
+    ],
+)
 def test_matches_a_plain_numpy_eq8(name, path, q0, h):
     robot = tk.load_robot(name)
     res = tk.plan(robot, path, q0, sigma=0.01, h=h, duration=2.0)
@@ -78,16 +81,19 @@ def test_puma_table1_cell_within_a_small_factor(puma560):
 
 
 def test_duration_axes_and_unanchored(planar5):
-    res = tk.plan(planar5, tk.paths.circle(0.5), Q0_PLANAR, sigma=0.01, h=0.1, duration=1.0,
-                  axes="xy", anchor=False)
+    res = tk.plan(
+        planar5, tk.paths.circle(0.5), Q0_PLANAR, sigma=0.01, h=0.1, duration=1.0, axes="xy", anchor=False
+    )
     assert res.t.shape == (101,)
     np.testing.assert_allclose(res.desired[0], [0.5, 0.0])
     # the tip starts off the path: the feedback h pulls the error down
     assert res.error_norm[-1] < res.error_norm[0]
 
 
-@pytest.mark.parametrize("name, path, q0", [
-    ("planar5", tk.paths.tricuspid(0.5), Q0_PLANAR), ("puma560", tk.paths.astroid(0.15), np.zeros(6))])
+@pytest.mark.parametrize(
+    "name, path, q0",
+    [("planar5", tk.paths.tricuspid(0.5), Q0_PLANAR), ("puma560", tk.paths.astroid(0.15), np.zeros(6))],
+)
 def test_backends_give_the_same_run(name, path, q0):
     robot = tk.load_robot(name)
     a = tk.plan(robot, path, q0, sigma=0.001, h=0.2)
@@ -104,6 +110,7 @@ def test_startup_decides_the_order_when_the_path_starts_accelerating(puma560, st
     # while the Runge-Kutta start-up keeps Taylor's O(σ⁴).
     def run(sigma):
         return tk.plan(puma560, tk.paths.circle(0.1), np.zeros(6), sigma=sigma, h=0.2, startup=startup)
+
     ratio = run(0.005).max_error / run(0.0025).max_error
     assert 2 ** (order - 0.3) < ratio < 2 ** (order + 0.3)
 

@@ -18,8 +18,9 @@ def test_duration_not_a_whole_number_of_sigma_is_covered():
 
 def test_zero_dimensional_arrays_are_numbers():
     setup = experiments.puma560(sigma=0.01, h=0.2)
-    res = tk.plan(setup.robot, setup.path, setup.q0, sigma=np.array(0.01), h=np.array(0.2),
-                  duration=np.array(1.0))
+    res = tk.plan(
+        setup.robot, setup.path, setup.q0, sigma=np.array(0.01), h=np.array(0.2), duration=np.array(1.0)
+    )
     assert res.sigma == 0.01 and res.h == 0.2 and len(res.t) == 101
     with pytest.raises(tk.InvalidInputError, match="sigma must be a real number"):
         tk.plan(setup.robot, setup.path, setup.q0, sigma=np.array([0.01, 0.02]))

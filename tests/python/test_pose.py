@@ -18,8 +18,11 @@ from taylorik.experiments import PANDA_Q0
 
 PATH = tk.paths.astroid(a=0.1)
 SIGMAS = (0.02, 0.01, 0.005)
-TASKS = {"pose": lambda: tk.PoseTask(), "free-z": lambda: tk.PoseTask(free_axis="z"),
-         "position": lambda: tk.PositionTask("xyz")}
+TASKS = {
+    "pose": lambda: tk.PoseTask(),
+    "free-z": lambda: tk.PoseTask(free_axis="z"),
+    "position": lambda: tk.PositionTask("xyz"),
+}
 
 
 @functools.lru_cache(maxsize=None)
@@ -74,8 +77,10 @@ def test_pose_tasks_keep_fourth_order(task):
     position = [r.max_error for r in results]
     turn = [r.max_orientation_error for r in results]
     slopes = slope(position), slope(turn)
-    report = (f"{task}: slopes position {slopes[0]:.3f}, orientation {slopes[1]:.3f}; "
-              f"max_error {position} m, max_orientation_error {turn} rad at sigma {SIGMAS}")
+    report = (
+        f"{task}: slopes position {slopes[0]:.3f}, orientation {slopes[1]:.3f}; "
+        f"max_error {position} m, max_orientation_error {turn} rad at sigma {SIGMAS}"
+    )
     print(report)
     # Eq. 8 is O(σ⁴); over σ = 0.02 … 0.005 the next term of the error's expansion still shifts
     # the fitted slope by a few hundredths to a tenth (measured 3.90-3.94): 4 ± 0.2 tells fourth
@@ -88,7 +93,9 @@ def test_free_axis_leaves_the_rotation_about_it_free():
     r = run("free-z", 0.005)
     Rs = rotations(r.q)
     tilt, turn = tilt_of_z(Rs, held()), turn_about_z(Rs, held())
-    print(f"free-z, sigma 0.005: max tilt {tilt.max():.3e} rad, max turn about z {np.abs(turn).max():.3e} rad")
+    print(
+        f"free-z, sigma 0.005: max tilt {tilt.max():.3e} rad, max turn about z {np.abs(turn).max():.3e} rad"
+    )
     # the tilt is the O(σ⁴) tracking error (measured 1.8e-9 rad): 1e-6 is far above it, far
     # below any real tilt
     assert tilt.max() < 1e-6
@@ -105,8 +112,10 @@ def test_position_task_lets_the_orientation_drift_and_pose_task_holds_it():
     drift = angle_to(rotations(run("position", 0.01).q), held()).max()
     rp = run("pose", 0.01)
     kept = angle_to(rotations(rp.q), held()).max()
-    print(f"sigma 0.01: orientation drift {np.degrees(drift):.2f} deg with PositionTask, "
-          f"{kept:.3e} rad with PoseTask (reported {rp.max_orientation_error:.3e} rad)")
+    print(
+        f"sigma 0.01: orientation drift {np.degrees(drift):.2f} deg with PositionTask, "
+        f"{kept:.3e} rad with PoseTask (reported {rp.max_orientation_error:.3e} rad)"
+    )
     # nothing in a position task holds the orientation: measured 15°, 1° is a safe floor
     assert drift > np.radians(1)
     # with the pose task it stays at the reported error (1e-12: rounding of R_k R_dᵀ and its
@@ -190,18 +199,31 @@ def rotating(sigma):
 def test_tool_follows_a_rotating_orientation():
     sigma, h = 0.01, 0.3
     p, v, R, W = rotating(sigma)
-    r = tk.plan_samples(panda(), p, v, PANDA_Q0, sigma, h, "taylor", task=tk.PoseTask(),
-                        orientation=R, angular_velocity=W)
+    r = tk.plan_samples(
+        panda(), p, v, PANDA_Q0, sigma, h, "taylor", task=tk.PoseTask(), orientation=R, angular_velocity=W
+    )
     Rs = rotations(r.q)
     to_desired = angle_to(Rs, R)
     turned = angle_to(Rs[-1:], held()[None])[0]
     # the same run with the desired angular velocity left out (set to 0)
-    lagging = tk.plan_samples(panda(), p, v, PANDA_Q0, sigma, h, "taylor", task=tk.PoseTask(),
-                              orientation=R, angular_velocity=np.zeros_like(W))
-    print(f"rotating R_d, sigma {sigma}: max_orientation_error {r.max_orientation_error:.3e} rad "
-          f"(independent {to_desired.max():.3e}), max_error {r.max_error:.3e} m, tool turned "
-          f"{turned:.12f} rad (T|ω| = 0.5); with angular_velocity = 0: "
-          f"{lagging.max_orientation_error:.3e} rad")
+    lagging = tk.plan_samples(
+        panda(),
+        p,
+        v,
+        PANDA_Q0,
+        sigma,
+        h,
+        "taylor",
+        task=tk.PoseTask(),
+        orientation=R,
+        angular_velocity=np.zeros_like(W),
+    )
+    print(
+        f"rotating R_d, sigma {sigma}: max_orientation_error {r.max_orientation_error:.3e} rad "
+        f"(independent {to_desired.max():.3e}), max_error {r.max_error:.3e} m, tool turned "
+        f"{turned:.12f} rad (T|ω| = 0.5); with angular_velocity = 0: "
+        f"{lagging.max_orientation_error:.3e} rad"
+    )
     # O(σ⁴)-small as with a held orientation (measured 4.4e-8 rad, against 4.1e-8 held)
     assert r.max_orientation_error < 1e-6
     assert r.max_error < 1e-6  # the position keeps its accuracy too (4.7e-8 m measured)
@@ -219,9 +241,20 @@ def test_rotating_orientation_keeps_fourth_order():
     errors = []
     for sigma in SIGMAS:
         p, v, R, W = rotating(sigma)
-        errors.append(tk.plan_samples(panda(), p, v, PANDA_Q0, sigma, 0.3, "taylor",
-                                      task=tk.PoseTask(), orientation=R,
-                                      angular_velocity=W).max_orientation_error)
+        errors.append(
+            tk.plan_samples(
+                panda(),
+                p,
+                v,
+                PANDA_Q0,
+                sigma,
+                0.3,
+                "taylor",
+                task=tk.PoseTask(),
+                orientation=R,
+                angular_velocity=W,
+            ).max_orientation_error
+        )
     s = slope(errors)
     print(f"rotating R_d: orientation slope {s:.3f}, errors {errors} rad at sigma {SIGMAS}")
     assert abs(s - 4) < 0.2, (s, errors)  # as in test_pose_tasks_keep_fourth_order

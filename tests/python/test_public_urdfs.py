@@ -32,13 +32,13 @@ import taylorik as tk
 
 PUBLIC = pathlib.Path(__file__).resolve().parent.parent / "data" / "public"
 
-ROUNDING = 1e-15      # × (1 + L): onepass against KDL
-INDEPENDENT = 1e-14   # × (1 + L): numpy forward kinematics against KDL
+ROUNDING = 1e-15  # × (1 + L): onepass against KDL
+INDEPENDENT = 1e-14  # × (1 + L): numpy forward kinematics against KDL
 
 # id -> (file, base link, tip link): the arm's base to its flange or tool link.
 ARMS = {
-    "so100": ("so100.urdf", "base", "jaw"),              # includes the gripper joint, rpy="0 3.14158 0"
-    "so100-arm": ("so100.urdf", "base", "gripper"),      # the 5-DOF arm alone
+    "so100": ("so100.urdf", "base", "jaw"),  # includes the gripper joint, rpy="0 3.14158 0"
+    "so100-arm": ("so100.urdf", "base", "gripper"),  # the 5-DOF arm alone
     "panda": ("panda.urdf", "panda_link0", "panda_link8"),
     "iiwa14": ("iiwa14.urdf", "base", "iiwa_link_ee"),
     "ur3e": ("ur3e.urdf", "ur_base_link", "ur_tool0"),
@@ -53,6 +53,7 @@ ARM_IDS = list(ARMS)
 # ---------------------------------------------------------------------------
 # Independent forward kinematics from an ElementTree parse of the URDF
 # ---------------------------------------------------------------------------
+
 
 def _vector(element, attribute, default):
     if element is None or element.get(attribute) is None:
@@ -96,17 +97,17 @@ class Chain:
         by_child = {j.find("child").get("link"): j for j in root.findall("joint")}
         joints, link = [], tip
         while link != base:
-            joint = by_child[link]          # KeyError: base is not an ancestor of tip
+            joint = by_child[link]  # KeyError: base is not an ancestor of tip
             joints.append(joint)
             link = joint.find("parent").get("link")
-        self.joints = []                    # (type, origin 4×4, unit axis) base → tip
-        self.size = 0.0                     # sum of the joint offsets on the chain (m)
+        self.joints = []  # (type, origin 4×4, unit axis) base → tip
+        self.size = 0.0  # sum of the joint offsets on the chain (m)
         for joint in reversed(joints):
             origin = joint.find("origin")
             xyz = _vector(origin, "xyz", [0, 0, 0])
             roll, pitch, yaw = _vector(origin, "rpy", [0, 0, 0])
             T = _transform(_rot_z(yaw) @ _rot_y(pitch) @ _rot_x(roll), xyz)
-            axis = _vector(joint.find("axis"), "xyz", [1, 0, 0])   # the URDF default
+            axis = _vector(joint.find("axis"), "xyz", [1, 0, 0])  # the URDF default
             kind = joint.get("type")
             if kind in ("revolute", "continuous", "prismatic"):
                 axis = axis / np.linalg.norm(axis)
@@ -120,7 +121,7 @@ class Chain:
     def evaluate(self, q):
         """Tip pose (4×4) and the 6×dof geometric Jacobian at the tip origin, base frame."""
         T = np.eye(4)
-        frames = []                         # (kind, joint origin, joint axis) in the base frame
+        frames = []  # (kind, joint origin, joint axis) in the base frame
         i = 0
         for kind, origin, axis in self.joints:
             T = T @ origin
@@ -146,6 +147,7 @@ class Chain:
 # Helpers
 # ---------------------------------------------------------------------------
 
+
 def _arm(arm_id):
     file, base, tip = ARMS[arm_id]
     path = PUBLIC / file
@@ -168,13 +170,16 @@ def _sample_q(robot, count=20, seed=2026):
 def _assert_close(actual, expected, tol, what, q):
     actual, expected = np.asarray(actual), np.asarray(expected)
     err = float(np.max(np.abs(actual - expected)))
-    assert err <= tol, (f"{what}: max |difference| = {err:.3g} > tolerance {tol:.3g} "
-                        f"({err / tol:.3g}× the bound) at q = {np.array2string(np.asarray(q), precision=17)}")
+    assert err <= tol, (
+        f"{what}: max |difference| = {err:.3g} > tolerance {tol:.3g} "
+        f"({err / tol:.3g}× the bound) at q = {np.array2string(np.asarray(q), precision=17)}"
+    )
 
 
 # ---------------------------------------------------------------------------
 # Real arms
 # ---------------------------------------------------------------------------
+
 
 def test_every_public_file_is_used_and_listed_in_sources():
     files = {p.name for p in PUBLIC.glob("*.urdf")}
@@ -205,8 +210,9 @@ def test_public_arm_onepass_equals_kdl(arm_id):
     tol = ROUNDING * (1 + chain.size)
     for q in _sample_q(robot):
         _assert_close(robot.pose(q), robot.pose(q, backend="kdl"), tol, f"{arm_id} pose onepass vs kdl", q)
-        _assert_close(robot.jacobian(q), robot.jacobian(q, backend="kdl"), tol,
-                      f"{arm_id} jacobian onepass vs kdl", q)
+        _assert_close(
+            robot.jacobian(q), robot.jacobian(q, backend="kdl"), tol, f"{arm_id} jacobian onepass vs kdl", q
+        )
 
 
 @pytest.mark.parametrize("arm_id", ARM_IDS)
@@ -279,19 +285,53 @@ def _fibonacci_rpy(count=26):
 
 
 RPY_CASES = [
-    (0.0, 0.0, 0.0), (PI, 0.0, 0.0), (0.0, PI, 0.0), (-PI, 0.0, 0.0), (0.0, -PI, 0.0),
-    (PI / 2, 0.0, 0.0), (0.0, PI / 2, 0.0), (PI, 0.0, 0.7), (0.0, PI, -1.1), (PI, PI, PI),
+    (0.0, 0.0, 0.0),
+    (PI, 0.0, 0.0),
+    (0.0, PI, 0.0),
+    (-PI, 0.0, 0.0),
+    (0.0, -PI, 0.0),
+    (PI / 2, 0.0, 0.0),
+    (0.0, PI / 2, 0.0),
+    (PI, 0.0, 0.7),
+    (0.0, PI, -1.1),
+    (PI, PI, PI),
     # literals as CAD exporters write them
-    (0.0, 3.14158, 0.0), (3.14159, 0.0, 0.0), (3.14, 0.0, 0.0), (3.141, 0.0, 0.0),
-    (0.0, 3.1416, 0.0), (3.1416, 0.0, 0.0), (-1.5708, 3.1415, 3.14159265359),
+    (0.0, 3.14158, 0.0),
+    (3.14159, 0.0, 0.0),
+    (3.14, 0.0, 0.0),
+    (3.141, 0.0, 0.0),
+    (0.0, 3.1416, 0.0),
+    (3.1416, 0.0, 0.0),
+    (-1.5708, 3.1415, 3.14159265359),
 ]
 for d in DELTAS:
-    RPY_CASES += [(0.0, PI - d, 0.0), (PI - d, 0.0, 0.0), (d, 0.0, 0.0), (0.0, d, 0.0),
-                  (-(PI - d), 0.0, 0.0), (0.0, -d, 0.0), (PI + d, 0.0, 0.0), (PI - d, d, 0.7)]
+    RPY_CASES += [
+        (0.0, PI - d, 0.0),
+        (PI - d, 0.0, 0.0),
+        (d, 0.0, 0.0),
+        (0.0, d, 0.0),
+        (-(PI - d), 0.0, 0.0),
+        (0.0, -d, 0.0),
+        (PI + d, 0.0, 0.0),
+        (PI - d, d, 0.7),
+    ]
 RPY_CASES += _fibonacci_rpy()
 
-AXIS_CASES = ["0 0 1", "0 0 -1", "1e-9 0 -1", "0 1e-9 1", "1e-9 1e-9 -1", "-1e-9 0 1",
-              "1e-7 0 -1", "1e-5 0 -1", "1e-3 0 -1", "0 -1e-12 -1", "0 0 -2", "1 1 0", "1 0 0"]
+AXIS_CASES = [
+    "0 0 1",
+    "0 0 -1",
+    "1e-9 0 -1",
+    "0 1e-9 1",
+    "1e-9 1e-9 -1",
+    "-1e-9 0 1",
+    "1e-7 0 -1",
+    "1e-5 0 -1",
+    "1e-3 0 -1",
+    "0 -1e-12 -1",
+    "0 0 -2",
+    "1 1 0",
+    "1 0 0",
+]
 
 Q_VALUES = (0.0, 0.3, -1.2, 2.5, PI, -PI, PI - 1e-9)
 
@@ -302,21 +342,27 @@ def _one_joint_urdf(kind, rpy, axis):
   <link name="base"/><link name="l1"/><link name="tip"/>
   <joint name="j" type="{kind}">
     <parent link="base"/><child link="l1"/>
-    <origin xyz="{' '.join(map(f, JOINT_XYZ))}" rpy="{' '.join(map(f, rpy))}"/>
+    <origin xyz="{" ".join(map(f, JOINT_XYZ))}" rpy="{" ".join(map(f, rpy))}"/>
     <axis xyz="{axis}"/>
     <limit lower="-3.2" upper="3.2" effort="1" velocity="1"/>
   </joint>
   <joint name="child" type="fixed">
     <parent link="l1"/><child link="tip"/>
-    <origin xyz="{' '.join(map(f, CHILD_XYZ))}" rpy="{' '.join(map(f, CHILD_RPY))}"/>
+    <origin xyz="{" ".join(map(f, CHILD_XYZ))}" rpy="{" ".join(map(f, CHILD_RPY))}"/>
   </joint>
 </robot>"""
 
 
-SYNTHETIC = ([(kind, rpy, "0 0 1") for kind in ("revolute", "prismatic") for rpy in RPY_CASES]
-             + [(kind, (0.0, 0.0, 0.0), axis) for kind in ("revolute", "prismatic") for axis in AXIS_CASES]
-             + [(kind, rpy, axis) for kind in ("revolute", "prismatic")
-                for rpy in ((0.0, PI - 1e-7, 0.0), (PI, 0.0, 0.0)) for axis in ("1e-9 0 -1", "0 0 -1")])
+SYNTHETIC = (
+    [(kind, rpy, "0 0 1") for kind in ("revolute", "prismatic") for rpy in RPY_CASES]
+    + [(kind, (0.0, 0.0, 0.0), axis) for kind in ("revolute", "prismatic") for axis in AXIS_CASES]
+    + [
+        (kind, rpy, axis)
+        for kind in ("revolute", "prismatic")
+        for rpy in ((0.0, PI - 1e-7, 0.0), (PI, 0.0, 0.0))
+        for axis in ("1e-9 0 -1", "0 0 -1")
+    ]
+)
 
 
 def _synthetic_id(case):
@@ -343,4 +389,6 @@ def test_one_joint_axis_anywhere_onepass_equals_kdl(case):
         # KDL itself against the numpy reference: shows which side is off when the first two fail.
         T, J = chain.evaluate(np.array(q))
         _assert_close(robot.pose(q, backend="kdl"), T, INDEPENDENT * (1 + size), "pose kdl vs numpy", q)
-        _assert_close(robot.jacobian(q, backend="kdl"), J, INDEPENDENT * (1 + size), "jacobian kdl vs numpy", q)
+        _assert_close(
+            robot.jacobian(q, backend="kdl"), J, INDEPENDENT * (1 + size), "jacobian kdl vs numpy", q
+        )

@@ -14,16 +14,29 @@ PNG = b"\x89PNG\r\n\x1a\n"
 @pytest.fixture(scope="module")
 def quick_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("reproduce")
-    proc = subprocess.run([sys.executable, "-m", "taylorik.cli", "reproduce", "--quick", "--out", str(out)],
-                          capture_output=True, text=True, timeout=600)
+    proc = subprocess.run(
+        [sys.executable, "-m", "taylorik.cli", "reproduce", "--quick", "--out", str(out)],
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     assert proc.returncode == 0, proc.stderr
     return out, proc.stdout
 
 
 def test_reproduce_writes_report_tables_and_figures(quick_run):
     out, stdout = quick_run
-    for name in ["fig1", "fig2", "fig3", "fig4", "fig5", "ur5", "convergence_planar5",
-                 "convergence_puma560", "convergence_ur5"]:
+    for name in [
+        "fig1",
+        "fig2",
+        "fig3",
+        "fig4",
+        "fig5",
+        "ur5",
+        "convergence_planar5",
+        "convergence_puma560",
+        "convergence_ur5",
+    ]:
         data = (out / f"{name}.png").read_bytes()
         assert data.startswith(PNG) and len(data) > 20_000, name
     report = (out / "report.md").read_text()
@@ -63,8 +76,9 @@ def test_convergence_slopes_in_the_report_csv(quick_run):
 
 def test_convergence_study_excludes_the_rounding_floor(puma560):
     # σ down to 4e-5 s: Taylor's error levels off near 6e-16 m, which must not enter the fit.
-    c = studies.convergence(puma560, tk.paths.astroid(0.15), np.zeros(6),
-                            [0.01 / 2**i for i in range(9)], h=0.2, scheme="taylor")
+    c = studies.convergence(
+        puma560, tk.paths.astroid(0.15), np.zeros(6), [0.01 / 2**i for i in range(9)], h=0.2, scheme="taylor"
+    )
     assert not c.used.all() and c.used[:6].all()
     assert abs(c.slope - 4) < 0.3
     assert np.all(c.max_errors[~c.used] < 100 * c.floor)
@@ -72,13 +86,35 @@ def test_convergence_study_excludes_the_rounding_floor(puma560):
 
 def test_plan_command_writes_files_that_load_back(tmp_path):
     proc = subprocess.run(
-        [sys.executable, "-m", "taylorik.cli", "plan", "--robot", "puma560", "--path", "astroid",
-         "--size", "0.15", "--sigma", "0.01", "--h", "0.2", "--duration", "5", "--out", str(tmp_path)],
-        capture_output=True, text=True, timeout=300)
+        [
+            sys.executable,
+            "-m",
+            "taylorik.cli",
+            "plan",
+            "--robot",
+            "puma560",
+            "--path",
+            "astroid",
+            "--size",
+            "0.15",
+            "--sigma",
+            "0.01",
+            "--h",
+            "0.2",
+            "--duration",
+            "5",
+            "--out",
+            str(tmp_path),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert proc.returncode == 0, proc.stderr
     assert "max error" in proc.stdout
-    direct = tk.plan(tk.load_robot("puma560"), tk.paths.astroid(0.15), np.zeros(6), sigma=0.01, h=0.2,
-                     duration=5)
+    direct = tk.plan(
+        tk.load_robot("puma560"), tk.paths.astroid(0.15), np.zeros(6), sigma=0.01, h=0.2, duration=5
+    )
     loaded = tk.Result.load(tmp_path / "result.npz")
     for name in ("t", "q", "desired", "velocity", "actual", "error", "error_norm"):
         np.testing.assert_array_equal(getattr(loaded, name), getattr(direct, name))
@@ -91,8 +127,12 @@ def test_plan_command_writes_files_that_load_back(tmp_path):
 
 
 def test_plan_command_reports_bad_input_without_a_traceback(tmp_path):
-    proc = subprocess.run([sys.executable, "-m", "taylorik.cli", "plan", "--h", "0.9", "--out", str(tmp_path)],
-                          capture_output=True, text=True, timeout=300)
+    proc = subprocess.run(
+        [sys.executable, "-m", "taylorik.cli", "plan", "--h", "0.9", "--out", str(tmp_path)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert proc.returncode == 2
     assert "h = 0.9" in proc.stderr and "Traceback" not in proc.stderr
 

@@ -20,10 +20,9 @@ def fd_jacobian(robot, q, eps=1e-6):
 
 def dh(a, d, alpha, theta):
     ct, st, ca, sa = np.cos(theta), np.sin(theta), np.cos(alpha), np.sin(alpha)
-    return np.array([[ct, -st * ca, st * sa, a * ct],
-                     [st, ct * ca, -ct * sa, a * st],
-                     [0, sa, ca, d],
-                     [0, 0, 0, 1]])
+    return np.array(
+        [[ct, -st * ca, st * sa, a * ct], [st, ct * ca, -ct * sa, a * st], [0, sa, ca, d], [0, 0, 0, 1]]
+    )
 
 
 @pytest.mark.parametrize("name", ["planar5", "puma560", "ur5"])
@@ -50,12 +49,23 @@ def test_robot_from_xml_string(features_urdf):
     assert robot.source is None and robot.dof == 4
 
 
-@pytest.mark.parametrize("name, a, d, alpha", [
-    ("puma560", [0, 0.4318, 0.0203, 0, 0, 0], [0, 0, 0.15005, 0.4318, 0, 0],
-     [np.pi / 2, 0, -np.pi / 2, np.pi / 2, -np.pi / 2, 0]),
-    ("ur5", [0, -0.425, -0.39225, 0, 0, 0], [0.089159, 0, 0, 0.10915, 0.09465, 0.0823],
-     [np.pi / 2, 0, 0, np.pi / 2, -np.pi / 2, 0]),
-])
+@pytest.mark.parametrize(
+    "name, a, d, alpha",
+    [
+        (
+            "puma560",
+            [0, 0.4318, 0.0203, 0, 0, 0],
+            [0, 0, 0.15005, 0.4318, 0, 0],
+            [np.pi / 2, 0, -np.pi / 2, np.pi / 2, -np.pi / 2, 0],
+        ),
+        (
+            "ur5",
+            [0, -0.425, -0.39225, 0, 0, 0],
+            [0.089159, 0, 0, 0.10915, 0.09465, 0.0823],
+            [np.pi / 2, 0, 0, np.pi / 2, -np.pi / 2, 0],
+        ),
+    ],
+)
 def test_pose_is_the_standard_dh_product(name, a, d, alpha, rng):
     robot = tk.load_robot(name)
     for _ in range(10):
@@ -93,9 +103,16 @@ def test_formula_coefficients_meet_the_taylor_conditions():
     assert tk.formula("euler").convergent_h[1] == pytest.approx(2, abs=1e-12)
 
 
-@pytest.mark.parametrize("urdf, base, tip", [
-    ("planar5", None, None), ("puma560", None, None), ("ur5", None, None),
-    ("features", "world", "tool0"), ("features", "l1", "tool0")])
+@pytest.mark.parametrize(
+    "urdf, base, tip",
+    [
+        ("planar5", None, None),
+        ("puma560", None, None),
+        ("ur5", None, None),
+        ("features", "world", "tool0"),
+        ("features", "l1", "tool0"),
+    ],
+)
 def test_one_pass_backend_equals_kdl(urdf, base, tip, features_urdf, rng):
     robot = tk.load_robot(urdf) if base is None else tk.Robot.from_urdf(features_urdf, base, tip)
     for _ in range(20):

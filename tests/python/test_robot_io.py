@@ -15,38 +15,44 @@ Q5 = np.linspace(0.1, 0.5, 5)
 
 # ---- item 7: a pickle carries the URDF text, not the file name ------------------------
 
+
 def test_pickle_keeps_the_arm_loaded_even_after_the_file_changes(tmp_path):
     arm = tmp_path / "arm.urdf"
     arm.write_bytes((URDF_DIR / "planar5.urdf").read_bytes())
     robot = tk.Robot.from_urdf(arm, "base_link", "tool0")
-    arm.write_bytes((URDF_DIR / "puma560.urdf").read_bytes())   # same link names, another arm
+    arm.write_bytes((URDF_DIR / "puma560.urdf").read_bytes())  # same link names, another arm
     clone = pickle.loads(pickle.dumps(robot))
     assert clone.dof == 5 and clone.joint_names == robot.joint_names
     np.testing.assert_array_equal(clone.pose(Q5), robot.pose(Q5))
-    assert clone.source == str(arm)          # kept as information only
+    assert clone.source == str(arm)  # kept as information only
     arm.unlink()
     assert pickle.loads(pickle.dumps(robot)).dof == 5
 
 
 # ---- item 9: explicit loaders, no guessing --------------------------------------------
 
+
 def test_from_urdf_file_and_path_objects_never_take_a_name_for_xml(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     weird = pathlib.Path("<arm>.urdf")
     weird.write_bytes((URDF_DIR / "planar5.urdf").read_bytes())
-    for robot in (tk.Robot.from_urdf_file("<arm>.urdf", "base_link", "tool0"),
-                  tk.Robot.from_urdf_file(weird, "base_link", "tool0"),
-                  tk.Robot.from_urdf(weird, "base_link", "tool0")):
+    for robot in (
+        tk.Robot.from_urdf_file("<arm>.urdf", "base_link", "tool0"),
+        tk.Robot.from_urdf_file(weird, "base_link", "tool0"),
+        tk.Robot.from_urdf(weird, "base_link", "tool0"),
+    ):
         assert robot.dof == 5 and robot.source == "<arm>.urdf"
-    with pytest.raises(tk.URDFNotFoundError, match="does not exist"):   # explicit: no XML guess
+    with pytest.raises(tk.URDFNotFoundError, match="does not exist"):  # explicit: no XML guess
         tk.Robot.from_urdf_file((URDF_DIR / "planar5.urdf").read_text(), "base_link", "tool0")
 
 
 @pytest.mark.parametrize("prefix", ["\ufeff", "  \n\ufeff", "\ufeff\n  ", " \t\ufeff "])
 def test_xml_strings_with_a_byte_order_mark_are_xml(features_urdf, prefix):
     text = prefix + features_urdf.read_text()
-    for robot in (tk.Robot.from_urdf(text, "world", "tool0"),
-                  tk.Robot.from_urdf_string(text, "world", "tool0")):
+    for robot in (
+        tk.Robot.from_urdf(text, "world", "tool0"),
+        tk.Robot.from_urdf_string(text, "world", "tool0"),
+    ):
         assert robot.dof == 4 and robot.source is None
         clone = pickle.loads(pickle.dumps(robot))
         np.testing.assert_array_equal(clone.pose(np.zeros(4)), robot.pose(np.zeros(4)))
@@ -58,12 +64,15 @@ def test_a_file_with_whitespace_and_a_byte_order_mark_loads(tmp_path, features_u
     assert tk.Robot.from_urdf_file(f, "world", "tool0").dof == 4
 
 
-@pytest.mark.parametrize("load", [
-    lambda p: tk.Robot.from_urdf(p, "world", "tool0"),
-    lambda p: tk.Robot.from_urdf(pathlib.Path(p), "world", "tool0"),
-    lambda p: tk.Robot.from_urdf_file(p, "world", "tool0"),
-    lambda p: tk.Robot.from_urdf_file(p.encode(), "world", "tool0"),
-])
+@pytest.mark.parametrize(
+    "load",
+    [
+        lambda p: tk.Robot.from_urdf(p, "world", "tool0"),
+        lambda p: tk.Robot.from_urdf(pathlib.Path(p), "world", "tool0"),
+        lambda p: tk.Robot.from_urdf_file(p, "world", "tool0"),
+        lambda p: tk.Robot.from_urdf_file(p.encode(), "world", "tool0"),
+    ],
+)
 def test_a_nul_byte_in_a_path_is_refused_not_cut_short(features_urdf, load):
     with pytest.raises(tk.InvalidInputError, match="path contains a NUL byte"):
         load(str(features_urdf) + "\0.bak")
@@ -93,5 +102,21 @@ def test_plan_command_takes_urdf_as_a_file_name(tmp_path, monkeypatch, capsys):
 
     monkeypatch.chdir(tmp_path)
     pathlib.Path("<arm>.urdf").write_bytes((URDF_DIR / "planar5.urdf").read_bytes())
-    assert main(["plan", "--urdf", "<arm>.urdf", "--base", "base_link", "--tip", "tool0",
-                 "--q0", "0.2,0.2,0.2,0.2,0.2", "--out", "out"]) == 0, capsys.readouterr().err
+    assert (
+        main(
+            [
+                "plan",
+                "--urdf",
+                "<arm>.urdf",
+                "--base",
+                "base_link",
+                "--tip",
+                "tool0",
+                "--q0",
+                "0.2,0.2,0.2,0.2,0.2",
+                "--out",
+                "out",
+            ]
+        )
+        == 0
+    ), capsys.readouterr().err

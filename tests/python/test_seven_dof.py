@@ -21,19 +21,17 @@ URDF = ROOT / "urdf"
 def dh(a, d, alpha, theta):
     """Standard DH: Rz(theta) Tz(d) Tx(a) Rx(alpha)."""
     ct, st, ca, sa = np.cos(theta), np.sin(theta), np.cos(alpha), np.sin(alpha)
-    return np.array([[ct, -st * ca, st * sa, a * ct],
-                     [st, ct * ca, -ct * sa, a * st],
-                     [0, sa, ca, d],
-                     [0, 0, 0, 1]])
+    return np.array(
+        [[ct, -st * ca, st * sa, a * ct], [st, ct * ca, -ct * sa, a * st], [0, sa, ca, d], [0, 0, 0, 1]]
+    )
 
 
 def mdh(a, d, alpha, theta):
     """Modified (Craig) DH: Rx(alpha) Tx(a) Tz(d) Rz(theta)."""
     ct, st, ca, sa = np.cos(theta), np.sin(theta), np.cos(alpha), np.sin(alpha)
-    return np.array([[ct, -st, 0, a],
-                     [st * ca, ct * ca, -sa, -d * sa],
-                     [st * sa, ct * sa, ca, d * ca],
-                     [0, 0, 0, 1]])
+    return np.array(
+        [[ct, -st, 0, a], [st * ca, ct * ca, -sa, -d * sa], [st * sa, ct * sa, ca, d * ca], [0, 0, 0, 1]]
+    )
 
 
 P = np.pi
@@ -41,32 +39,46 @@ ARMS = {
     # Franka's modified DH table (frankaemika.github.io/docs/control_parameters.html), flange
     # 0.107 m beyond joint 7; limits, velocities and torques from Franka's datasheet.
     "panda": dict(
-        file="panda.urdf", base="panda_link0", tip="panda_link8", dh=mdh,
-        a=[0, 0, 0, 0.0825, -0.0825, 0, 0.088], d=[0.333, 0, 0.316, 0, 0.384, 0, 0],
-        alpha=[0, -P / 2, P / 2, P / 2, -P / 2, P / 2, P / 2], flange=0.107,
+        file="panda.urdf",
+        base="panda_link0",
+        tip="panda_link8",
+        dh=mdh,
+        a=[0, 0, 0, 0.0825, -0.0825, 0, 0.088],
+        d=[0.333, 0, 0.316, 0, 0.384, 0, 0],
+        alpha=[0, -P / 2, P / 2, P / 2, -P / 2, P / 2, P / 2],
+        flange=0.107,
         lower=[-2.8973, -1.7628, -2.8973, -3.0718, -2.8973, -0.0175, -2.8973],
         upper=[2.8973, 1.7628, 2.8973, -0.0698, 2.8973, 3.7525, 2.8973],
-        velocity=[2.1750] * 4 + [2.6100] * 3, effort=[87] * 4 + [12] * 3,
+        velocity=[2.1750] * 4 + [2.6100] * 3,
+        effort=[87] * 4 + [12] * 3,
         joints=[f"panda_joint{i}" for i in range(1, 8)],
         # Franka's "ready" pose: elbow and wrist bent, flange pointing down at (0.307, 0, 0.590) m;
         # every joint >= 0.34 rad inside its limits along the plan below, smallest singular
         # value of the position Jacobian 0.24 m/rad.
-        q0=[0, -P / 4, 0, -3 * P / 4, 0, P / 2, P / 4]),
+        q0=[0, -P / 4, 0, -3 * P / 4, 0, P / 2, P / 4],
+    ),
     # KUKA LBR iiwa 14 R820, standard DH (d7 = 0.126 m: the media flange); datasheet limits in
     # degrees and degrees per second, torques in N m.
     "iiwa14": dict(
-        file="iiwa14.urdf", base="iiwa_link_0", tip="iiwa_link_ee", dh=dh,
-        a=[0] * 7, d=[0.36, 0, 0.42, 0, 0.40, 0, 0.126],
-        alpha=[-P / 2, P / 2, P / 2, -P / 2, -P / 2, P / 2, 0], flange=0.0,
+        file="iiwa14.urdf",
+        base="iiwa_link_0",
+        tip="iiwa_link_ee",
+        dh=dh,
+        a=[0] * 7,
+        d=[0.36, 0, 0.42, 0, 0.40, 0, 0.126],
+        alpha=[-P / 2, P / 2, P / 2, -P / 2, -P / 2, P / 2, 0],
+        flange=0.0,
         lower=np.radians([-170, -120, -170, -120, -170, -120, -175]),
         upper=np.radians([170, 120, 170, 120, 170, 120, 175]),
-        velocity=np.radians([85, 85, 100, 75, 130, 135, 135]), effort=[320, 320, 176, 176, 110, 40, 40],
+        velocity=np.radians([85, 85, 100, 75, 130, 135, 135]),
+        effort=[320, 320, 176, 176, 110, 40, 40],
         joints=[f"iiwa_joint_{i}" for i in range(1, 8)],
         # Shoulder forward 45°, elbow bent 60°, wrist 45°: tip at (0.746, 0, 0.444) m, away from
         # the stretched (q4 = 0) and aligned-axes (q2 = 0, q6 = 0) singularities; every joint
         # >= 0.5 rad inside its limits along the plan below, smallest singular value 0.25 m/rad.
         # (The straight-up q = 0 is singular: the tip cannot move along z.)
-        q0=[0, P / 4, 0, -P / 3, 0, P / 4, 0]),
+        q0=[0, P / 4, 0, -P / 3, 0, P / 4, 0],
+    ),
 }
 NAMES = list(ARMS)
 
@@ -135,16 +147,20 @@ def test_urdf_velocity_and_effort_limits_are_the_datasheets(arm):
 
 def test_robot_velocity_limits_are_the_datasheets(arm):
     name, spec, robot = arm
-    np.testing.assert_array_max_ulp(np.asarray(robot.max_velocity, float),
-                                    np.asarray(spec["velocity"], float), maxulp=4)
+    np.testing.assert_array_max_ulp(
+        np.asarray(robot.max_velocity, float), np.asarray(spec["velocity"], float), maxulp=4
+    )
 
 
 def test_registered_in_bundled_robots():
     """BUNDLED_ROBOTS of this checkout's robot.py (read from the source: the installed package
     may be older) names these files, bases and tips."""
     tree = ast.parse((ROOT / "python" / "taylorik" / "robot.py").read_text())
-    node = next(n for n in tree.body if isinstance(n, ast.Assign)
-                and any(getattr(t, "id", None) == "BUNDLED_ROBOTS" for t in n.targets))
+    node = next(
+        n
+        for n in tree.body
+        if isinstance(n, ast.Assign) and any(getattr(t, "id", None) == "BUNDLED_ROBOTS" for t in n.targets)
+    )
     bundled = ast.literal_eval(node.value)
     for name, spec in ARMS.items():
         assert bundled[name] == (spec["file"], spec["base"], spec["tip"])

@@ -34,8 +34,16 @@ class Run:
         return len(self.res.t) - 1
 
     def stepper(self, **options):
-        return tk.Stepper(self.robot, self.q0, self.sigma, self.h, self.scheme, task=self.task,
-                          startup=self.startup, **options)
+        return tk.Stepper(
+            self.robot,
+            self.q0,
+            self.sigma,
+            self.h,
+            self.scheme,
+            task=self.task,
+            startup=self.startup,
+            **options,
+        )
 
     def args(self, k):
         """step()'s positional arguments at sample k: p, pdot (and R, omega for pose tasks)."""
@@ -55,8 +63,14 @@ def rotating_samples(robot, q0, sigma, path=tk.paths.astroid(a=0.1), duration=10
     return p, path.velocity(t), R, np.tile(OMEGA, (t.size, 1))
 
 
-CASES = ["puma560-xyz", "planar5-xy", "panda-pose", "panda-pose-free-z",
-         "panda-pose-rotating", "panda-pose-free-z-rotating"]
+CASES = [
+    "puma560-xyz",
+    "planar5-xy",
+    "panda-pose",
+    "panda-pose-free-z",
+    "panda-pose-rotating",
+    "panda-pose-free-z-rotating",
+]
 STARTUPS = ["euler", "rk4"]
 _cache = {}
 
@@ -68,24 +82,28 @@ def make_run(case, startup, panda_robot=None):
     if case == "puma560-xyz":
         setup = tk.experiments.puma560(sigma=0.01, h=0.2)
         task = tk.PositionTask("xyz")
-        run = Run(setup.robot, setup.q0, setup.sigma, setup.h, task, startup,
-                  setup.run(task=task, startup=startup))
+        run = Run(
+            setup.robot, setup.q0, setup.sigma, setup.h, task, startup, setup.run(task=task, startup=startup)
+        )
     elif case == "planar5-xy":
         setup = tk.experiments.five_link()  # sigma 0.01 s, h 0.15, tricuspid a = 0.5 m
         task = tk.PositionTask("xy")
-        run = Run(setup.robot, setup.q0, setup.sigma, setup.h, task, startup,
-                  setup.run(task=task, startup=startup))
+        run = Run(
+            setup.robot, setup.q0, setup.sigma, setup.h, task, startup, setup.run(task=task, startup=startup)
+        )
     else:
         robot = panda_robot or tk.load_robot("panda")
         task = tk.PoseTask(free_axis="z") if "free-z" in case else tk.PoseTask()
         sigma, h = 0.01, 0.2
         if case.endswith("rotating"):
             p, v, R, W = rotating_samples(robot, PANDA_Q0, sigma)
-            res = tk.plan_samples(robot, p, v, PANDA_Q0, sigma, h, task=task, orientation=R,
-                                  angular_velocity=W, startup=startup)
+            res = tk.plan_samples(
+                robot, p, v, PANDA_Q0, sigma, h, task=task, orientation=R, angular_velocity=W, startup=startup
+            )
         else:
-            res = tk.plan(robot, tk.paths.astroid(a=0.1), PANDA_Q0, sigma=sigma, h=h, task=task,
-                          startup=startup)
+            res = tk.plan(
+                robot, tk.paths.astroid(a=0.1), PANDA_Q0, sigma=sigma, h=h, task=task, startup=startup
+            )
             # plan() holds the orientation at q0's with zero angular velocity: the same samples
             R = np.broadcast_to(robot.pose(PANDA_Q0)[:3, :3], (len(res.t), 3, 3))
             W = np.zeros((len(res.t), 3))
@@ -131,8 +149,15 @@ def test_stepping_matches_batch_bit_for_bit(run):
     np.testing.assert_array_equal(st.q, run.res.q[-1])
 
 
-@pytest.mark.parametrize("case, startup", [("puma560-xyz", "euler"), ("planar5-xy", "rk4"),
-                                           ("panda-pose", "rk4"), ("panda-pose-free-z-rotating", "euler")])
+@pytest.mark.parametrize(
+    "case, startup",
+    [
+        ("puma560-xyz", "euler"),
+        ("planar5-xy", "rk4"),
+        ("panda-pose", "rk4"),
+        ("panda-pose-free-z-rotating", "euler"),
+    ],
+)
 def test_closed_loop_with_its_own_output_matches_open_loop(case, startup, panda):
     # q_measured = the previous return value is the q_k the Stepper holds anyway: same run.
     run = make_run(case, startup, panda)
@@ -196,8 +221,9 @@ def test_min_singular_value_matches_plan(case, panda):
     replay(run, st)
     r, n = run.res, run.N
     extra = {} if run.R is None else {"orientation": run.R[:n], "angular_velocity": run.W[:n]}
-    head = tk.plan_samples(run.robot, r.desired[:n], r.velocity[:n], run.q0, run.sigma, run.h,
-                           task=run.task, **extra)
+    head = tk.plan_samples(
+        run.robot, r.desired[:n], r.velocity[:n], run.q0, run.sigma, run.h, task=run.task, **extra
+    )
     np.testing.assert_array_equal(head.q, r.q[:n])
     assert st.min_singular_value == head.min_singular_value
     assert st.min_singular_time == head.min_singular_time
@@ -229,20 +255,30 @@ def assert_untouched(st, q0):
 R_NOT_ORTHONORMAL = np.eye(3) + np.diag([1e-6, 0, 0])  # off by 1e-6 (the check is to 1e-9)
 
 
-@pytest.mark.parametrize("label, change, match", [pytest.param(*c, id=c[0]) for c in [
-    ("p of 2 entries", lambda a: (np.zeros(2),) + a[1:], r"\bp\b"),
-    ("pdot of 4 entries", lambda a: (a[0], np.zeros(4)) + a[2:], r"pdot"),
-    ("R 2x2", lambda a: a[:2] + (np.eye(2), a[3]), r"\bR\b"),
-    ("R 3x4", lambda a: a[:2] + (np.zeros((3, 4)), a[3]), r"\bR\b"),
-    ("R flat 9", lambda a: a[:2] + (np.eye(3).ravel(), a[3]), r"\bR\b"),
-    ("omega of 2 entries", lambda a: a[:3] + (np.zeros(2),), r"omega"),
-    ("R with det -1", lambda a: a[:2] + (-a[2], a[3]), r"\bR\b.*rotation"),
-    ("R not orthonormal by 1e-6", lambda a: a[:2] + (R_NOT_ORTHONORMAL @ a[2], a[3]), r"\bR\b.*rotation"),
-    ("R with NaN", lambda a: a[:2] + (np.full((3, 3), np.nan), a[3]), r"\bR\b"),
-    ("omega with NaN", lambda a: a[:3] + (np.array([np.nan, 0, 0]),), r"omega"),
-    ("no R, no omega", lambda a: a[:2], r"R, omega"),
-    ("R without omega", lambda a: a[:3], r"R, omega"),
-]])
+@pytest.mark.parametrize(
+    "label, change, match",
+    [
+        pytest.param(*c, id=c[0])
+        for c in [
+            ("p of 2 entries", lambda a: (np.zeros(2),) + a[1:], r"\bp\b"),
+            ("pdot of 4 entries", lambda a: (a[0], np.zeros(4)) + a[2:], r"pdot"),
+            ("R 2x2", lambda a: a[:2] + (np.eye(2), a[3]), r"\bR\b"),
+            ("R 3x4", lambda a: a[:2] + (np.zeros((3, 4)), a[3]), r"\bR\b"),
+            ("R flat 9", lambda a: a[:2] + (np.eye(3).ravel(), a[3]), r"\bR\b"),
+            ("omega of 2 entries", lambda a: a[:3] + (np.zeros(2),), r"omega"),
+            ("R with det -1", lambda a: a[:2] + (-a[2], a[3]), r"\bR\b.*rotation"),
+            (
+                "R not orthonormal by 1e-6",
+                lambda a: a[:2] + (R_NOT_ORTHONORMAL @ a[2], a[3]),
+                r"\bR\b.*rotation",
+            ),
+            ("R with NaN", lambda a: a[:2] + (np.full((3, 3), np.nan), a[3]), r"\bR\b"),
+            ("omega with NaN", lambda a: a[:3] + (np.array([np.nan, 0, 0]),), r"omega"),
+            ("no R, no omega", lambda a: a[:2], r"R, omega"),
+            ("R without omega", lambda a: a[:3], r"R, omega"),
+        ]
+    ],
+)
 def test_pose_step_refuses_bad_samples(panda, label, change, match):
     st = pose_stepper(panda)
     with pytest.raises(tk.InvalidInputError, match=match):
@@ -287,10 +323,14 @@ def test_next_without_orientation_for_a_pose_task_names_next(panda):
     assert_untouched(sp, PANDA_Q0)
 
 
-@pytest.mark.parametrize("q_measured, match", [
-    (np.zeros(5), r"q_measured has 5 entries"),
-    (np.array([0, 0, np.nan, 0, 0, 0.0]), r"q_measured\[2\] is nan"),
-], ids=["wrong length", "NaN"])
+@pytest.mark.parametrize(
+    "q_measured, match",
+    [
+        (np.zeros(5), r"q_measured has 5 entries"),
+        (np.array([0, 0, np.nan, 0, 0, 0.0]), r"q_measured\[2\] is nan"),
+    ],
+    ids=["wrong length", "NaN"],
+)
 def test_q_measured_checked(puma560, q_measured, match):
     st = tk.Stepper(puma560, np.zeros(6), 0.01, 0.2)
     with pytest.raises(tk.InvalidInputError, match=match):
@@ -298,11 +338,15 @@ def test_q_measured_checked(puma560, q_measured, match):
     assert_untouched(st, np.zeros(6))
 
 
-@pytest.mark.parametrize("p, pdot", [
-    (np.array([np.nan, 0, 0]), np.zeros(3)),
-    (np.array([np.inf, 0, 0]), np.zeros(3)),
-    (None, np.array([0, np.nan, 0])),
-], ids=["p NaN", "p inf", "pdot NaN"])
+@pytest.mark.parametrize(
+    "p, pdot",
+    [
+        (np.array([np.nan, 0, 0]), np.zeros(3)),
+        (np.array([np.inf, 0, 0]), np.zeros(3)),
+        (None, np.array([0, np.nan, 0])),
+    ],
+    ids=["p NaN", "p inf", "pdot NaN"],
+)
 def test_non_finite_p_or_pdot_is_bad_input(puma560, p, pdot):
     # A non-finite sample is an input error, as plan() has it ("desired row r has a non-finite
     # entry") and as step() has it for omega ("omega must be finite"); it should not be
@@ -314,8 +358,9 @@ def test_non_finite_p_or_pdot_is_bad_input(puma560, p, pdot):
     assert_untouched(st, np.zeros(6))
 
 
-@pytest.mark.parametrize("out", [np.zeros(5), np.zeros(12)[::2], np.zeros((2, 3))],
-                         ids=["length 5", "strided", "2-d"])
+@pytest.mark.parametrize(
+    "out", [np.zeros(5), np.zeros(12)[::2], np.zeros((2, 3))], ids=["length 5", "strided", "2-d"]
+)
 def test_bad_out_is_refused_before_the_step(puma560, out):
     st = tk.Stepper(puma560, np.zeros(6), 0.01, 0.2)
     with pytest.raises(tk.InvalidInputError, match=r"out must be"):
@@ -333,8 +378,11 @@ def test_read_only_out_is_refused_before_the_step(puma560):
     assert_untouched(st, np.zeros(6))
 
 
-@pytest.mark.parametrize("out", [np.zeros(6, dtype=np.float32), np.zeros(6, dtype=np.int64), [0.0] * 6],
-                         ids=["float32", "int64", "list"])
+@pytest.mark.parametrize(
+    "out",
+    [np.zeros(6, dtype=np.float32), np.zeros(6, dtype=np.int64), [0.0] * 6],
+    ids=["float32", "int64", "list"],
+)
 def test_out_of_another_type_is_written_or_refused(puma560, out):
     # Either q_{k+1} ends up in the caller's out, or the call is refused: never a silent
     # "success" that returns the caller's array unchanged.

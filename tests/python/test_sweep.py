@@ -27,7 +27,7 @@ def reference(cases):
 def assert_same(results, reference):
     assert len(results) == len(reference)
     for a, b in zip(results, reference):
-        np.testing.assert_array_equal(a.q, b.q)   # deterministic core: bit for bit
+        np.testing.assert_array_equal(a.q, b.q)  # deterministic core: bit for bit
         np.testing.assert_array_equal(a.error, b.error)
 
 
@@ -46,8 +46,12 @@ def test_process_pool(cases, reference):
 @pytest.mark.filterwarnings("ignore::UserWarning")
 def test_dask_local_cluster(cases, reference):
     distributed = pytest.importorskip("distributed")
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                  dashboard_address=None) as cluster, distributed.Client(cluster) as client:
+    with (
+        distributed.LocalCluster(
+            n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+        ) as cluster,
+        distributed.Client(cluster) as client,
+    ):
         assert_same(tk.sweep(cases, executor=client.get_executor()), reference)
 
 

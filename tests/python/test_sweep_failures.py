@@ -13,7 +13,7 @@ import pytest
 
 import taylorik as tk
 
-RAN = []                # names of the cases that started, in order
+RAN = []  # names of the cases that started, in order
 _LOCK = threading.Lock()
 
 
@@ -52,7 +52,7 @@ def settle(seconds: float = 0.3):
 
 
 BAD = {
-    "invalid input": (dict(q0=np.zeros(4)), tk.InvalidInputError),              # wrong q0 length
+    "invalid input": (dict(q0=np.zeros(4)), tk.InvalidInputError),  # wrong q0 length
     "divergence": (dict(scheme="euler", h=2.5, options={"check_h": False}), tk.DivergenceError),
 }
 
@@ -69,14 +69,14 @@ def test_first_failure_is_raised_at_once_with_the_finished_results(arm, kind):
     with pytest.raises(error) as info:
         tk.sweep(cases, workers=2)
     elapsed = time.perf_counter() - started
-    assert elapsed < 1.0, elapsed           # not after the 1.5 s case, let alone all five
+    assert elapsed < 1.0, elapsed  # not after the 1.5 s case, let alone all five
     results = info.value.results
     assert len(results) == len(cases)
     assert isinstance(results[0], tk.Result) and results[0].max_error == ok.run().max_error
     assert all(r is None for r in results[1:])
     assert any("in sweep case 2" in n for n in getattr(info.value, "__notes__", ["in sweep case 2"]))
     settle(1.7)
-    assert RAN.count("slow") <= 2            # the running one, and at most one more picked up
+    assert RAN.count("slow") <= 2  # the running one, and at most one more picked up
 
 
 def test_keep_runs_every_case_and_puts_the_exception_in_place(arm):
@@ -85,8 +85,13 @@ def test_keep_runs_every_case_and_puts_the_exception_in_place(arm):
     bad = tk.Case(robot, path, np.zeros(4), "taylor", 0.02, 0.15)
     slow = SlowCase(robot, path, q0, "taylor", 0.02, 0.15, delay=0.1)
     out = tk.sweep([ok, bad, slow, bad, slow], workers=2, errors="keep")
-    assert [type(r).__name__ for r in out] == ["Result", "InvalidInputError", "Result",
-                                               "InvalidInputError", "Result"]
+    assert [type(r).__name__ for r in out] == [
+        "Result",
+        "InvalidInputError",
+        "Result",
+        "InvalidInputError",
+        "Result",
+    ]
     assert out[1] is not out[3]
     np.testing.assert_array_equal(out[2].q, ok.run().q)
     assert tk.sweep([ok, bad], summary=True, errors="keep")[0].steps == 500
@@ -96,7 +101,8 @@ def test_keep_runs_every_case_and_puts_the_exception_in_place(arm):
 def test_ctrl_c_in_a_case_cancels_the_queued_cases(arm, own_pool):
     robot, path, q0 = arm
     cases = [InterruptedCase(robot, path, q0, "taylor", 0.02, 0.15)] + [
-        SlowCase(robot, path, q0, "taylor", 0.02, 0.15, delay=0.2) for _ in range(10)]
+        SlowCase(robot, path, q0, "taylor", 0.02, 0.15, delay=0.2) for _ in range(10)
+    ]
     pool = None if own_pool else ThreadPoolExecutor(1)
     started = time.perf_counter()
     with pytest.raises(KeyboardInterrupt) as info:
@@ -104,8 +110,8 @@ def test_ctrl_c_in_a_case_cancels_the_queued_cases(arm, own_pool):
     assert time.perf_counter() - started < 0.5
     assert len(info.value.results) == len(cases) and all(r is None for r in info.value.results)
     settle()
-    assert RAN[0] == "interrupted" and RAN.count("slow") <= 1   # 10 before: all of them ran
-    if pool is not None:   # a pool given by the caller is left working
+    assert RAN[0] == "interrupted" and RAN.count("slow") <= 1  # 10 before: all of them ran
+    if pool is not None:  # a pool given by the caller is left working
         assert pool.submit(lambda: 42).result() == 42
         pool.shutdown()
 
@@ -118,7 +124,7 @@ def test_ctrl_c_while_the_sweep_waits_cancels_the_queued_cases(arm):
     started = time.perf_counter()
     with pytest.raises(KeyboardInterrupt) as info:
         tk.sweep(cases, workers=1)
-    assert time.perf_counter() - started < 1.0   # ten cases: 2 s
+    assert time.perf_counter() - started < 1.0  # ten cases: 2 s
     settle()
     assert 1 <= RAN.count("slow") <= 3 and len(info.value.results) == 10
     assert isinstance(info.value.results[0], tk.Result)
@@ -133,7 +139,8 @@ def test_errors_option_is_checked(arm):
 def test_progress_bar_counts_only_cases_that_ran(arm, capsys):
     robot, path, q0 = arm
     cases = [InterruptedCase(robot, path, q0, "taylor", 0.02, 0.15)] + [
-        SlowCase(robot, path, q0, "taylor", 0.02, 0.15, delay=0.2) for _ in range(5)]
+        SlowCase(robot, path, q0, "taylor", 0.02, 0.15, delay=0.2) for _ in range(5)
+    ]
     with pytest.raises(KeyboardInterrupt):
         tk.sweep(cases, workers=1, progress=True)
     settle()

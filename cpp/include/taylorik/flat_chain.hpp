@@ -57,10 +57,10 @@ class FlatChain {
   void pass(const double* q, Eigen::Vector3d& p, Eigen::Matrix3d* R, double* J) const;
 
   struct Joint {
-    Eigen::Matrix3d R;   // constant rotation before the joint
-    Eigen::Vector3d p;   // constant translation before the joint
+    Eigen::Matrix3d R;  // constant rotation before the joint
+    Eigen::Vector3d p;  // constant translation before the joint
     bool revolute;
-    bool identity;       // R is exactly I: skip the product
+    bool identity;  // R is exactly I: skip the product
   };
   std::vector<Joint> joints_;
   Eigen::Matrix3d tip_R_;

@@ -20,9 +20,9 @@ namespace taylorik {
 enum class Startup { euler, rk4 };
 
 struct PlanOptions {
-  double sigma = 0.01;                 ///< sampling time σ (s), > 0
-  double h = 0.1;                      ///< step length h (dimensionless), in formula.convergent_h()
-  Formula formula = Formula::taylor(); ///< the discrete scheme
+  double sigma = 0.01;                  ///< sampling time σ (s), > 0
+  double h = 0.1;                       ///< step length h (dimensionless), in formula.convergent_h()
+  Formula formula = Formula::taylor();  ///< the discrete scheme
   /// What the tip must do (default: its position on x, y, z).
   std::shared_ptr<const Task> task = default_task();
   /// λ (m) ≥ 0. With λ > 0, J⁺ = Jᵀ(JJᵀ + λ²I)⁻¹ (damped least squares) and the

@@ -33,10 +33,9 @@ struct PlanResult {
 /// The task Jacobian became (nearly) singular in an undamped run.
 class SingularityError : public Error {
  public:
-  SingularityError(const std::string& what, Eigen::Index step, double time, Eigen::VectorXd q,
-                   double value, PlanResult partial)
-      : Error(what), step(step), time(time), q(std::move(q)), value(value),
-        partial(std::move(partial)) {}
+  SingularityError(const std::string& what, Eigen::Index step, double time, Eigen::VectorXd q, double value,
+                   PlanResult partial)
+      : Error(what), step(step), time(time), q(std::move(q)), value(value), partial(std::move(partial)) {}
   Eigen::Index step;   ///< k
   double time;         ///< kσ (s)
   Eigen::VectorXd q;   ///< q_k
@@ -49,8 +48,8 @@ class DivergenceError : public Error {
  public:
   DivergenceError(const std::string& what, Eigen::Index step, PlanResult partial)
       : Error(what), step(step), partial(std::move(partial)) {}
-  Eigen::Index step;    ///< first step k whose values are bad
-  PlanResult partial;   ///< rows 0 … step of the run (the last one holds the bad values)
+  Eigen::Index step;   ///< first step k whose values are bad
+  PlanResult partial;  ///< rows 0 … step of the run (the last one holds the bad values)
 };
 
 /// A joint limit and the task could not both hold (JointLimits, infeasible = stop).
@@ -58,8 +57,8 @@ class JointLimitError : public Error {
  public:
   JointLimitError(const std::string& what, Eigen::Index step, PlanResult partial)
       : Error(what), step(step), partial(std::move(partial)) {}
-  Eigen::Index step;    ///< the step that could not keep both
-  PlanResult partial;   ///< rows 0 … step of the run
+  Eigen::Index step;   ///< the step that could not keep both
+  PlanResult partial;  ///< rows 0 … step of the run
 };
 
 /// The caller asked the run to stop (Interrupt returned true).
@@ -67,8 +66,8 @@ class Interrupted : public Error {
  public:
   Interrupted(const std::string& what, Eigen::Index step, PlanResult partial)
       : Error(what), step(step), partial(std::move(partial)) {}
-  Eigen::Index step;    ///< the last step computed
-  PlanResult partial;   ///< rows 0 … step of the run
+  Eigen::Index step;   ///< the last step computed
+  PlanResult partial;  ///< rows 0 … step of the run
 };
 
 /// Polled by plan() every kInterruptInterval steps; returning true stops the
@@ -92,9 +91,8 @@ double plan_result_bytes(Eigen::Index rows, int dof, int p, int m);
 /// \param[in] interrupt polled every kInterruptInterval steps (may be empty)
 /// \throws InvalidArgument on bad input, SingularityError, DivergenceError, Interrupted
 PlanResult plan(const Robot& robot, const Eigen::Ref<const RowMatrix>& desired,
-                const Eigen::Ref<const RowMatrix>& velocity,
-                const Eigen::Ref<const Eigen::VectorXd>& q0, const PlanOptions& options,
-                const Interrupt& interrupt = {});
+                const Eigen::Ref<const RowMatrix>& velocity, const Eigen::Ref<const Eigen::VectorXd>& q0,
+                const PlanOptions& options, const Interrupt& interrupt = {});
 
 /// The same for a task with orientation rows (PoseTask).
 /// \param[in] rotation (N+1)×9 desired tool orientations R_d,k, each row the

@@ -3,12 +3,11 @@
 
 #include <Eigen/Core>
 #include <kdl/chain.hpp>
-
-#include "taylorik/flat_chain.hpp"
-
 #include <memory>
 #include <string>
 #include <vector>
+
+#include "taylorik/flat_chain.hpp"
 
 namespace taylorik {
 
@@ -31,12 +30,10 @@ class Robot {
   /// \param[in] base name of the chain's base link
   /// \param[in] tip  name of the chain's tip link (a descendant of base)
   /// \throws UrdfFileNotFound, UrdfError
-  static Robot from_urdf_file(const std::string& path, const std::string& base,
-                              const std::string& tip);
+  static Robot from_urdf_file(const std::string& path, const std::string& base, const std::string& tip);
 
   /// The same, from URDF XML held in a string.
-  static Robot from_urdf_string(const std::string& xml, const std::string& base,
-                                const std::string& tip);
+  static Robot from_urdf_string(const std::string& xml, const std::string& base, const std::string& tip);
 
   /// Number of movable joints on the chain (the n of the paper).
   int dof() const;
@@ -63,14 +60,12 @@ class Robot {
   /// Tip frame in the base frame, as a homogeneous 4×4 matrix (metres).
   /// \param[in] q joint configuration (size dof, rad or m)
   /// \param[in] backend how to compute it
-  Eigen::Matrix4d pose(const Eigen::Ref<const Eigen::VectorXd>& q,
-                       Backend backend = Backend::onepass) const;
+  Eigen::Matrix4d pose(const Eigen::Ref<const Eigen::VectorXd>& q, Backend backend = Backend::onepass) const;
 
   /// Geometric Jacobian of the tip (6×dof), see taylorik::Jacobian.
   /// \param[in] q joint configuration (size dof, rad or m)
   /// \param[in] backend how to compute it
-  Jacobian jacobian(const Eigen::Ref<const Eigen::VectorXd>& q,
-                    Backend backend = Backend::onepass) const;
+  Jacobian jacobian(const Eigen::Ref<const Eigen::VectorXd>& q, Backend backend = Backend::onepass) const;
 
   /// Origins of the base frame and of every segment's tip frame along the chain
   /// ((segments+1)×3, metres, base frame): the arm as a stick figure.
@@ -80,8 +75,7 @@ class Robot {
   /// Throws InvalidArgument unless q has dof finite entries.
   /// \param[in] q    joint configuration to check
   /// \param[in] name parameter name used in the message
-  void check_configuration(const Eigen::Ref<const Eigen::VectorXd>& q,
-                           const std::string& name = "q") const;
+  void check_configuration(const Eigen::Ref<const Eigen::VectorXd>& q, const std::string& name = "q") const;
 
  private:
   struct Data;

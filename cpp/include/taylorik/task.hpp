@@ -51,8 +51,7 @@ class Task {
   /// \param[out] e   m entries
   /// \param[out] v   m entries
   /// \param[out] J   m×dof, column-major with leading dimension m
-  virtual void evaluate(const Workspace& ws, const Reference& ref, double* e, double* v,
-                        double* J) const = 0;
+  virtual void evaluate(const Workspace& ws, const Reference& ref, double* e, double* v, double* J) const = 0;
 };
 
 }  // namespace taylorik

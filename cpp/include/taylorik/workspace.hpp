@@ -51,13 +51,13 @@ class Workspace {
   struct Solvers;
   const Robot* robot_;
   Backend backend_;
-  const FlatChain* flat_;              // one-pass backend
-  std::unique_ptr<Solvers> solvers_;   // kdl backend
+  const FlatChain* flat_;             // one-pass backend
+  std::unique_ptr<Solvers> solvers_;  // kdl backend
   Eigen::Vector3d position_;
   Eigen::Matrix3d rotation_;
-  Jacobian jacobian_;                  // full update: 6×dof
+  Jacobian jacobian_;                                     // full update: 6×dof
   Eigen::Matrix<double, 3, Eigen::Dynamic> linear_only_;  // position-only update: 3×dof
-  bool full_ = true;                   // what the last update computed
+  bool full_ = true;                                      // what the last update computed
 };
 
 }  // namespace taylorik

@@ -98,7 +98,11 @@ void JointLimits::check(const Robot& robot, const Eigen::VectorXd& q0) const {
 
 Obstacles::Obstacles(std::vector<Sphere> spheres, double margin, double gain, double link_radius,
                      double influence)
-    : spheres_(std::move(spheres)), margin_(margin), gain_(gain), link_radius_(link_radius), influence_(influence) {
+    : spheres_(std::move(spheres)),
+      margin_(margin),
+      gain_(gain),
+      link_radius_(link_radius),
+      influence_(influence) {
   for (std::size_t i = 0; i < spheres_.size(); ++i) {
     if (!spheres_[i].center.allFinite()) {
       throw InvalidArgument("Obstacles: spheres[" + std::to_string(i) + "] has a non-finite centre");
@@ -122,8 +126,8 @@ std::string Obstacles::name() const {
 
 namespace {
 // The point of segment [a, b] closest to c, and its fraction s along the segment.
-Eigen::Vector3d closest_on_segment(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
-                                   double* fraction = nullptr) {
+Eigen::Vector3d closest_on_segment(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                   const Eigen::Vector3d& c, double* fraction = nullptr) {
   const Eigen::Vector3d d = b - a;
   const double len2 = d.squaredNorm();
   const double s = len2 > 0.0 ? std::clamp((c - a).dot(d) / len2, 0.0, 1.0) : 0.0;
@@ -155,8 +159,8 @@ void Obstacles::add_velocity(const ObjectiveContext& c, double* u) const {
       for (int j = 0; j < i; ++j) {
         // a prismatic joint just before the segment stretches it: its point moves by the fraction along
         const double slide = j == i - 1 ? along : 1.0;
-        const Eigen::Vector3d column =
-            chain.revolute(j) ? Eigen::Vector3d(Z.col(j).cross(x - O.col(j + 1))) : Eigen::Vector3d(slide * Z.col(j));
+        const Eigen::Vector3d column = chain.revolute(j) ? Eigen::Vector3d(Z.col(j).cross(x - O.col(j + 1)))
+                                                         : Eigen::Vector3d(slide * Z.col(j));
         u[j] += column.dot(push);
       }
     }
@@ -186,8 +190,9 @@ void Obstacles::check(const Robot& robot, const Eigen::VectorXd& q0) const {
                           " m): start it clear of every sphere");
   }
   if (c < margin_) {
-    throw InvalidArgument("Obstacles: the arm at q0 is " + str(c) + " m from an obstacle, closer than margin = " +
-                          str(margin_) + " m: start it farther away or lower the margin");
+    throw InvalidArgument("Obstacles: the arm at q0 is " + str(c) +
+                          " m from an obstacle, closer than margin = " + str(margin_) +
+                          " m: start it farther away or lower the margin");
   }
 }
 

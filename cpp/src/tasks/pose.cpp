@@ -6,7 +6,11 @@
 namespace taylorik {
 
 PoseTask::PoseTask(const std::string& free_axis)
-    : free_axis_(free_axis.empty() ? -1 : free_axis == "x" ? 0 : free_axis == "y" ? 1 : free_axis == "z" ? 2 : -2) {
+    : free_axis_(free_axis.empty()  ? -1
+                 : free_axis == "x" ? 0
+                 : free_axis == "y" ? 1
+                 : free_axis == "z" ? 2
+                                    : -2) {
   if (free_axis_ == -2) {
     throw InvalidArgument("free_axis = '" + free_axis +
                           "': accepted are 'x', 'y', 'z' (the tool axis left free) or none");
@@ -17,8 +21,7 @@ std::string PoseTask::name() const {
   return free_axis_ < 0 ? "PoseTask()" : std::string("PoseTask(free_axis='") + "xyz"[free_axis_] + "')";
 }
 
-void PoseTask::evaluate(const Workspace& ws, const Reference& ref, double* e, double* v,
-                        double* J) const {
+void PoseTask::evaluate(const Workspace& ws, const Reference& ref, double* e, double* v, double* J) const {
   const int m = rows(), n = ws.robot().dof();
   const Eigen::Vector3d& p = ws.position();
   const Eigen::Matrix3d& R = ws.rotation();

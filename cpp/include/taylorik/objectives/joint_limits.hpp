@@ -13,8 +13,8 @@ class JointLimits final : public Objective {
  public:
   /// What a step does when no joint assignment keeps both the limits and the task.
   enum class Infeasible {
-    stop,    ///< the run stops (Status::limits), naming the joint and the time
-    relax,   ///< the limits win: the task's accuracy is given up for that step
+    stop,   ///< the run stops (Status::limits), naming the joint and the time
+    relax,  ///< the limits win: the task's accuracy is given up for that step
   };
   /// \param[in] margin (rad or m) ≥ 0: the push starts this far from a limit
   /// \param[in] gain   (1/s) ≥ 0: its strength
