@@ -325,7 +325,7 @@ TEST(ObjectiveGradient, ObstacleRepulsionDescendsItsPotential) {
     const Eigen::VectorXd u = velocity(obj, r, q, q);
     ASSERT_GT(u.norm(), 0.0);
     // central differences of step 1e-6 rad on c ~ 0.05 m: rounding ~ε·c/1e-6 ~ 1e-10·|u|
-    // (measured at most 4.4e-10·|u|, and 4.3e-10·|u| against gain·ramp·Jₓᵀn below)
+    // (the differences seen are rounding-sized, far below the bound)
     EXPECT_LE((u - minus_gradient(phi, q, 1e-6)).norm(), 1e-6 * u.norm()) << "q = " << q.transpose();
     // u = gain·ramp·Jₓᵀn, Jₓ of the material point x = a + s(b − a) (s held) by differences
     const double s = (centre - a).dot(b - a) / (b - a).squaredNorm();
