@@ -105,6 +105,14 @@ class Core final : public StepCore {
       base_ = qk;
       d_ = qnext_ - qk;
       dtask_.noalias() = J_.transpose() * chol_.solve(r);  // Euler's, should the saturation re-solve
+    } else if (!has_u_ && !limits_) {
+      // Eq. 8 as it reads (Eq. 9 in the start-up), with nothing else to add
+      qnext_.noalias() = J_.transpose() * chol_.solve(r);
+      if (startup) {
+        qnext_ += qk;
+      } else {
+        for (int j = 0; j < s_; ++j) qnext_ += c[j] * past(j);
+      }
     } else {
       if (startup) {
         base_ = qk;
