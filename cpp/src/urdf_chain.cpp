@@ -184,6 +184,19 @@ UrdfChain read_urdf_chain(const std::string& xml, const std::string& base, const
                     "parser is recursive)");
   }
   urdf::ModelInterfaceSharedPtr model;
+  // urdfdom's links own their children by shared_ptr: links in a cycle would
+  // own each other and outlive the model (LeakSanitizer saw it). Cut the
+  // ownership when the model goes, whatever the URDF held.
+  struct CutChildren {
+    urdf::ModelInterfaceSharedPtr& model;
+    ~CutChildren() {
+      if (!model) return;
+      for (auto& entry : model->links_) {
+        entry.second->child_links.clear();
+        entry.second->child_joints.clear();
+      }
+    }
+  } cut{model};
   {
     CapturedLog log;
     try {
