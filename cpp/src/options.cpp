@@ -11,7 +11,6 @@ namespace taylorik {
 namespace {
 
 using detail::str;
-using detail::vec_str;
 
 }  // namespace
 

@@ -142,8 +142,8 @@ PlanResult run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P, const E
     }
   };
   auto failed = [&](Eigen::Index k) {
-    if (!core->stepped()) r.qdot.row(k).setConstant(std::numeric_limits<double>::quiet_NaN());
-    if (core->stepped()) r.qdot.row(k + 1).setConstant(std::numeric_limits<double>::quiet_NaN());
+    // the row whose values are bad gets no joint velocity
+    r.qdot.row(core->stepped() ? k + 1 : k).setConstant(std::numeric_limits<double>::quiet_NaN());
     if (core->status() == Status::limits) throw JointLimitError(core->message(), k, head(k));
     if (core->status() == Status::singular) {
       throw SingularityError(core->message(), k, double(k) * o.sigma, r.q.row(k).transpose(),
