@@ -7,9 +7,9 @@
 
 namespace taylorik::detail {
 
-inline std::string str(double v) {
+inline std::string str(double v, int digits = 6) {
   std::ostringstream os;
-  os.precision(6);
+  os.precision(digits);
   os << v;
   return os.str();
 }

@@ -3,9 +3,35 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 
+#include "format.hpp"
 #include "taylorik/errors.hpp"
 
 namespace taylorik {
+
+namespace {
+// The Taylor conditions and Σ c_j = 1 are checked to this, relative to the
+// size of their terms: see Formula::order().
+constexpr double kConditionTolerance = 1e-10;
+
+std::vector<double> values(const std::vector<Rational>& c) {
+  std::vector<double> v;
+  for (const Rational& r : c) v.push_back(r.value());
+  return v;
+}
+
+void check_rationals(const std::string& name, const std::vector<Rational>& c, Rational b) {
+  for (const Rational& r : c) {
+    if (r.den <= 0) throw InvalidArgument("formula '" + name + "': a rational's denominator must be > 0");
+  }
+  if (b.den <= 0) throw InvalidArgument("formula '" + name + "': b's denominator must be > 0");
+}
+}  // namespace
+
+Formula::Formula(std::string name, const std::vector<Rational>& c, Rational b)
+    : Formula((check_rationals(name, c, b), name), values(c), b.value()) {
+  exact_c_ = c;
+  exact_b_ = b;
+}
 
 Formula::Formula(std::string name, std::vector<double> c, double b)
     : name_(std::move(name)), c_(std::move(c)), b_(b), h_max_(0.0) {
@@ -13,15 +39,20 @@ Formula::Formula(std::string name, std::vector<double> c, double b)
     throw InvalidArgument("formula '" + name_ + "': c has " + std::to_string(c_.size()) +
                           " entries; accepted are 1 to " + std::to_string(kMaxSteps));
   }
-  double sum = 0.0;
-  for (double cj : c_) {
-    if (!std::isfinite(cj)) throw InvalidArgument("formula '" + name_ + "': c must be finite");
-    sum += cj;
+  double sum = 0.0, size = 0.0;
+  for (std::size_t j = 0; j < c_.size(); ++j) {
+    if (!std::isfinite(c_[j])) {
+      throw InvalidArgument("formula '" + name_ + "': c[" + std::to_string(j) + "] = " + detail::str(c_[j]) +
+                            " must be finite");
+    }
+    sum += c_[j];
+    size += std::abs(c_[j]);
   }
-  if (!std::isfinite(b_)) throw InvalidArgument("formula '" + name_ + "': b must be finite");
-  if (std::abs(sum - 1.0) > 1e-12) {
+  if (!std::isfinite(b_))
+    throw InvalidArgument("formula '" + name_ + "': b = " + detail::str(b_) + " must be finite");
+  if (std::abs(sum - 1.0) > kConditionTolerance * size) {
     throw InvalidArgument("formula '" + name_ + "': the coefficients c must sum to 1 (they sum to " +
-                          std::to_string(sum) + "), else q = const is not a fixed point");
+                          detail::str(sum, 17) + "), else q = const is not a fixed point");
   }
   // The stable set of h starts at 0 for a zero-stable formula; step up until
   // the spectral radius reaches 1, then bisect the edge to full precision.
@@ -46,19 +77,75 @@ Formula::Formula(std::string name, std::vector<double> c, double b)
 // solves ~700 companion eigenproblems (3 ms, half of a σ = 0.001 PUMA560 run),
 // and every PlanOptions starts from taylor().
 Formula Formula::euler() {
-  static const Formula f("euler", {1.0}, 1.0);
+  static const Formula f("euler", std::vector<Rational>{{1, 1}}, Rational{1, 1});
   return f;
 }
 
 Formula Formula::taylor() {
-  static const Formula f("taylor", {5.0 / 24, 1.0 / 2, 1.0 / 4, 1.0 / 6, -1.0 / 8}, 2.0);
+  static const Formula f("taylor", std::vector<Rational>{{5, 24}, {1, 2}, {1, 4}, {1, 6}, {-1, 8}},
+                         Rational{2, 1});
   return f;
 }
+
+namespace {
+// Formulas beyond the paper's, exact. taylor5: 7 instants, order 5, h in
+// (0, 1/3), found by hand from the conditions (its two free coefficients
+// rounded to 1/96). taylor6 and taylor7: from
+// taylorik.formulas.design(9, 6, "radius") and design(11, 7, "radius")
+// (seed 0), which solve the conditions exactly and round the free
+// coefficients to multiples of 1/1024 and 1/24576;
+// `taylorik formulas --design 9 6 --objective radius` reruns it.
+const Formula& taylor5() {
+  static const Formula f("taylor5",
+                         std::vector<Rational>{{-7, 12}, {103, 96}, {47, 48}, {-17, 48}, {-11, 48}, {11, 96}},
+                         Rational{21, 8});
+  return f;
+}
+
+const Formula& taylor6() {
+  static const Formula f("taylor6",
+                         std::vector<Rational>{{-5429, 9216},
+                                               {661, 768},
+                                               {3617, 3072},
+                                               {91, 4608},
+                                               {-251, 384},
+                                               {-1, 96},
+                                               {257, 1024},
+                                               {-17, 512},
+                                               {-23, 1024}},
+                         Rational{2075, 768});
+  return f;
+}
+
+const Formula& taylor7() {
+  static const Formula f("taylor7",
+                         std::vector<Rational>{{-46981, 61440},
+                                               {20125, 24576},
+                                               {6545, 4096},
+                                               {3967, 73728},
+                                               {-2009, 2048},
+                                               {-6251, 40960},
+                                               {34745, 73728},
+                                               {925, 8192},
+                                               {-539, 4096},
+                                               {-133, 2048},
+                                               {983, 24576}},
+                         Rational{17633, 6144});
+  return f;
+}
+}  // namespace
+
+std::vector<std::string> Formula::names() { return {"euler", "taylor", "taylor5", "taylor6", "taylor7"}; }
 
 Formula Formula::by_name(const std::string& name) {
   if (name == "euler") return euler();
   if (name == "taylor") return taylor();
-  throw InvalidArgument("formula '" + name + "' is unknown; the built-in ones are 'euler', 'taylor'");
+  if (name == "taylor5") return taylor5();
+  if (name == "taylor6") return taylor6();
+  if (name == "taylor7") return taylor7();
+  std::string known;
+  for (const std::string& n : names()) known += (known.empty() ? "'" : ", '") + n + "'";
+  throw InvalidArgument("formula '" + name + "' is unknown; the built-in ones are " + known);
 }
 
 int Formula::order() const {
@@ -73,7 +160,8 @@ int Formula::order() const {
       rhs += term;
       scale += std::abs(term);
     }
-    if (std::abs(rhs - 1.0) > 1e-13 * scale || r > 2 * static_cast<int>(c_.size()) + 2) return r;
+    if (std::abs(rhs - 1.0) > kConditionTolerance * scale || r > 2 * static_cast<int>(c_.size()) + 2)
+      return r;
   }
 }
 

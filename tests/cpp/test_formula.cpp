@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "taylorik/errors.hpp"
 #include "taylorik/formula.hpp"
@@ -51,4 +53,44 @@ TEST(Formula, RejectsInconsistentAndUnknown) {
   EXPECT_THROW(Formula("empty", {}, 1.0), taylorik::InvalidArgument);
   EXPECT_THROW(Formula::by_name("rk4"), taylorik::InvalidArgument);
   EXPECT_EQ(Formula::by_name("taylor").name(), "taylor");
+}
+
+TEST(Formula, RoundingInTheCoefficientsIsNotAnError) {
+  // c summing to 1 − 1e-16 (one ulp): the sum check is relative to Σ|c_j|.
+  EXPECT_NO_THROW(Formula("ulp", {1.0 - 1e-16}, 1.0));
+  // Taylor's coefficients typed to 12 digits meet its four conditions to ~1e-12:
+  // still order 4 (the check is 1e-10 relative to the terms' size).
+  const std::vector<double> c{0.208333333333, 0.5, 0.25, 0.166666666667, -0.125};
+  EXPECT_EQ(Formula("typed", c, 2.0).order(), 4);
+  // A sum off by 1e-6 is not rounding: refused, and the message shows the digits.
+  try {
+    Formula("off", {0.5, 0.5 + 1e-6}, 1.0);
+    FAIL() << "no exception";
+  } catch (const taylorik::InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("1.000001"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Formula, ExactCoefficientsAreKeptAndRoundedOnce) {
+  using taylorik::Rational;
+  const Formula f = Formula::taylor();
+  ASSERT_TRUE(f.exact_c().has_value());
+  EXPECT_EQ((*f.exact_c())[0].num, 5);
+  EXPECT_EQ((*f.exact_c())[0].den, 24);
+  EXPECT_EQ(f.c()[0], 5.0 / 24);  // num/den in double: the correctly rounded value
+  EXPECT_FALSE(Formula("plain", {1.0}, 1.0).exact_c().has_value());
+  EXPECT_THROW(Formula("zero den", std::vector<Rational>{{1, 0}}, Rational{1, 1}), taylorik::InvalidArgument);
+}
+
+TEST(Formula, EveryBuiltInHasItsOrderAndAConvergentInterval) {
+  for (const std::string& name : Formula::names()) {
+    const Formula f = Formula::by_name(name);
+    EXPECT_EQ(f.name(), name);
+    EXPECT_GT(f.convergent_h().second, 0.0) << name;
+    EXPECT_LT(f.spectral_radius(0.5 * f.convergent_h().second), 1.0) << name;
+  }
+  EXPECT_EQ(Formula::by_name("taylor5").order(), 5);
+  EXPECT_EQ(Formula::by_name("taylor5").steps(), 6);
+  // its h interval is (0, 1/3): the bisection resolves the edge to rounding
+  EXPECT_NEAR(Formula::by_name("taylor5").convergent_h().second, 1.0 / 3.0, 1e-12);
 }
