@@ -232,19 +232,44 @@ PYBIND11_MODULE(_core, m) {
           py::arg("q"), py::arg("backend") = "onepass")
       .def("link_positions", &Robot::link_positions, py::arg("q"));
 
+  using Pair = std::pair<std::int64_t, std::int64_t>;
+  auto rationals = [](const std::vector<Pair>& v) {
+    std::vector<Rational> out;
+    for (const Pair& p : v) out.push_back({p.first, p.second});
+    return out;
+  };
+  auto exact = [](const Formula& f) -> py::object {
+    if (!f.exact_c()) return py::none();
+    py::list c;
+    for (const Rational& r : *f.exact_c()) c.append(py::make_tuple(r.num, r.den));
+    return py::make_tuple(c, py::make_tuple(f.exact_b()->num, f.exact_b()->den));
+  };
   py::class_<Formula>(m, "Formula")
       .def(py::init<std::string, std::vector<double>, double>(), py::arg("name"), py::arg("c"), py::arg("b"))
+      // Exact: c and b as (numerator, denominator) pairs.
+      .def(py::init([rationals](const std::string& name, const std::vector<Pair>& c, const Pair& b) {
+             return Formula(name, rationals(c), Rational{b.first, b.second});
+           }),
+           py::arg("name"), py::arg("c"), py::arg("b"))
       .def_static("by_name", &Formula::by_name, py::arg("name"))
-      // Pickles as (name, c, b), so sweeps with a custom formula run in process pools.
-      .def(py::pickle([](const Formula& f) { return py::make_tuple(f.name(), f.c(), f.b()); },
-                      [](const py::tuple& t) {
-                        if (t.size() != 3) throw InvalidArgument("a pickled Formula holds (name, c, b)");
-                        return Formula(t[0].cast<std::string>(), t[1].cast<std::vector<double>>(),
-                                       t[2].cast<double>());
+      .def_static("names", &Formula::names)
+      .def_property_readonly_static("max_steps", [](py::object) { return Formula::kMaxSteps; })
+      // Pickles as (name, c, b, exact), so sweeps with a custom formula run in process pools.
+      .def(py::pickle([exact](const Formula& f) { return py::make_tuple(f.name(), f.c(), f.b(), exact(f)); },
+                      [rationals](const py::tuple& t) {
+                        if (t.size() != 4)
+                          throw InvalidArgument("a pickled Formula holds (name, c, b, exact)");
+                        const auto name = t[0].cast<std::string>();
+                        if (!t[3].is_none()) {
+                          const auto e = t[3].cast<std::pair<std::vector<Pair>, Pair>>();
+                          return Formula(name, rationals(e.first), Rational{e.second.first, e.second.second});
+                        }
+                        return Formula(name, t[1].cast<std::vector<double>>(), t[2].cast<double>());
                       }))
       .def_property_readonly("name", &Formula::name)
       .def_property_readonly("c", &Formula::c)
       .def_property_readonly("b", &Formula::b)
+      .def_property_readonly("exact", exact)
       .def_property_readonly("steps", &Formula::steps)
       .def_property_readonly("order", &Formula::order)
       .def_property_readonly("convergent_h", &Formula::convergent_h)
@@ -395,7 +420,8 @@ PYBIND11_MODULE(_core, m) {
          const Eigen::Ref<const RowMatrix>& velocity,
          const std::optional<Eigen::Ref<const RowMatrix>>& rotation,
          const std::optional<Eigen::Ref<const RowMatrix>>& angular_velocity, const VectorRef& q0,
-         const PlanOptions& o, bool interruptible) {
+         const PlanOptions& o, bool interruptible,
+         const std::optional<Eigen::Ref<const RowMatrix>>& start_up) {
         // Ctrl-C: Python's handler only sets a flag, which PyErr_CheckSignals
         // (with the GIL, in the main thread) turns into KeyboardInterrupt; the
         // loop polls it every kInterruptInterval steps and stops with the
@@ -417,8 +443,9 @@ PYBIND11_MODULE(_core, m) {
           if (rotation.has_value() != angular_velocity.has_value()) {
             throw InvalidArgument("give both rotation and angular_velocity, or neither");
           }
-          r = rotation ? plan(robot, desired, velocity, *rotation, *angular_velocity, q0, o, interrupt)
-                       : plan(robot, desired, velocity, q0, o, interrupt);
+          const Eigen::Ref<const RowMatrix>* given = start_up ? &*start_up : nullptr;
+          r = rotation ? plan(robot, desired, velocity, *rotation, *angular_velocity, q0, o, interrupt, given)
+                       : plan(robot, desired, velocity, q0, o, interrupt, given);
         } catch (Interrupted& e) {
           if (!pending) throw;
           py::setattr(pending->value(), "partial_arrays", to_dict(std::move(e.partial)));
@@ -427,7 +454,8 @@ PYBIND11_MODULE(_core, m) {
         return to_dict(std::move(r));
       },
       py::arg("robot"), py::arg("desired"), py::arg("velocity"), py::arg("rotation"),
-      py::arg("angular_velocity"), py::arg("q0"), py::arg("options"), py::arg("interruptible") = false);
+      py::arg("angular_velocity"), py::arg("q0"), py::arg("options"), py::arg("interruptible") = false,
+      py::arg("start_up") = py::none());
   m.def("plan_result_bytes", &plan_result_bytes, py::arg("rows"), py::arg("dof"), py::arg("p"), py::arg("m"));
 
   py::class_<PyStepper>(m, "Stepper")

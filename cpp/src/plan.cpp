@@ -82,11 +82,30 @@ void check_samples(const Robot& robot, const Eigen::Ref<const RowMatrix>& desire
   }
 }
 
+// Given start-up rows: q_1 … q_{s−1}, each a valid configuration.
+void check_start_up(const Robot& robot, const Eigen::Ref<const RowMatrix>& start_up, const PlanOptions& o) {
+  const int s = o.formula.steps();
+  if (start_up.rows() != s - 1 || start_up.cols() != robot.dof()) {
+    throw InvalidArgument("start_up is " + std::to_string(start_up.rows()) + "x" +
+                          std::to_string(start_up.cols()) + "; formula '" + o.formula.name() + "' needs " +
+                          std::to_string(s - 1) + "x" + std::to_string(robot.dof()) +
+                          " (q_1 … q_{s−1}, a row per start-up step)");
+  }
+  for (Eigen::Index k = 0; k < start_up.rows(); ++k) {
+    robot.check_configuration(start_up.row(k).transpose(), "start_up row " + std::to_string(k));
+  }
+}
+
 PlanResult run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P, const Eigen::Ref<const RowMatrix>& V,
                const Eigen::Ref<const RowMatrix>* rotation, const Eigen::Ref<const RowMatrix>* omega,
-               const Eigen::Ref<const Eigen::VectorXd>& q0, const PlanOptions& o,
-               const Interrupt& interrupt) {
-  check_samples(robot, P, V, rotation, omega, o);
+               const Eigen::Ref<const Eigen::VectorXd>& q0, const PlanOptions& options,
+               const Interrupt& interrupt, const Eigen::Ref<const RowMatrix>* start_up) {
+  check_samples(robot, P, V, rotation, omega, options);
+  PlanOptions o = options;
+  if (start_up) {
+    check_start_up(robot, *start_up, o);
+    o.startup = Startup::euler;  // its steps are replaced: no need for the next sample
+  }
   const std::unique_ptr<detail::StepCore> core = detail::make_step_core(robot, o);
   core->reset(q0);
   const Eigen::Index N = P.rows() - 1;
@@ -162,8 +181,14 @@ PlanResult run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P, const E
   for (Eigen::Index k = 0; k < N; ++k) {
     const bool lookahead = rk4 && k < s - 1;  // the rk4 start-up reads the next sample
     if (lookahead) load(k + 1, in.next);
+    // Given start-up rows replace q_1 … q_{s−1} as the stepper's closed loop does (q_measured).
+    const double* given = nullptr;
+    if (start_up && k >= 1 && k < s) {
+      r.q.row(k) = start_up->row(k - 1);
+      given = r.q.row(k).data();
+    }
     const Status status =
-        core->step(in, nullptr, r.q.row(k + 1).data(), r.error.row(k).data(), r.qdot.row(k).data());
+        core->step(in, given, r.q.row(k + 1).data(), r.error.row(k).data(), r.qdot.row(k).data());
     record(k);
     if (status != Status::ok) failed(k);
     if (interrupt && k % kInterruptInterval == 0 && k > 0 && interrupt()) {
@@ -194,18 +219,19 @@ double plan_result_bytes(Eigen::Index rows, int dof, int p, int m) {
 
 PlanResult plan(const Robot& robot, const Eigen::Ref<const RowMatrix>& desired,
                 const Eigen::Ref<const RowMatrix>& velocity, const Eigen::Ref<const Eigen::VectorXd>& q0,
-                const PlanOptions& options, const Interrupt& interrupt) {
+                const PlanOptions& options, const Interrupt& interrupt,
+                const Eigen::Ref<const RowMatrix>* start_up) {
   robot.check_configuration(q0, "q0");
-  return run(robot, desired, velocity, nullptr, nullptr, q0, options, interrupt);
+  return run(robot, desired, velocity, nullptr, nullptr, q0, options, interrupt, start_up);
 }
 
 PlanResult plan(const Robot& robot, const Eigen::Ref<const RowMatrix>& desired,
                 const Eigen::Ref<const RowMatrix>& velocity, const Eigen::Ref<const RowMatrix>& rotation,
                 const Eigen::Ref<const RowMatrix>& angular_velocity,
                 const Eigen::Ref<const Eigen::VectorXd>& q0, const PlanOptions& options,
-                const Interrupt& interrupt) {
+                const Interrupt& interrupt, const Eigen::Ref<const RowMatrix>* start_up) {
   robot.check_configuration(q0, "q0");
-  return run(robot, desired, velocity, &rotation, &angular_velocity, q0, options, interrupt);
+  return run(robot, desired, velocity, &rotation, &angular_velocity, q0, options, interrupt, start_up);
 }
 
 }  // namespace taylorik

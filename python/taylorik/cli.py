@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import experiments, paths, plots
+from . import _core, experiments, paths, plots
 from .errors import InvalidInputError, TaylorIKError
 from .planner import PoseTask, _reach, plan
 from .result import atomic_write
@@ -72,6 +72,26 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--out", default="bench", metavar="DIR", help="folder for the plot (default: bench)")
     b.add_argument("--quick", action="store_true", help="fewer steps and settings")
 
+    f = sub.add_parser(
+        "formulas",
+        help="the built-in formulas: instants, order, h interval, recommended h",
+        description="Print the table of built-in formulas (taylorik.formulas), or design one "
+        "with --design PAST ORDER.",
+    )
+    f.add_argument(
+        "--design",
+        nargs=2,
+        type=int,
+        metavar=("PAST", "ORDER"),
+        help="design a zero-stable formula with PAST past values and order ORDER, and print it",
+    )
+    f.add_argument(
+        "--objective",
+        choices=["h_range", "radius"],
+        default="h_range",
+        help="with --design: maximise the h interval (default) or minimise the spectral radius",
+    )
+
     q = sub.add_parser(
         "plan",
         help="plan one joint trajectory and write CSV, .npz and figures",
@@ -126,9 +146,10 @@ def build_parser() -> argparse.ArgumentParser:
     )
     q.add_argument(
         "--scheme",
-        choices=["taylor", "euler"],
+        choices=list(_core.Formula.names()),
         default="taylor",
-        help="taylor: Eq. 8, O(sigma^4); euler: Eq. 6, O(sigma^2) (default: taylor)",
+        help="taylor: Eq. 8, O(sigma^4); euler: Eq. 6, O(sigma^2); taylor5/6/7: orders 5 to 7 "
+        "(taylorik formulas lists them; default: taylor)",
     )
     q.add_argument(
         "--sigma", type=float, default=0.01, metavar="S", help="sampling time in seconds (default: 0.01)"
@@ -188,9 +209,9 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument(
         "--startup",
         choices=["euler", "rk4"],
-        default="euler",
-        help="first steps by euler (the paper's Eq. 9) or rk4 (keeps O(sigma^4) when the path "
-        "starts with a non-zero acceleration)",
+        default="rk4",
+        help="first steps by rk4 (default: keeps the formula's order when the path starts with a "
+        "non-zero acceleration) or euler (the paper's Eq. 9)",
     )
     q.add_argument("--out", default="plan-output", metavar="DIR", help="output folder (default: plan-output)")
     q.add_argument("--animate", action="store_true", help="also write motion.gif (needs Pillow)")
@@ -405,6 +426,20 @@ def cmd_plan(args) -> int:
     return 0
 
 
+def cmd_formulas(args) -> int:
+    from . import formulas
+
+    if args.design is None:
+        print(formulas.format_table())
+        return 0
+    past, order = args.design
+    f = formulas.design(past, order, args.objective)
+    print(formulas.format_table([formulas.row(f)]))
+    c, b = f.exact
+    print("c = (" + ", ".join(f"{n}/{d}" for n, d in c) + f"), b = {b[0]}/{b[1]}")
+    return 0
+
+
 def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     args = build_parser().parse_args(_numbers_after_options(argv))
@@ -414,6 +449,8 @@ def main(argv=None) -> int:
 
             reproduce(args.out, quick=args.quick)
             return 0
+        if args.command == "formulas":
+            return cmd_formulas(args)
         if args.command == "bench":
             from .bench import main as bench_main
 

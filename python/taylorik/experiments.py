@@ -41,12 +41,16 @@ class Setup:
     sigma: float
     h: float
     scheme: str = "taylor"
+    #: The paper starts its formulas by Eq. 9; plan()'s default rk4 start-up
+    #: changes its Table 1 by up to 0.6 % at σ = 0.1 s (1e-10 relative at σ = 0.01 s).
+    startup: str = "euler"
 
     def replace(self, **changes) -> "Setup":
         return dataclasses.replace(self, **changes)
 
     def run(self, **options) -> Result:
         """plan() on this set-up; ``options`` go to plan() (axes, duration, damping, …)."""
+        options = {"startup": self.startup, **options}
         return plan(self.robot, self.path, self.q0, sigma=self.sigma, h=self.h, scheme=self.scheme, **options)
 
 
@@ -82,6 +86,20 @@ def ur5(sigma: float = 0.01, h: float = 0.2, scheme: str = "taylor") -> Setup:
 
     The paper names the UR5 but gives no set-up; this one is taylorik's choice."""
     return Setup("UR5", load_robot("ur5"), paths.tricuspid(a=0.1), UR5_Q0.copy(), sigma, h, scheme)
+
+
+def panda(sigma: float = 0.01, h: float = 0.2, scheme: str = "taylor") -> Setup:
+    """Panda from PANDA_Q0, astroid a = 0.1 m in the base x-y plane, task x, y, z (beyond the paper)."""
+    return Setup("Panda", load_robot("panda"), paths.astroid(a=0.1), PANDA_Q0.copy(), sigma, h, scheme)
+
+
+def iiwa14(sigma: float = 0.01, h: float = 0.2, scheme: str = "taylor") -> Setup:
+    """iiwa14 from IIWA14_Q0, astroid a = 0.1 m in the base x-y plane, task x, y, z (beyond the paper)."""
+    return Setup("iiwa14", load_robot("iiwa14"), paths.astroid(a=0.1), IIWA14_Q0.copy(), sigma, h, scheme)
+
+
+#: The arms of the formula-family study.
+FAMILY_ARMS = {"planar5": five_link, "puma560": puma560, "ur5": ur5, "panda": panda, "iiwa14": iiwa14}
 
 
 def figures() -> dict[str, Setup]:

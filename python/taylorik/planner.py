@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import os
 import threading
+from fractions import Fraction
 
 import numpy as np
 
@@ -32,15 +33,25 @@ PoseTask = _core.PoseTask
 class Formula(_core.Formula):
     """An s-step formula q_{k+1} = Σ c_j q_{k−j} + J⁺(b σ ṗ_k − h e_k) as data:
     ``name``, coefficients ``c`` (1 to 16 numbers summing to 1) and weight ``b``.
+    Given as ints and fractions.Fraction, the formula keeps them exactly
+    (``exact``); floats are checked to rounding relative to their size.
     Its ``order``, ``convergent_h`` interval and ``spectral_radius(h)`` are derived."""
 
-    def __init__(self, name: str, c, b: float):
+    def __init__(self, name: str, c, b):
         if not isinstance(name, str):
             raise InvalidInputError(f"name must be a str, not {type(name).__name__}")
         if isinstance(c, (str, bytes)) or np.iscomplexobj(c):
             raise InvalidInputError(f"c must be a sequence of real numbers, not {c!r}")
         try:
-            coefficients = [float(v) for v in c]
+            items = list(c)
+        except TypeError:
+            raise InvalidInputError(f"c must be a sequence of real numbers, not {c!r}") from None
+        if all(_is_rational(v) for v in [*items, b]):
+            pairs = [_pair(Fraction(v), f"c[{j}]") for j, v in enumerate(items)]
+            super().__init__(name, pairs, _pair(Fraction(b), "b"))
+            return
+        try:
+            coefficients = [float(v) for v in items]
             weight = float(b)
         except (TypeError, ValueError):
             raise InvalidInputError(
@@ -49,12 +60,23 @@ class Formula(_core.Formula):
         super().__init__(name, coefficients, weight)
 
 
+def _is_rational(v) -> bool:
+    return isinstance(v, (int, np.integer, Fraction)) and not isinstance(v, bool)
+
+
+def _pair(v: Fraction, what: str) -> tuple[int, int]:
+    if max(abs(v.numerator), v.denominator) >= 2**53:  # beyond it num/den is not exact in double
+        raise InvalidInputError(f"{what} = {v}: numerator and denominator must be below 2**53")
+    return v.numerator, v.denominator
+
+
 def formula(scheme) -> _core.Formula:
-    """The Formula for ``scheme``: ``"euler"`` (Eq. 6), ``"taylor"`` (Eq. 8) or a Formula."""
+    """The Formula for ``scheme``: a built-in name (taylorik.formulas.names(): "euler"
+    is Eq. 6, "taylor" Eq. 8) or a Formula."""
     if isinstance(scheme, _core.Formula):
         return scheme
     if not isinstance(scheme, str):
-        raise InvalidInputError(f"scheme must be 'euler', 'taylor' or a Formula, not {scheme!r}")
+        raise InvalidInputError(f"scheme must be a formula name or a Formula, not {scheme!r}")
     return _core.Formula.by_name(scheme)
 
 
@@ -145,7 +167,7 @@ def make_options(
     max_error_growth: float = 1.0,
     max_joint_step: float = np.pi,
     backend: str = "onepass",
-    startup: str = "euler",
+    startup: str = "rk4",
     objectives=(),
 ) -> _core.PlanOptions:
     """The core's option struct for these settings, validated by the core
@@ -226,8 +248,9 @@ def plan_samples(
     max_error_growth: float = 1.0,
     max_joint_step: float = np.pi,
     backend: str = "onepass",
-    startup: str = "euler",
+    startup: str = "rk4",
     objectives=(),
+    start_up=None,
 ) -> Result:
     """Run the recurrence on a sampled path: ``desired`` p_k (m) and ``velocity``
     ṗ_k (m/s), both (N+1, p) with row k at time kσ and a column per position
@@ -236,11 +259,14 @@ def plan_samples(
     orientation (N+1, 3, 3) desired tool rotations and angular_velocity
     (N+1, 3) rad/s in the base frame, for pose tasks.
     ``backend``: kinematics by "onepass" (default) or "kdl" (KDL's solvers).
-    ``startup``: the first s−1 steps by "euler" (Eq. 9, default) or "rk4"
-    (Runge-Kutta on Eq. 4: keeps O(σ⁴) for paths that start with a non-zero
-    acceleration, where Eq. 9 leaves an O(σ²) error near t = 0).
+    ``startup``: the first s−1 steps by "rk4" (default: Runge-Kutta on Eq. 4,
+    which keeps the formula's order for paths that start with a non-zero
+    acceleration) or "euler" (the paper's Eq. 9, which there leaves an O(σ²)
+    error near t = 0; on the paper's cusped paths the two agree).
     ``objectives``: Eq. 3's null-space objectives (taylorik.objectives), whose
     velocities u add up: q_{k+1} = Σ c_j q_{k−j} + J⁺(bσṗ_k − h e_k) + bσ(I − J⁺J)u_k.
+    ``start_up``: (s−1, dof) rows q_1 … q_{s−1} to use instead of the start-up
+    steps (plan()'s "refined" start-up gives them from a finer run).
     Other arguments as in :func:`plan`."""
     if not isinstance(robot, Robot):
         raise InvalidInputError(f"robot must be a taylorik.Robot, not {type(robot).__name__}")
@@ -342,6 +368,7 @@ def plan_samples(
             q0,
             o,
             interruptible=threading.current_thread() is threading.main_thread(),
+            start_up=None if start_up is None else _start_rows(start_up, f.steps - 1, robot.dof),
         )
     except (DivergenceError, SingularityError, JointLimitError, KeyboardInterrupt) as exc:
         # the rows computed before the run stopped, as a Result
@@ -355,18 +382,55 @@ def plan_samples(
     return wrap(arrays)
 
 
+def _start_rows(start_up, rows: int, dof: int) -> np.ndarray:
+    try:
+        a = np.ascontiguousarray(start_up, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise InvalidInputError(f"start_up must be an array of numbers: {exc}") from None
+    if a.shape != (rows, dof):
+        raise InvalidInputError(
+            f"start_up has shape {a.shape}; expected ({rows}, {dof}): q_1 … q_s−1, a row per start-up step"
+        )
+    return a
+
+
+#: The "refined" start-up runs the formula on a grid this many times finer over
+#: the start-up interval: its own rk4 start-up error, O((σ/16)⁴), is 16⁴ = 65536
+#: times smaller than rk4's at σ, which leaves the formula's order visible down
+#: to its rounding floor (docs/formulas.md, "The start-up").
+REFINE = 16
+
+
+def _refined_start_up(robot, path, q0, sigma, h, f, kwargs) -> np.ndarray | None:
+    """q_1 … q_{s−1} for a formula of s > 1 past values, from a run REFINE times finer."""
+    if f.steps == 1:
+        return None
+    fine = plan(
+        robot,
+        path,
+        q0,
+        sigma / REFINE,
+        h,
+        f,
+        duration=(f.steps - 1) * sigma + 0.5 * sigma / REFINE,
+        **{**kwargs, "startup": "rk4"},
+    )
+    return fine.q[REFINE : REFINE * f.steps : REFINE]
+
+
 def plan(
     robot: Robot,
     path: Path,
     q0,
-    sigma: float = 0.01,
-    h: float = 0.2,
-    scheme="taylor",
+    sigma: float | None = None,
+    h: float | None = None,
+    scheme=None,
     *,
     axes=None,
     task=None,
     duration: float | None = None,
     anchor: bool = True,
+    tol: float | None = None,
     **options,
 ) -> Result:
     """Plan a joint trajectory that makes the tip of ``robot`` follow ``path``.
@@ -394,8 +458,40 @@ def plan(
     undamped run stops; check_h=False to allow a non-convergent h;
     max_error_growth (m) and max_joint_step (rad or m), the divergence guards;
     backend="kdl" for KDL's kinematics solvers instead of the one-pass ones;
-    startup="rk4" for a Runge-Kutta start-up instead of Eq. 9 (see plan_samples).
+    startup: the first s−1 steps by "euler" (the paper's Eq. 9), "rk4" (Runge-Kutta
+    on Eq. 4, see plan_samples) or "refined" (the formula itself on a grid 16 times
+    finer over the start-up interval, then every 16th value); default None: rk4
+    for formulas of order up to 4, refined above, where rk4's O(σ⁴) start-up
+    error would cap the order (docs/formulas.md).
+    Defaults: sigma = 0.01 s, h = 0.2, scheme "taylor" (taylorik.formulas.names()
+    lists the built-in formulas).
+
+    tol (m): tolerance mode. The run's maximum tip error must be at most tol;
+    whatever of scheme, h and sigma is left out is chosen (taylorik.tolerance)
+    at the least cost, and ``res.tolerance_runs`` lists the runs it took. When
+    no built-in formula reaches tol, ToleranceError says the best error reached.
     """
+    if tol is not None:
+        from .tolerance import plan_to_tolerance
+
+        return plan_to_tolerance(
+            plan,
+            robot,
+            path,
+            q0,
+            tol,
+            sigma=sigma,
+            scheme=scheme,
+            h=h,
+            duration=duration,
+            axes=axes,
+            task=task,
+            anchor=anchor,
+            **options,
+        )
+    sigma = 0.01 if sigma is None else sigma
+    h = 0.2 if h is None else h
+    scheme = "taylor" if scheme is None else scheme
     if not isinstance(robot, Robot):
         raise InvalidInputError(f"robot must be a taylorik.Robot, not {type(robot).__name__}")
     if not isinstance(path, Path):
@@ -452,6 +548,20 @@ def plan(
     everything = position
     if cols != [0, 1, 2]:
         position, velocity = position[:, cols], velocity[:, cols]
+    startup = options.pop("startup", None)
+    if startup is None:  # rk4 keeps orders up to 4 (docs/formulas.md, "The start-up")
+        startup = "refined" if f.order > 4 else "rk4"
+    if startup == "refined":
+        options["start_up"] = _refined_start_up(
+            robot, path, q0, sigma, h, f, dict(task=task, anchor=anchor, **options)
+        )
+    elif startup in ("euler", "rk4"):
+        options["startup"] = startup
+    else:
+        raise InvalidInputError(
+            f"startup = {startup!r}: accepted are 'euler' (Eq. 9), 'rk4' and 'refined' (or None: "
+            f"rk4 for formulas of order up to 4, refined above)"
+        )
     try:
         return plan_samples(
             robot,

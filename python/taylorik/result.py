@@ -168,7 +168,9 @@ class Result:
     - ``min_singular_value`` (m/rad) of the task Jacobian met, at ``min_singular_time`` (s);
     - ``lower``, ``upper`` (dof,): the robot's joint limits, for :attr:`limit_violations`;
       ``max_velocity`` (dof,): its speed limits (inf: none), for :attr:`velocity_violations`;
-    - ``joint_units`` (dof,): "rad" or "m" per joint (empty when not known).
+    - ``joint_units`` (dof,): "rad" or "m" per joint (empty when not known);
+    - ``tolerance_runs``: from ``plan(..., tol=)``, the runs that chose this one
+      (taylorik.tolerance.ToleranceRun: scheme, h, sigma, max_error, cost); not saved.
 
     For a controller: :meth:`to_csv`, :meth:`to_joint_trajectory` (ROS 2
     trajectory_msgs/JointTrajectory as a dict) and :meth:`to_ros_yaml`.
@@ -197,6 +199,7 @@ class Result:
     min_clearance_time: float | None = None
     max_velocity: np.ndarray | None = None
     joint_units: tuple[str, ...] = ()
+    tolerance_runs: tuple = ()
     error_norm: np.ndarray = field(init=False, repr=False)
     max_error: float = field(init=False)
     max_orientation_error: float | None = field(init=False)

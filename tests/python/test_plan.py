@@ -68,7 +68,7 @@ def reference_eq8(robot, desired, velocity, q0, sigma, h, axes):
 )
 def test_matches_a_plain_numpy_eq8(name, path, q0, h):
     robot = tk.load_robot(name)
-    res = tk.plan(robot, path, q0, sigma=0.01, h=h, duration=2.0)
+    res = tk.plan(robot, path, q0, sigma=0.01, h=h, duration=2.0, startup="euler")  # the reference's
     ref = reference_eq8(robot, res.desired, res.velocity, q0, 0.01, h, res.axes)
     # Two least-norm solvers on a well-conditioned system agree to rounding; 200 stable steps.
     np.testing.assert_allclose(res.q, ref, atol=1e-11, rtol=0)

@@ -222,7 +222,15 @@ def test_min_singular_value_matches_plan(case, panda):
     r, n = run.res, run.N
     extra = {} if run.R is None else {"orientation": run.R[:n], "angular_velocity": run.W[:n]}
     head = tk.plan_samples(
-        run.robot, r.desired[:n], r.velocity[:n], run.q0, run.sigma, run.h, task=run.task, **extra
+        run.robot,
+        r.desired[:n],
+        r.velocity[:n],
+        run.q0,
+        run.sigma,
+        run.h,
+        task=run.task,
+        startup=run.startup,
+        **extra,
     )
     np.testing.assert_array_equal(head.q, r.q[:n])
     assert st.min_singular_value == head.min_singular_value
@@ -239,7 +247,7 @@ def test_min_singular_value_matches_plan(case, panda):
 
 
 def pose_stepper(panda, **options):
-    return tk.Stepper(panda, PANDA_Q0, 0.01, 0.2, task=tk.PoseTask(), **options)
+    return tk.Stepper(panda, PANDA_Q0, 0.01, 0.2, task=tk.PoseTask(), **{"startup": "euler", **options})
 
 
 def pose_sample(panda):
@@ -287,7 +295,7 @@ def test_pose_step_refuses_bad_samples(panda, label, change, match):
 
 
 def test_position_task_refuses_orientation(puma560):
-    st = tk.Stepper(puma560, np.zeros(6), 0.01, 0.2, task=tk.PositionTask("xyz"))
+    st = tk.Stepper(puma560, np.zeros(6), 0.01, 0.2, task=tk.PositionTask("xyz"), startup="euler")
     p = puma560.position(np.zeros(6))
     with pytest.raises(tk.InvalidInputError, match=r"no orientation rows: pass no R"):
         st.step(p, np.zeros(3), np.eye(3), np.zeros(3))
@@ -332,7 +340,7 @@ def test_next_without_orientation_for_a_pose_task_names_next(panda):
     ids=["wrong length", "NaN"],
 )
 def test_q_measured_checked(puma560, q_measured, match):
-    st = tk.Stepper(puma560, np.zeros(6), 0.01, 0.2)
+    st = tk.Stepper(puma560, np.zeros(6), 0.01, 0.2, startup="euler")
     with pytest.raises(tk.InvalidInputError, match=match):
         st.step(puma560.position(np.zeros(6)), np.zeros(3), q_measured=q_measured)
     assert_untouched(st, np.zeros(6))
@@ -351,7 +359,7 @@ def test_non_finite_p_or_pdot_is_bad_input(puma560, p, pdot):
     # A non-finite sample is an input error, as plan() has it ("desired row r has a non-finite
     # entry") and as step() has it for omega ("omega must be finite"); it should not be
     # reported as a divergence of the run, nor leave the Stepper failed until reset.
-    st = tk.Stepper(puma560, np.zeros(6), 0.01, 0.2)
+    st = tk.Stepper(puma560, np.zeros(6), 0.01, 0.2, startup="euler")
     p = puma560.position(np.zeros(6)) if p is None else p
     with pytest.raises(tk.InvalidInputError, match=r"p|pdot"):
         st.step(p, pdot)
@@ -362,7 +370,7 @@ def test_non_finite_p_or_pdot_is_bad_input(puma560, p, pdot):
     "out", [np.zeros(5), np.zeros(12)[::2], np.zeros((2, 3))], ids=["length 5", "strided", "2-d"]
 )
 def test_bad_out_is_refused_before_the_step(puma560, out):
-    st = tk.Stepper(puma560, np.zeros(6), 0.01, 0.2)
+    st = tk.Stepper(puma560, np.zeros(6), 0.01, 0.2, startup="euler")
     with pytest.raises(tk.InvalidInputError, match=r"out must be"):
         st.step(puma560.position(np.zeros(6)), np.zeros(3), out=out)
     # refused, so no step may have been taken (else q_1 is lost to the caller)
@@ -370,7 +378,7 @@ def test_bad_out_is_refused_before_the_step(puma560, out):
 
 
 def test_read_only_out_is_refused_before_the_step(puma560):
-    st = tk.Stepper(puma560, np.zeros(6), 0.01, 0.2)
+    st = tk.Stepper(puma560, np.zeros(6), 0.01, 0.2, startup="euler")
     out = np.zeros(6)
     out.flags.writeable = False
     with pytest.raises(tk.InvalidInputError, match=r"out must be a writeable"):
@@ -386,9 +394,9 @@ def test_read_only_out_is_refused_before_the_step(puma560):
 def test_out_of_another_type_is_written_or_refused(puma560, out):
     # Either q_{k+1} ends up in the caller's out, or the call is refused: never a silent
     # "success" that returns the caller's array unchanged.
-    st = tk.Stepper(puma560, np.zeros(6), 0.01, 0.2)
+    st = tk.Stepper(puma560, np.zeros(6), 0.01, 0.2, startup="euler")
     p, pdot = puma560.position(np.zeros(6)), np.array([0.1, 0.0, 0.0])  # a step that moves
-    expected = tk.Stepper(puma560, np.zeros(6), 0.01, 0.2).step(p, pdot)
+    expected = tk.Stepper(puma560, np.zeros(6), 0.01, 0.2, startup="euler").step(p, pdot)
     assert np.abs(expected).max() > 1e-4  # so that an untouched out cannot pass for q_1
     try:
         returned = st.step(p, pdot, out=out)
@@ -405,7 +413,7 @@ def test_out_of_another_type_is_written_or_refused(puma560, out):
 def test_step_after_a_failed_step_until_reset(planar5):
     # planar5 stretched out along x: every joint moves the tip along y only, the xy Jacobian has
     # rank 1, its smallest singular value is 0 < singular_threshold, and the run is undamped.
-    st = tk.Stepper(planar5, np.zeros(5), 0.01, 0.15, task=tk.PositionTask("xy"))
+    st = tk.Stepper(planar5, np.zeros(5), 0.01, 0.15, task=tk.PositionTask("xy"), startup="euler")
     p = planar5.position(np.zeros(5))[:2]
     with pytest.raises(tk.SingularityError, match=r"singular at step 0.*singular_threshold") as info:
         st.step(p, np.zeros(2))

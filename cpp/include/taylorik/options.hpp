@@ -16,7 +16,9 @@ namespace taylorik {
 /// starts with a non-zero acceleration, bounds the maximum error by O(σ²)
 /// near t = 0 (the paper's cusped paths start with zero acceleration).
 /// `rk4`: classical Runge-Kutta on Eq. 4 with Eq. 9's gain, O(σ⁵) per step;
-/// it needs the next sample of the path (StepInput::next).
+/// it needs the next sample of the path (StepInput::next). The default: a
+/// formula of order p > 2 started by Eq. 9 falls back to O(σ²) on any path
+/// that does not start at a cusp.
 enum class Startup { euler, rk4 };
 
 struct PlanOptions {
@@ -40,7 +42,7 @@ struct PlanOptions {
   /// Kinematics backend: one-pass (fast) or KDL's solvers (reference).
   Backend backend = Backend::onepass;
   /// Start-up of the first s−1 steps (see Startup).
-  Startup startup = Startup::euler;
+  Startup startup = Startup::rk4;
   /// Eq. 3's null-space objectives; their velocities add up (empty: u = 0, Eq. 4).
   std::vector<std::shared_ptr<const Objective>> objectives;
 

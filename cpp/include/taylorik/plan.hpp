@@ -89,10 +89,13 @@ double plan_result_bytes(Eigen::Index rows, int dof, int p, int m);
 /// \param[in] q0       initial joint configuration (size dof, rad or m)
 /// \param[in] options  σ, h, formula, task, damping, …
 /// \param[in] interrupt polled every kInterruptInterval steps (may be empty)
+/// \param[in] start_up  (s−1)×dof rows q_1 … q_{s−1} to use instead of the
+///            start-up steps (e.g. from a finer run), or nullptr for options.startup
 /// \throws InvalidArgument on bad input, SingularityError, DivergenceError, Interrupted
 PlanResult plan(const Robot& robot, const Eigen::Ref<const RowMatrix>& desired,
                 const Eigen::Ref<const RowMatrix>& velocity, const Eigen::Ref<const Eigen::VectorXd>& q0,
-                const PlanOptions& options, const Interrupt& interrupt = {});
+                const PlanOptions& options, const Interrupt& interrupt = {},
+                const Eigen::Ref<const RowMatrix>* start_up = nullptr);
 
 /// The same for a task with orientation rows (PoseTask).
 /// \param[in] rotation (N+1)×9 desired tool orientations R_d,k, each row the
@@ -102,6 +105,6 @@ PlanResult plan(const Robot& robot, const Eigen::Ref<const RowMatrix>& desired,
                 const Eigen::Ref<const RowMatrix>& velocity, const Eigen::Ref<const RowMatrix>& rotation,
                 const Eigen::Ref<const RowMatrix>& angular_velocity,
                 const Eigen::Ref<const Eigen::VectorXd>& q0, const PlanOptions& options,
-                const Interrupt& interrupt = {});
+                const Interrupt& interrupt = {}, const Eigen::Ref<const RowMatrix>* start_up = nullptr);
 
 }  // namespace taylorik

@@ -1,0 +1,174 @@
+"""Tolerance mode: plan(..., tol=) chooses the formula, h and σ that reach a
+maximum tip error of tol at the least cost.
+
+Cost is counted in kinematics evaluations (pose and Jacobian at one q): one
+per step, four per rk4 start-up step. The error of a formula of order p at
+step length h behaves as C σ^p above the rounding floor, so two short pilot
+runs per formula measure C (and check the slope), the formula with the least
+predicted cost is run at its predicted σ, and σ is refined until the error
+is within tol (docs/formulas.md, "Tolerance mode", gives the run counts).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+
+from . import formulas
+from .errors import DivergenceError, InvalidInputError, SingularityError, TaylorIKError
+from .studies import rounding_floor
+
+__all__ = ["ToleranceRun", "ToleranceError", "plan_to_tolerance"]
+
+#: Steps of the coarser pilot run per formula (the finer one has twice as many).
+PILOT_STEPS = 64
+#: Aim this far below tol when predicting σ, so that the first verified run usually meets it.
+SAFETY = 0.7
+#: Refinements of σ after the first predicted run, per formula.
+MAX_REFINEMENTS = 4
+
+
+class ToleranceRun(NamedTuple):
+    """One run the tolerance mode made: formula, h, σ (s), its max error (m), its cost."""
+
+    scheme: str
+    h: float
+    sigma: float
+    max_error: float
+    cost: int
+
+
+class ToleranceError(InvalidInputError):
+    """No built-in formula reaches tol. ``best`` is the best Result found and
+    ``runs`` the runs tried (ToleranceRun)."""
+
+
+def _cost(f, steps: int, startup: str | None = None) -> int:
+    """Kinematics evaluations of a run of ``steps`` steps with formula f."""
+    from .planner import REFINE
+
+    startup = startup or ("refined" if f.order > 4 else "rk4")  # plan()'s default
+    rk4 = 3 * (f.steps - 1)  # an rk4 start-up step evaluates 4 times, a step once
+    if startup == "euler":
+        return steps
+    if startup == "rk4":
+        return steps + rk4
+    return steps + REFINE * (f.steps - 1) + rk4  # refined: the finer run, itself started by rk4
+
+
+def plan_to_tolerance(
+    plan, robot, path, q0, tol, *, sigma=None, scheme=None, h=None, duration=None, **options
+):
+    """The Result of the cheapest (formula, h, σ) found with max_error ≤ tol (m).
+
+    ``plan`` is taylorik.plan (passed in to keep the import one-way). With
+    ``sigma`` given (a fixed control rate) only the formula and h are chosen;
+    with ``scheme`` or ``h`` given, only those are tried."""
+    if isinstance(tol, bool) or not isinstance(tol, (int, float, np.integer, np.floating)):
+        raise InvalidInputError(f"tol must be a real number (m), not {tol!r}")
+    tol = float(tol)
+    if not (np.isfinite(tol) and tol > 0):
+        raise InvalidInputError(f"tol = {tol} m: must be finite and > 0")
+    duration = path.duration if duration is None else float(duration)
+    # the positions' size, anchored as plan() anchors them
+    t = np.linspace(0.0, duration, 257)
+    p = path.sample(t).position
+    scale = float(np.abs(p - p[0] + robot.position(q0)).max())
+    floor = rounding_floor(scale)
+    if tol < floor:
+        raise InvalidInputError(
+            f"tol = {tol:.3g} m is below the rounding floor of this task, {floor:.2g} m "
+            f"(10 × machine epsilon × max(1 m, the path's scale {scale:.3g} m)): no run resolves it"
+        )
+    startup = options.get("startup")
+    candidates = [formulas.get(n) for n in formulas.names()] if scheme is None else [scheme]
+    from .planner import formula
+
+    candidates = [formula(f) for f in candidates]
+    runs: list[ToleranceRun] = []
+    results = {}
+
+    def run(f, hh, s):
+        steps = math.ceil(duration / s - 1e-9)
+        try:
+            res = plan(robot, path, q0, sigma=s, h=hh, scheme=f, duration=duration, **options)
+            err = res.max_error
+        except (DivergenceError, SingularityError):
+            res, err = None, math.inf
+        runs.append(ToleranceRun(f.name, hh, s, err, _cost(f, steps, startup)))
+        if res is not None:
+            results[len(runs) - 1] = res
+        return res, err
+
+    def step_of(f):
+        return formulas.optimal_h(f)[0] if h is None else h
+
+    if sigma is not None:
+        return _fixed_sigma(run, candidates, step_of, tol, float(sigma), h is None, runs, results)
+
+    # Pilots: two coarse runs per formula give C in err ≈ C σ^p and the slope.
+    predictions = []
+    for f in candidates:
+        hh = step_of(f)
+        s1 = duration / max(PILOT_STEPS, 4 * f.steps)
+        _, e1 = run(f, hh, s1)
+        _, e2 = run(f, hh, s1 / 2)
+        if not (np.isfinite(e1) and np.isfinite(e2) and e2 > 0):
+            continue
+        slope = math.log2(e1 / e2) if e1 > 0 else f.order
+        p = min(f.order, max(slope, 1.0))  # a smaller measured slope predicts a smaller σ: safe
+        s = (s1 / 2) * (SAFETY * tol / e2) ** (1.0 / p)
+        predictions.append((_cost(f, math.ceil(duration / s), startup), f, hh, s, p))
+    predictions.sort(key=lambda x: x[0])
+    for _, f, hh, s, p in predictions:
+        for _ in range(1 + MAX_REFINEMENTS):
+            res, err = run(f, hh, s)
+            if err <= tol:
+                return _with_runs(res, runs)
+            if not np.isfinite(err):
+                s /= 2
+                continue
+            s *= (SAFETY * tol / err) ** (1.0 / p)
+    raise _unreached(tol, None, runs, results)
+
+
+def _fixed_sigma(run, candidates, step_of, tol, sigma, vary_h, runs, results):
+    # At a fixed σ every formula costs the same steps; the lower orders have the
+    # shorter start-up, so they are tried first.
+    ordered = sorted(candidates, key=lambda f: (f.steps, f.order))
+    for f in ordered:
+        res, err = run(f, step_of(f), sigma)
+        if err <= tol:
+            return _with_runs(res, runs)
+    if vary_h:  # the most accurate formula at other h in its interval
+        best = min(range(len(runs)), key=lambda i: runs[i].max_error)
+        f = next(f for f in ordered if f.name == runs[best].scheme)
+        for frac in (0.3, 0.5, 0.7, 0.9):
+            res, err = run(f, frac * f.convergent_h[1], sigma)
+            if err <= tol:
+                return _with_runs(res, runs)
+    raise _unreached(tol, sigma, runs, results)
+
+
+def _with_runs(res, runs):
+    object.__setattr__(res, "tolerance_runs", tuple(runs))
+    return res
+
+
+def _unreached(tol, sigma, runs, results) -> TaylorIKError:
+    finite = [i for i, r in enumerate(runs) if np.isfinite(r.max_error)]
+    where = f"at sigma = {sigma:g} s" if sigma is not None else "with sigma free"
+    if not finite:
+        return ToleranceError(f"tol = {tol:.3g} m: every run {where} failed (diverged or met a singularity)")
+    i = min(finite, key=lambda i: runs[i].max_error)
+    r = runs[i]
+    exc = ToleranceError(
+        f"tol = {tol:.3g} m is not reachable {where}: the best built-in formula, {r.scheme} with "
+        f"h = {r.h:.4g} at sigma = {r.sigma:.4g} s, reaches {r.max_error:.3g} m"
+        + (" (a smaller sigma or tol=None with sigma free may reach it)" if sigma is not None else "")
+    )
+    exc.best = _with_runs(results[i], runs) if i in results else None
+    exc.runs = tuple(runs)
+    return exc

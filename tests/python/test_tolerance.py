@@ -1,0 +1,92 @@
+"""Tolerance mode: plan(..., tol=) meets tol at close to the least cost."""
+
+import math
+
+import numpy as np
+import pytest
+
+import taylorik as tk
+from taylorik import experiments, formulas
+from taylorik.tolerance import ToleranceError, _cost
+
+SETUPS = {
+    "puma560": experiments.puma560,
+    "ur5": experiments.ur5,
+    "planar5": experiments.five_link,
+}
+TOLS = (1e-6, 1e-8, 1e-10, 1e-12, 1e-14)
+#: The grid search's σ: halvings of 2^(1/2) from 0.1 s down to about 2.4e-4 s (18 values),
+#: fine enough that the cheapest grid point is within √2 of the cheapest σ of a formula.
+GRID_SIGMAS = tuple(0.1 / 2 ** (i / 2) for i in range(18))
+
+_grid_cache: dict = {}
+
+
+def grid(arm: str):
+    """(cost, max error) of every built-in formula at its recommended h over GRID_SIGMAS."""
+    if arm not in _grid_cache:
+        s = SETUPS[arm]()
+        points = []
+        for name in formulas.names():
+            f = formulas.get(name)
+            h = formulas.optimal_h(f)[0]
+            for sigma in GRID_SIGMAS:
+                try:
+                    err = tk.plan(s.robot, s.path, s.q0, sigma=sigma, h=h, scheme=f).max_error
+                except (tk.DivergenceError, tk.SingularityError):
+                    continue
+                points.append((_cost(f, math.ceil(s.path.duration / sigma - 1e-9)), err))
+        _grid_cache[arm] = points
+    return _grid_cache[arm]
+
+
+@pytest.mark.parametrize("arm", SETUPS)
+@pytest.mark.parametrize("tol", TOLS)
+def test_tolerance_is_met_at_no_more_than_twice_the_grid_searchs_cost(arm, tol):
+    s = SETUPS[arm]()
+    res = tk.plan(s.robot, s.path, s.q0, tol=tol)
+    assert res.max_error <= tol
+    chosen = next(r for r in reversed(res.tolerance_runs) if r.sigma == res.sigma and r.scheme == res.scheme)
+    cheapest = min(cost for cost, err in grid(arm) if err <= tol)
+    assert chosen.cost <= 2 * cheapest, (res.tolerance_runs, cheapest)
+    assert res.scheme in formulas.names() and res.sigma > 0 and 0 < res.h
+
+
+def test_fixed_sigma_chooses_formula_and_h():
+    s = experiments.puma560()
+    res = tk.plan(s.robot, s.path, s.q0, sigma=0.01, tol=1e-9)
+    assert res.sigma == 0.01 and res.max_error <= 1e-9
+    # Taylor (order 4) reaches 8.9e-8 m here (Table 1's neighbour): a higher order was needed
+    assert formulas.get(res.scheme).order > 4
+
+
+def test_fixed_sigma_out_of_reach_says_the_best_error():
+    s = experiments.puma560()
+    with pytest.raises(ToleranceError, match=r"not reachable at sigma = 0.1 s: the best built-in") as info:
+        tk.plan(s.robot, s.path, s.q0, sigma=0.1, tol=1e-14)
+    assert info.value.best is not None and info.value.best.max_error > 1e-14
+    assert info.value.best.max_error == min(r.max_error for r in info.value.runs)
+
+
+@pytest.mark.parametrize(
+    "tol, match",
+    [
+        (0.0, "tol = 0.0 m: must be finite and > 0"),
+        (-1e-9, "must be finite and > 0"),
+        (float("nan"), "must be finite"),
+        ("1e-9", "tol must be a real number"),
+        (1e-17, "below the rounding floor of this task, 2.2e-15 m"),
+    ],
+)
+def test_bad_tolerances_are_refused(tol, match):
+    s = experiments.puma560()
+    with pytest.raises(tk.InvalidInputError, match=match):
+        tk.plan(s.robot, s.path, s.q0, tol=tol)
+
+
+def test_given_scheme_is_kept():
+    s = experiments.puma560()
+    res = tk.plan(s.robot, s.path, s.q0, tol=1e-8, scheme="taylor")
+    assert res.scheme == "taylor" and res.max_error <= 1e-8
+    assert {r.scheme for r in res.tolerance_runs} == {"taylor"}
+    assert np.isfinite(res.q).all()
