@@ -286,7 +286,8 @@ def convergence(studies, title: str = "") -> Figure:
                 color=line.get_color(),
             )
     s = np.array([min(st.sigmas.min() for st in studies), max(st.sigmas.max() for st in studies)])
-    for order, ls in ((2, ":"), (4, "--")):
+    styles = (":", "--", "-.", (0, (1, 3)), (0, (5, 3, 1, 3)), (0, (3, 1)))
+    for order, ls in zip(sorted({2, 4} | {st.order for st in studies}), styles):
         # through a point 4x above the largest-σ point of a study of that order
         match = [st for st in studies if st.order == order] or studies
         anchor = 4 * max(st.max_errors[np.argmax(st.sigmas)] for st in match)

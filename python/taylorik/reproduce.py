@@ -115,6 +115,7 @@ def reproduce(out: str | Path = "results", quick: bool = False, progress=print) 
                 h=setup.h,
                 scheme=scheme,
                 label=f"{setup.name}, {scheme}",
+                startup=setup.startup,
             )
             c = conv[(arm, scheme)]
             say(
@@ -132,6 +133,22 @@ def reproduce(out: str | Path = "results", quick: bool = False, progress=print) 
         for (arm, scheme), c in conv.items():
             for s, e, u in zip(c.sigmas, c.max_errors, c.used):
                 w.writerow([arm, scheme, c.h, f"{s:.8g}", f"{e:.6e}", int(u)])
+
+    # The formula family (beyond the paper): every built-in formula on each arm
+    family = {}
+    for arm, make in experiments.FAMILY_ARMS.items():
+        family[arm] = studies.family_convergence(make(), progress=say)
+    _save(
+        plots.convergence(family["puma560"], "Formula family, PUMA560, Table-1 astroid, recommended h"),
+        out / "formulas_puma560.png",
+    )
+    with open(out / "formulas.csv", "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["arm", "scheme", "order", "h", "sigma_s", "max_error_m", "in_fit"])
+        for arm, studies_ in family.items():
+            for c in studies_:
+                for s_, e, u in zip(c.sigmas, c.max_errors, c.used):
+                    w.writerow([arm, c.scheme, c.order, f"{c.h:.6g}", f"{s_:.8g}", f"{e:.6e}", int(u)])
 
     # Pose tasks (beyond the paper): the Panda holds the tool's orientation
     pose = {}
@@ -160,13 +177,17 @@ def reproduce(out: str | Path = "results", quick: bool = False, progress=print) 
     say("[eq. 3] drift, joint limits and obstacle runs done")
 
     elapsed = time.perf_counter() - started
-    _write_report(out / "report.md", rows, table, conv, quick, elapsed, pose, (drift, limits, obstacle))
+    _write_report(
+        out / "report.md", rows, table, conv, quick, elapsed, pose, (drift, limits, obstacle), family
+    )
     _print_summary(rows, table, conv, say)
     say(f"wrote {out}/report.md, figures and tables in {elapsed:.1f} s")
-    return {"figures": rows, "table1": table, "convergence": conv, "elapsed": elapsed}
+    return {"figures": rows, "table1": table, "convergence": conv, "formulas": family, "elapsed": elapsed}
 
 
-def _write_report(path: Path, rows, table, conv, quick: bool, elapsed: float, pose=None, eq3=None) -> None:
+def _write_report(
+    path: Path, rows, table, conv, quick: bool, elapsed: float, pose=None, eq3=None, family=None
+) -> None:
     L = []
     L.append("# taylorik: reproduction of the paper\n")
     L.append(
@@ -226,6 +247,33 @@ def _write_report(path: Path, rows, table, conv, quick: bool, elapsed: float, po
             f"| {arm} | {scheme} | {c.h:g} | {c.sigmas.max():g} … {c.sigmas.min():.3g} | "
             f"{c.slope:.3f} | {c.order} | {left or 'none'} | "
             f"[convergence_{arm}.png](convergence_{arm}.png) |"
+        )
+    if family:
+        L.append("\n## The formula family (beyond the paper)\n")
+        L.append(
+            "Every built-in formula (`taylorik formulas`) on each arm's task, at its recommended h, "
+            "with plan()'s default start-up (rk4 up to order 4, refined above). Each cell: the slope "
+            "fitted over the σ range named (points at the rounding floor left out), and the end "
+            "slope between its two smallest σ, where the error is asymptotic. Figure for PUMA560: "
+            "[formulas_puma560.png](formulas_puma560.png); numbers in `formulas.csv`.\n"
+        )
+        first = next(iter(family.values()))
+        L.append("| arm | " + " | ".join(f"{c.scheme} (order {c.order})" for c in first) + " |")
+        L.append("|---|" + "---|" * len(first))
+        for arm, studies_ in family.items():
+            cells = [
+                f"{c.slope:.2f}, end {c.end_slope:.2f} (σ {c.sigmas[c.used].max():.3g} … "
+                f"{c.sigmas[c.used].min():.3g})"
+                if c.used.sum() >= 2
+                else "—"
+                for c in studies_
+            ]
+            L.append(f"| {arm} | " + " | ".join(cells) + " |")
+        best = min(family["puma560"], key=lambda c: c.max_errors.min())
+        L.append(
+            f"\nSmallest PUMA560 error: {best.max_errors.min():.2e} m ({best.scheme}, σ = "
+            f"{best.sigmas[np.argmin(best.max_errors)]:.3g} s); the paper's formula reaches "
+            f"{family['puma560'][1].max_errors.min():.2e} m on the same grid.\n"
         )
     if pose:
         L.append("\n## Pose tasks (beyond the paper)\n")

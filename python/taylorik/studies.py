@@ -16,6 +16,8 @@ __all__ = [
     "PoseConvergence",
     "pose_convergence",
     "POSE_SIGMAS",
+    "FAMILY_SIGMAS",
+    "family_convergence",
 ]
 
 #: σ grid (s): halvings from 0.02 s, small enough to be in the asymptotic range
@@ -46,6 +48,17 @@ class Convergence:
         instance, when the Euler start-up dominates (a path that starts with a
         non-zero acceleration: see plan(startup="rk4"))."""
         return bool(abs(self.slope - self.order) <= 0.5)
+
+    @property
+    def end_slope(self) -> float:
+        """Slope between the two smallest σ in the fit: the asymptotic order, where a
+        whole-range fit of a high-order formula is pulled down by its coarse σ."""
+        k = np.nonzero(self.used)[0]
+        if k.size < 2:
+            return float("nan")
+        a, b = k[-2], k[-1]
+        fall = self.max_errors[a] / self.max_errors[b]
+        return float(np.log(fall) / np.log(self.sigmas[a] / self.sigmas[b]))
 
     @property
     def excluded(self) -> np.ndarray:
@@ -114,6 +127,30 @@ def convergence(
         f.order,
         floor,
     )
+
+
+#: σ grid (s) of the formula-family study: halvings from 0.04 s. The higher
+#: orders reach the rounding floor near σ = 1 ms, so the grid starts coarser
+#: than DEFAULT_SIGMAS to leave each formula four or more points above it.
+FAMILY_SIGMAS = tuple(0.04 / 2**i for i in range(7))
+
+
+def family_convergence(setup, sigmas=FAMILY_SIGMAS, names=None, progress=None) -> list[Convergence]:
+    """A convergence study of every built-in formula (``names``: some of them) on
+    ``setup`` (taylorik.experiments.Setup), each at its recommended h
+    (taylorik.formulas.optimal_h) and plan()'s default start-up."""
+    from . import formulas
+
+    out = []
+    for name in names or formulas.names():
+        f = formulas.get(name)
+        h = formulas.optimal_h(f)[0]
+        label = f"{setup.name}, {name}"
+        out.append(convergence(setup.robot, setup.path, setup.q0, sigmas, h=h, scheme=f, label=label))
+        if progress:
+            c = out[-1]
+            progress(f"[formulas] {setup.name}, {name}: slope {c.slope:.3f} over {c.used.sum()} points")
+    return out
 
 
 #: σ grid (s) of the pose-task study: the range over which the issue asks for slope 4.
