@@ -4,7 +4,7 @@ The pseudo-inverse scheme discretised by Euler (error O(σ²)) and by the
 5-step Taylor-type formula (error O(σ⁴)), on a C++ core (Eigen, KDL, urdfdom).
 """
 
-from . import objectives, paths
+from . import html, objectives, paths
 from .errors import (
     DivergenceError,
     InvalidInputError,
@@ -44,6 +44,7 @@ __all__ = [
     "URDFError",
     "URDFNotFoundError",
     "formula",
+    "html",
     "load_robot",
     "objectives",
     "paths",

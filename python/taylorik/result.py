@@ -381,6 +381,34 @@ class Result:
             comment=f"trajectory_msgs/msg/JointTrajectory from taylorik: {self!r}",
         )
 
+    def to_html(
+        self,
+        path: str | os.PathLike,
+        robot,
+        *,
+        title: str | None = None,
+        obstacles=(),
+        failure=None,
+        shared_script: bool = False,
+    ) -> None:
+        """Write an interactive web page of the run for ``robot`` (the arm it was planned for):
+        the motion in 3-D with play/pause and a time slider, the error norm (log scale) and the
+        joints' q and q̇ against time with their limits, a cursor following the slider, and a
+        header with the robot, task, formula, σ, h and the headline numbers. It opens from disk
+        with no network. Frames and curves are decimated (see :mod:`taylorik.html`).
+
+        ``obstacles``: spheres (centre (3,) m, radius m) to draw; ``failure``: the exception
+        whose ``partial`` this result is (or a text), marked on the time axes (without it, a
+        first non-finite row is marked); ``shared_script``: write Plotly's script once as
+        ``plotly.min.js`` beside the page instead of inlining it (about 5 MB) in every page.
+        A path whose folder is missing or cannot be written raises InvalidInputError before
+        any work; the page appears whole or not at all."""
+        from .html import write_run_page
+
+        write_run_page(
+            self, robot, path, title=title, obstacles=obstacles, failure=failure, shared_script=shared_script
+        )
+
     def __repr__(self) -> str:
         turn = (
             ""

@@ -26,3 +26,81 @@ def features_urdf():
 @pytest.fixture
 def rng():
     return np.random.default_rng(2026)
+
+
+# ---- a real browser: Debian's headless Chromium driven by Playwright ----------------------------
+
+#: Software WebGL (SwiftShader) for the 3-D plots: a CI machine has no GPU, and recent
+#: Chromium no longer falls back to it on its own.
+CHROMIUM_ARGS = ["--use-angle=swiftshader", "--enable-unsafe-swiftshader"]
+
+
+@pytest.fixture(scope="session")
+def browser():
+    """Headless Chromium from the system (``chromium``), never a downloaded one. Missing, the
+    browser tests skip, unless TAYLORIK_REQUIRE_BROWSER=1 (scripts/test.sh sets it, as its
+    set-up installs both): then they fail."""
+    import os
+    import shutil
+
+    required = os.environ.get("TAYLORIK_REQUIRE_BROWSER") == "1"
+    executable = shutil.which("chromium")
+    try:
+        from playwright.sync_api import sync_playwright
+    except ImportError:
+        sync_playwright = None
+    if sync_playwright is None or executable is None:
+        reason = "the browser tests need playwright (pip) and chromium (apt)"
+        if required:
+            pytest.fail(reason)
+        pytest.skip(reason)
+    with sync_playwright() as p:
+        chromium = p.chromium.launch(executable_path=executable, args=CHROMIUM_ARGS)
+        yield chromium
+        chromium.close()
+
+
+class OpenedPage:
+    """A page opened from a file:// URL with the network blocked: ``page`` (Playwright's),
+    ``problems`` (console errors, page errors and every request that is not for a file)."""
+
+    def __init__(self, page, problems):
+        self.page, self.problems = page, problems
+
+    def figure(self, div_id: str, expression: str):
+        """``expression`` evaluated with ``gd`` the Plotly graph div ``div_id``."""
+        return self.page.evaluate(
+            f"(() => {{ const gd = document.getElementById({div_id!r}); return {expression}; }})()"
+        )
+
+
+@pytest.fixture(scope="session")
+def open_page(browser):
+    """``open_page(path)``: an OpenedPage once every plot of the page is drawn."""
+    contexts = []
+
+    def opener(path, width=1250, height=900):
+        context = browser.new_context(offline=True, viewport={"width": width, "height": height})
+        contexts.append(context)
+        problems = []
+
+        def route(r):
+            if r.request.url.startswith("file:"):
+                r.continue_()
+            else:
+                problems.append(f"network request: {r.request.url}")
+                r.abort()
+
+        context.route("**/*", route)
+        page = context.new_page()
+        page.on(
+            "console", lambda m: problems.append(f"console {m.type}: {m.text}") if m.type == "error" else None
+        )
+        page.on("pageerror", lambda e: problems.append(f"page error: {e}"))
+        page.goto(pathlib.Path(path).resolve().as_uri())
+        page.wait_for_function('document.body.dataset.ready === "1"', timeout=30_000)
+        return OpenedPage(page, problems)
+
+    yield opener
+    for context in contexts:
+        context.close()

@@ -1,0 +1,711 @@
+"""Interactive web pages of runs and of the reproduction, drawn with Plotly.
+
+A run's page shows the arm's motion in 3-D (links as segments between joint
+origins, the desired and the actual tip path, obstacles) with play/pause and a
+time slider, the error norm against time (log scale) and the joint angles and
+velocities against time with their limits; a cursor in each time plot follows
+the slider. The pages need no network and no server: Plotly's script is either
+inlined (one self-contained file, about 5 MB) or written once as
+``plotly.min.js`` beside the pages of a folder and shared by them.
+
+Decimation (so that a long run stays small and plays smoothly): of the N+1
+samples, the animation shows at most :data:`FRAMES` and each time curve at most
+:data:`CURVE_POINTS`, chosen by :func:`decimate`: every s-th sample, s = ⌈N / (L − 1)⌉,
+and the last one. The error curve also has the sample of the largest error, so
+its peak is never decimated away.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import tempfile
+from html import escape
+from pathlib import Path
+
+import numpy as np
+
+from .errors import InvalidInputError
+
+__all__ = ["FRAMES", "CURVE_POINTS", "decimate", "write_run_page", "write_index", "check_target"]
+
+#: At most this many frames in a page's animation.
+FRAMES = 200
+#: At most this many samples in each curve of the time plots (the error curve has one more: its peak).
+CURVE_POINTS = 2000
+#: The shared script's file name, beside the pages that use it.
+PLOTLY_FILE = "plotly.min.js"
+#: Real-time playback, but no faster than this many milliseconds a frame (a browser
+#: redraws a 3-D scene in about 10-30 ms).
+MIN_FRAME_MS = 40
+
+DESIRED = dict(color="#d62728", width=3, dash="dash")
+ACTUAL = dict(color="#1f77b4", width=2)
+LIMIT = dict(color="#d62728", width=1, dash="dash")
+CONFIG = {"displaylogo": False, "responsive": True}
+FAILED = ' class="failure"'
+
+
+def decimate(count: int, limit: int) -> np.ndarray:
+    """Indices of the samples kept of ``count`` (N + 1) samples, at most ``limit`` (≥ 2):
+    0, s, 2s, … with s = ⌈N / (limit − 1)⌉, and N. All of them when count ≤ limit."""
+    if count <= 0:
+        return np.zeros(0, dtype=int)
+    n = count - 1
+    stride = max(1, math.ceil(n / (limit - 1)))
+    kept = np.arange(0, count, stride)
+    return kept if kept[-1] == n else np.append(kept, n)
+
+
+def check_target(path) -> Path:
+    """``path`` as a Path if a page can be written there: its folder exists and takes a new
+    file, and ``path`` is not a folder. InvalidInputError naming ``path`` otherwise, before
+    anything is computed."""
+    if not isinstance(path, (str, os.PathLike)):
+        raise InvalidInputError(f"path must be a file path (str or os.PathLike), not {type(path).__name__}")
+    target = Path(path)
+    folder = target.parent
+    if target.is_dir():
+        raise InvalidInputError(f"path {str(target)!r} is a folder; give the page's file name")
+    if not folder.is_dir():
+        raise InvalidInputError(f"path {str(target)!r}: {str(folder)!r} is not an existing folder")
+    try:
+        with tempfile.TemporaryFile(dir=folder):  # can we write there at all?
+            pass
+    except OSError as exc:
+        raise InvalidInputError(
+            f"path {str(target)!r}: the folder cannot be written ({exc.strerror})"
+        ) from None
+    return target
+
+
+# ---- one run -------------------------------------------------------------------------------
+
+
+def write_run_page(
+    result,
+    robot,
+    path,
+    *,
+    title: str | None = None,
+    obstacles=(),
+    failure=None,
+    shared_script: bool = False,
+) -> None:
+    """Write ``result``'s page for ``robot`` to ``path`` (see :meth:`taylorik.Result.to_html`)."""
+    target = check_target(path)
+    if robot.dof != result.q.shape[1]:
+        raise InvalidInputError(
+            f"robot has {robot.dof} joints but the result's q has {result.q.shape[1]} columns: not its arm"
+        )
+    spheres = _spheres(obstacles)
+    stop = _failure(result, failure)
+    frames = decimate(len(result.t), FRAMES)
+    curve = decimate(len(result.t), CURVE_POINTS)
+    figures = {
+        "motion": _motion(result, robot, frames, curve, spheres),
+        "error": _error(result, curve, stop),
+        "joints": _joints(result, curve, stop),
+    }
+    data = {
+        "frame_samples": frames.tolist(),
+        "frame_times": result.t[frames].tolist(),
+        "curve_samples": curve.tolist(),
+    }
+    body = _run_header(result, robot, title, frames, stop) + "".join(
+        f'<div id="{name}" class="plot"></div>\n' for name in figures
+    )
+    _write_page(target, title or _robot_name(robot), body, figures, data, shared_script)
+
+
+def _spheres(obstacles) -> list[tuple[np.ndarray, float]]:
+    """``obstacles`` as (centre (3,) m, radius m) pairs: from pairs, or Obstacles objectives."""
+    out = []
+    for i, item in enumerate(obstacles or ()):
+        spheres = getattr(item, "spheres", None)
+        pairs = spheres if spheres is not None else [item]
+        for pair in pairs:
+            try:
+                centre, radius = pair
+                c, r = np.asarray(centre, dtype=np.float64), float(radius)
+            except (TypeError, ValueError):
+                raise InvalidInputError(f"obstacles[{i}] must be (centre, radius), not {item!r}") from None
+            if c.shape != (3,) or not (np.all(np.isfinite(c)) and np.isfinite(r) and r > 0):
+                raise InvalidInputError(
+                    f"obstacles[{i}]: the centre must be 3 finite numbers (m) and the radius > 0 (m)"
+                )
+            out.append((c, r))
+    return out
+
+
+def _failure(result, failure) -> tuple[float, str] | None:
+    """Where and why the run stopped: (t in s, text), or None for a complete run.
+
+    ``failure`` is the exception (a DivergenceError: its partial result ends at the
+    failing step) or a text; without one, the first row with a non-finite q or q̇
+    (what a failed row holds) marks it."""
+    if failure is not None:
+        text = str(failure).strip().splitlines()[0] if str(failure).strip() else type(failure).__name__
+        when = getattr(failure, "time", None)
+        return (float(when) if when is not None else float(result.t[-1]), text)
+    rows = ~np.isfinite(result.q).all(axis=1)
+    if result.qdot is not None:
+        rows |= ~np.isfinite(result.qdot).all(axis=1)
+    if rows.any():
+        k = int(np.argmax(rows))
+        return (float(result.t[k]), f"non-finite joint values from t = {result.t[k]:g} s")
+    return None
+
+
+def _robot_name(robot) -> str:
+    return Path(robot.source).stem if robot.source else "URDF from text"
+
+
+def _link_points(robot, q: np.ndarray) -> np.ndarray:
+    """The joint origins (m) at q; NaN for a row that is not finite (a failed row): no arm drawn."""
+    if not np.all(np.isfinite(q)):
+        return np.full((len(robot.link_positions(np.zeros(robot.dof))), 3), np.nan)
+    return robot.link_positions(q)
+
+
+def _motion(result, robot, frames, curve, spheres) -> dict:
+    import plotly.graph_objects as go
+
+    arms = [_link_points(robot, result.q[k]) for k in frames]
+    tips = np.array([_link_points(robot, result.q[k])[-1] for k in curve])
+    desired = tips.copy()  # the task's axes from the path; free axes (none in the task) the tip's
+    desired[:, list(result.axes)] = result.desired[curve]
+
+    def arm_trace(pts):
+        return go.Scatter3d(x=pts[:, 0], y=pts[:, 1], z=pts[:, 2])
+
+    traces = [
+        go.Scatter3d(
+            x=arms[0][:, 0],
+            y=arms[0][:, 1],
+            z=arms[0][:, 2],
+            mode="lines+markers",
+            line=dict(color="#333333", width=7),
+            marker=dict(size=4, color="#333333"),
+            name="arm (joint origins)",
+            meta="arm",
+        ),
+        go.Scatter3d(
+            x=desired[:, 0], y=desired[:, 1], z=desired[:, 2], mode="lines", line=DESIRED, name="desired path"
+        ),
+        go.Scatter3d(x=tips[:, 0], y=tips[:, 1], z=tips[:, 2], mode="lines", line=ACTUAL, name="actual path"),
+    ]
+    u, v = np.meshgrid(np.linspace(0, 2 * np.pi, 25), np.linspace(0, np.pi, 13))
+    ball = np.stack([np.cos(u) * np.sin(v), np.sin(u) * np.sin(v), np.cos(v)])
+    for i, (c, r) in enumerate(spheres):
+        x, y, z = (c[:, None, None] + r * ball)[[0, 1, 2]]
+        traces.append(
+            go.Surface(
+                x=x,
+                y=y,
+                z=z,
+                opacity=0.35,
+                showscale=False,
+                colorscale=[[0, "#ff7f0e"], [1, "#ff7f0e"]],
+                name=f"obstacle {i + 1}",
+                showlegend=True,
+                hoverinfo="name",
+            )
+        )
+    # fixed axes (an autorange would jump from frame to frame), equal scales, every axis at
+    # least 40% of the widest so that a flat motion still shows depth
+    stack = np.concatenate([*arms, desired, tips, *[np.stack([c - r, c + r]) for c, r in spheres]])
+    lo, hi = np.nanmin(stack, axis=0), np.nanmax(stack, axis=0)
+    if not np.all(np.isfinite(lo)):  # nothing finite to show: a unit box
+        lo, hi = -np.ones(3), np.ones(3)
+    widest = max(float(np.max(hi - lo)), 1e-3)
+    half = np.maximum(hi - lo, 0.4 * widest) / 2 + 0.05 * widest
+    mid = (hi + lo) / 2
+    ranges = [[float(mid[i] - half[i]), float(mid[i] + half[i])] for i in range(3)]
+    ratio = half / half.max()
+    times = result.t[frames]
+    step_ms = MIN_FRAME_MS if len(frames) < 2 else max(MIN_FRAME_MS, 1000 * float(times[1] - times[0]))
+    still = {"frame": {"duration": 0, "redraw": True}, "mode": "immediate", "transition": {"duration": 0}}
+    layout = dict(
+        title=dict(text="Arm motion", x=0.02),
+        template="plotly_white",
+        height=620,
+        margin=dict(l=0, r=0, t=40, b=0),
+        legend=dict(x=0.01, y=0.98),
+        scene=dict(
+            xaxis=dict(title="x (m)", range=ranges[0]),
+            yaxis=dict(title="y (m)", range=ranges[1]),
+            zaxis=dict(title="z (m)", range=ranges[2]),
+            aspectmode="manual",
+            aspectratio=dict(x=ratio[0], y=ratio[1], z=ratio[2]),
+            uirevision="keep",  # the user's camera stays while the frames play
+        ),
+        updatemenus=[
+            dict(
+                type="buttons",
+                direction="left",
+                x=0.02,
+                y=0.02,
+                xanchor="left",
+                yanchor="bottom",
+                showactive=False,
+                buttons=[
+                    dict(
+                        label="▶ Play",
+                        method="animate",
+                        args=[
+                            None,
+                            {
+                                "frame": {"duration": step_ms, "redraw": True},
+                                "fromcurrent": True,
+                                "transition": {"duration": 0},
+                            },
+                        ],
+                    ),
+                    dict(label="❚❚ Pause", method="animate", args=[[None], still]),
+                ],
+            )
+        ],
+        sliders=[
+            dict(
+                active=0,
+                x=0.2,
+                len=0.78,
+                y=0.02,
+                yanchor="bottom",
+                currentvalue=dict(prefix="t = ", suffix=" s"),
+                steps=[
+                    dict(label=f"{t:.3g}", method="animate", args=[[str(i)], still])
+                    for i, t in enumerate(times)
+                ],
+            )
+        ],
+    )
+    fig = go.Figure(
+        traces,
+        layout,
+        frames=[go.Frame(name=str(i), data=[arm_trace(p)], traces=[0]) for i, p in enumerate(arms)],
+    )
+    return fig
+
+
+def _cursor(xref: str, yref: str) -> dict:
+    return dict(
+        type="line",
+        name="cursor",
+        xref=xref,
+        yref=f"{yref} domain",
+        x0=0.0,
+        x1=0.0,
+        y0=0,
+        y1=1,
+        line=dict(color="#555555", width=1.5),
+    )
+
+
+def _stop_mark(stop, xref: str, yref: str, label: bool) -> list[dict]:
+    """The failure on the time axis: a red band from the failing time to the end of the axis."""
+    if stop is None:
+        return []
+    when, _ = stop
+    return [
+        dict(
+            type="line",
+            name="failure",
+            xref=xref,
+            yref=f"{yref} domain",
+            x0=when,
+            x1=when,
+            y0=0,
+            y1=1,
+            line=dict(color="#d62728", width=3),
+            label=dict(text="run stopped", textposition="end", font=dict(color="#d62728")) if label else None,
+        )
+    ]
+
+
+def _error(result, curve, stop) -> dict:
+    import plotly.graph_objects as go
+
+    peak = int(np.nanargmax(result.error_norm)) if np.isfinite(result.error_norm).any() else 0
+    kept = np.union1d(curve, [peak])
+    traces = [
+        go.Scatter(
+            x=result.t[kept],
+            y=result.error_norm[kept],
+            mode="lines",
+            name="‖e‖ position (m)",
+            meta="error_norm",
+            line=dict(color="#111111", width=1.5),
+            hovertemplate="t = %{x:.4g} s<br>‖e‖ = %{y:.4e} m<extra></extra>",
+        ),
+        go.Scatter(
+            x=[result.t[peak]],
+            y=[result.error_norm[peak]],
+            mode="markers",
+            marker=dict(color="#d62728", size=9, symbol="x"),
+            name=f"max {result.max_error:.4e} m at t = {result.t[peak]:.4g} s",
+            hovertemplate="max ‖e‖ = %{y:.4e} m at t = %{x:.4g} s<extra></extra>",
+        ),
+    ]
+    if result.orientation_rows:
+        p = result.error.shape[1] - result.orientation_rows
+        with np.errstate(over="ignore", invalid="ignore"):
+            angle = np.linalg.norm(result.error[kept, p:], axis=1)
+        if result.orientation_rows == 2:  # the sine of the tool axis's tilt
+            angle = np.arcsin(np.minimum(angle, 1.0))
+        traces.append(
+            go.Scatter(
+                x=result.t[kept],
+                y=angle,
+                mode="lines",
+                name="orientation error (rad)",
+                meta="orientation_error",
+                line=dict(color="#9467bd", width=1.2),
+            )
+        )
+    layout = dict(
+        title=dict(text="Tip error ‖e‖ = ‖f(q) − p‖ (log scale; a zero error is not drawn)", x=0.02),
+        template="plotly_white",
+        height=330,
+        margin=dict(l=70, r=20, t=50, b=50),
+        xaxis=dict(
+            title="t (s)", range=[float(result.t[0]), float(result.t[-1])] if len(result.t) > 1 else None
+        ),
+        yaxis=dict(title="‖e‖ (m)", type="log", exponentformat="power"),
+        shapes=[_cursor("x", "y"), *_stop_mark(stop, "x", "y", True)],
+        legend=dict(orientation="h", y=1.0, yanchor="bottom", x=1, xanchor="right"),
+    )
+    return go.Figure(traces, layout)
+
+
+def _joints(result, curve, stop) -> dict:
+    import plotly.graph_objects as go
+    from plotly.subplots import make_subplots
+
+    dof = result.q.shape[1]
+    names, units = result._names(), result._units()
+    cols = 2 if result.qdot is not None else 1
+    fig = make_subplots(
+        rows=dof,
+        cols=cols,
+        shared_xaxes=True,
+        vertical_spacing=min(0.04, 0.3 / dof),
+        horizontal_spacing=0.08,
+        column_titles=["joint positions q", "joint velocities q̇"][:cols],
+    )
+    t = result.t[curve]
+    span = [float(result.t[0]), float(result.t[-1])]
+    for j in range(dof):
+        series = [
+            (
+                1,
+                result.q[curve, j],
+                f"q{j}",
+                [] if result.lower is None else [result.lower[j], result.upper[j]],
+            )
+        ]
+        if result.qdot is not None:
+            vmax = np.inf if result.max_velocity is None else result.max_velocity[j]
+            series.append((2, result.qdot[curve, j], f"qdot{j}", [-vmax, vmax]))
+        for col, y, uid, limits in series:
+            unit = units[j] + ("/s" if col == 2 else "")
+            fig.add_trace(
+                go.Scatter(
+                    x=t,
+                    y=y,
+                    mode="lines",
+                    meta=uid,
+                    name=f"{names[j]} {'q̇' if col == 2 else 'q'}",
+                    showlegend=False,
+                    line=dict(color="#1f77b4" if col == 1 else "#2ca02c", width=1.3),
+                    hovertemplate=f"t = %{{x:.4g}} s<br>%{{y:.6g}} {unit}<extra>{escape(names[j])}</extra>",
+                ),
+                row=j + 1,
+                col=col,
+            )
+            for v in (v for v in limits if np.isfinite(v)):
+                fig.add_trace(
+                    go.Scatter(
+                        x=span,
+                        y=[float(v)] * 2,
+                        mode="lines",
+                        line=LIMIT,
+                        name="URDF limit",
+                        showlegend=False,
+                        hovertemplate=f"limit {float(v):.6g} {unit}<extra></extra>",
+                    ),
+                    row=j + 1,
+                    col=col,
+                )
+            axis = fig.get_subplot(j + 1, col)
+            xref, yref = (
+                axis.xaxis.plotly_name.replace("axis", ""),
+                axis.yaxis.plotly_name.replace("axis", ""),
+            )
+            fig.add_shape(_cursor(xref, yref))
+            for shape in _stop_mark(stop, xref, yref, j == 0):
+                fig.add_shape(shape)
+            fig.update_yaxes(title_text=f"{names[j]}<br>({unit})", row=j + 1, col=col, title_font_size=11)
+    fig.update_xaxes(range=span if len(result.t) > 1 else None)
+    fig.update_xaxes(title_text="t (s)", row=dof, col=1)
+    if cols == 2:
+        fig.update_xaxes(title_text="t (s)", row=dof, col=2)
+    fig.update_layout(
+        title=dict(text="Joints against time, URDF limits dashed red", x=0.02),
+        template="plotly_white",
+        height=140 * dof + 120,
+        margin=dict(l=90, r=20, t=70, b=50),
+    )
+    return fig
+
+
+def _run_header(result, robot, title, frames, stop) -> str:
+    task = result.task or f"position on {result.axis_names}"
+    scheme = {"taylor": "Taylor-type, Eq. 8 (O(σ⁴))", "euler": "Euler, Eq. 6 (O(σ²))"}.get(
+        result.scheme, result.scheme
+    )
+    peak = int(np.nanargmax(result.error_norm)) if np.isfinite(result.error_norm).any() else 0
+    rows = [
+        ("robot", f"{_robot_name(robot)} ({robot.base} → {robot.tip}, {robot.dof} joints)"),
+        ("task", task),
+        ("formula", scheme),
+        ("σ", f"{result.sigma:g} s"),
+        ("h", f"{result.h:g}"),
+        ("steps", f"{len(result.t) - 1} (t = {result.t[0]:g} … {result.t[-1]:g} s)"),
+        ("max error", f"{result.max_error:.4e} m at t = {result.t[peak]:.4g} s"),
+    ]
+    if result.max_orientation_error is not None:
+        rows.append(("max orientation error", f"{result.max_orientation_error:.4e} rad"))
+    if np.isfinite(result.min_singular_value):
+        rows.append(
+            (
+                "smallest singular value",
+                f"{result.min_singular_value:.4g} at t = {result.min_singular_time:.4g} s",
+            )
+        )
+    if result.objectives:
+        rows.append(("null-space objectives", ", ".join(result.objectives)))
+    if result.min_clearance is not None:
+        rows.append(
+            ("smallest clearance", f"{result.min_clearance:.4g} m at t = {result.min_clearance_time:.4g} s")
+        )
+    for label, found in (
+        ("joint limits left", result.limit_violations),
+        ("speed limits exceeded", result.velocity_violations),
+    ):
+        rows.append(
+            (label, ", ".join(f"{n} (t = {a:g} … {b:g} s)" for n, (a, b, _) in found.items()) or "none")
+        )
+    if stop is not None:
+        rows.append(("run stopped", f"at t = {stop[0]:g} s: {stop[1]}"))
+    stride = frames[1] - frames[0] if len(frames) > 1 else 1
+    rows.append(
+        (
+            "shown",
+            f"{len(frames)} frames of {len(result.t)} samples (every {stride}-th and the last); "
+            f"curves at most {CURVE_POINTS} samples and the error's peak",
+        )
+    )
+    cells = "".join(
+        f"<tr{FAILED if k == 'run stopped' else ''}><th>{escape(k)}</th><td>{escape(v)}</td></tr>"
+        for k, v in rows
+    )
+    heading = title or f"{_robot_name(robot)}: {result.scheme}, σ = {result.sigma:g} s, h = {result.h:g}"
+    return f'<h1>{escape(heading)}</h1>\n<table class="header">{cells}</table>\n'
+
+
+# ---- the page ------------------------------------------------------------------------------
+
+STYLE = """
+body { font-family: system-ui, sans-serif; margin: 1.5em auto; max-width: 1200px; color: #222; }
+h1 { font-size: 1.4em; } h2 { font-size: 1.15em; margin-top: 1.5em; }
+table { border-collapse: collapse; margin: 0.5em 0; font-size: 0.92em; }
+th, td { border: 1px solid #ddd; padding: 0.25em 0.6em; text-align: left; vertical-align: top; }
+table.header th { background: #f5f5f5; font-weight: 600; }
+tr.failure td, tr.failure th { color: #b00; font-weight: 600; }
+.plot { margin: 0.5em 0 1em; }
+"""
+
+#: Moves the time plots' cursors to the motion's frame while it plays or the slider moves.
+#: A relayout of many subplots is slow: while one runs, only the latest frame's time waits, so
+#: the cursors never hold the animation back. ``body.dataset.frame`` says which frame the 3-D
+#: plot has drawn (set once Plotly has drawn it), ``body.dataset.cursor`` the cursors' time.
+SYNC = """
+let pending = 0, wanted = null, busy = false;
+function moveCursors(i) {
+  pending = i;
+  wanted = DATA.frame_times[i];
+  if (!busy) flushCursors();
+}
+function flushCursors() {
+  busy = true;
+  const t = wanted;
+  wanted = null;
+  Promise.all(["error", "joints"].map((id) => {
+    const gd = document.getElementById(id);
+    const update = {};
+    (gd.layout.shapes || []).forEach((s, n) => {
+      if (s.name === "cursor") { update[`shapes[${n}].x0`] = t; update[`shapes[${n}].x1`] = t; }
+    });
+    return Plotly.relayout(gd, update);
+  })).then(() => {
+    document.body.dataset.cursor = String(t);
+    busy = false;
+    if (wanted !== null) flushCursors();
+  });
+}
+function hookCursors() {
+  const motion = document.getElementById("motion");
+  motion.on("plotly_animatingframe", (e) => moveCursors(Number(e.name)));
+  motion.on("plotly_afterplot", () => { document.body.dataset.frame = String(pending); });
+  moveCursors(0);
+  document.body.dataset.frame = "0";
+}
+"""
+
+
+def _write_page(target: Path, title: str, body: str, figures: dict, data: dict, shared_script: bool) -> None:
+    import plotly.io as pio
+
+    from .result import atomic_write
+
+    if shared_script:
+        _write_shared_script(target.parent)
+        script = f'<script src="{PLOTLY_FILE}"></script>'
+    else:
+        from plotly.offline import get_plotlyjs
+
+        script = f"<script>{get_plotlyjs()}</script>"
+
+    def js(value) -> str:  # JSON inside <script>: no "</script>" can end it early
+        return value.replace("<", "\\u003c")
+
+    specs = ",\n".join(
+        f"{json.dumps(name)}: {js(pio.to_json(fig, validate=False))}" for name, fig in figures.items()
+    )
+    hook = "hookCursors();" if "motion" in figures else ""
+    page = f"""<!DOCTYPE html>
+<html lang="en">
+<head>
+<meta charset="utf-8">
+<title>{escape(title)}</title>
+<style>{STYLE}</style>
+{script}
+</head>
+<body>
+{body}
+<script>
+const DATA = {js(json.dumps(data))};
+const FIGURES = {{{specs}}};
+const CONFIG = {json.dumps(CONFIG)};
+{SYNC if "motion" in figures else ""}
+Promise.all(Object.entries(FIGURES).map(([id, f]) =>
+  Plotly.newPlot(id, f.data, f.layout, CONFIG)
+    .then((gd) => (f.frames ? Plotly.addFrames(gd, f.frames) : gd))
+)).then(() => {{ {hook} document.body.dataset.ready = "1"; }});
+</script>
+</body>
+</html>
+"""
+    with atomic_write(target, "w", encoding="utf-8") as fh:
+        fh.write(page)
+
+
+def _write_shared_script(folder: Path) -> None:
+    """Plotly's script once per folder, rewritten only when it is not this Plotly's."""
+    from plotly.offline import get_plotlyjs
+
+    from .result import atomic_write
+
+    text = get_plotlyjs()
+    shared = folder / PLOTLY_FILE
+    if shared.is_file() and shared.stat().st_size == len(text.encode("utf-8")):
+        return
+    with atomic_write(shared, "w", encoding="utf-8") as fh:
+        fh.write(text)
+
+
+# ---- the reproduction's index -----------------------------------------------------------------
+
+
+def write_index(path, figures, table, paper_table, convergence, *, pages=(), notes: str = "") -> None:
+    """The reproduction's index page at ``path`` (Plotly's script shared in its folder).
+
+    ``figures``: (page file, case, scheme, σ s, h, max error m, paper's m or None) per run;
+    ``table`` and ``paper_table``: {(σ, h): max error m} of Table 1, taylorik's and the
+    paper's; ``convergence``: {(arm, scheme): taylorik.studies.Convergence}; ``pages``:
+    further (file, description) links."""
+    import plotly.graph_objects as go
+
+    target = check_target(path)
+    esc = escape
+    parts = ["<h1>taylorik: reproduction of the paper</h1>"]
+    if notes:
+        parts.append(f"<p>{esc(notes)}</p>")
+    parts.append("<h2>Figures 1-5 and the UR5: maximum error (m)</h2>")
+    parts.append(
+        '<table id="figures"><tr><th>case</th><th>scheme</th><th>σ (s)</th><th>h</th><th>taylorik</th>'
+        "<th>paper</th><th>ratio</th><th>run</th></tr>"
+    )
+    for page, case, scheme, sigma, h, ours, paper in figures:
+        ratio = "—" if paper is None else f"{ours / paper:.3f}"
+        parts.append(
+            f"<tr><td>{esc(case)}</td><td>{esc(scheme)}</td><td>{sigma:g}</td><td>{h:g}</td>"
+            f"<td>{ours:.4e}</td><td>{'—' if paper is None else f'{paper:.4e}'}</td><td>{ratio}</td>"
+            f'<td><a href="{esc(page)}">interactive page</a></td></tr>'
+        )
+    parts.append("</table>")
+    sigmas = sorted({s for s, _ in paper_table}, reverse=True)
+    hs = sorted({h for _, h in paper_table})
+    parts.append("<h2>Table 1: PUMA560, Taylor, maximum error (m): taylorik / paper (ratio)</h2>")
+    parts.append(
+        '<table id="table1"><tr><th></th>' + "".join(f"<th>σ = {s:g} s</th>" for s in sigmas) + "</tr>"
+    )
+    for h in hs:
+        pairs = [(table[(s, h)], paper_table[(s, h)]) for s in sigmas]
+        cells = "".join(f"<td>{ours:.4e} / {paper:.4e} ({ours / paper:.2f})</td>" for ours, paper in pairs)
+        parts.append(f"<tr><th>h = {h:g}</th>{cells}</tr>")
+    parts.append("</table>")
+    parts.append("<h2>Convergence: maximum error against σ (log-log; hover for the values)</h2>")
+    figs = {}
+    for arm in dict.fromkeys(a for a, _ in convergence):
+        traces = []
+        for (a, scheme), c in convergence.items():
+            if a != arm:
+                continue
+            traces.append(
+                go.Scatter(
+                    x=np.asarray(c.sigmas),
+                    y=np.asarray(c.max_errors),
+                    mode="lines+markers",
+                    name=f"{scheme} (slope {c.slope:.2f}, expected {c.order})",
+                    meta=f"{arm}-{scheme}",
+                    marker=dict(symbol=["circle" if u else "circle-open" for u in c.used], size=8),
+                    hovertemplate="σ = %{x:.4g} s<br>max error = %{y:.4e} m<extra>"
+                    + esc(scheme)
+                    + "</extra>",
+                )
+            )
+        figs[f"convergence_{arm}"] = go.Figure(
+            traces,
+            dict(
+                title=dict(text=f"{arm} (open markers: left out of the fit)", x=0.02),
+                template="plotly_white",
+                height=380,
+                width=560,
+                margin=dict(l=70, r=20, t=50, b=50),
+                xaxis=dict(title="σ (s)", type="log", exponentformat="power"),
+                yaxis=dict(title="maximum error (m)", type="log", exponentformat="power"),
+                legend=dict(x=0.02, y=0.98),
+            ),
+        )
+    parts.append('<div style="display:flex;flex-wrap:wrap">')
+    parts.extend(f'<div id="{name}" class="plot"></div>' for name in figs)
+    parts.append("</div>")
+    if pages:
+        parts.append("<h2>More</h2><ul>")
+        parts.extend(f'<li><a href="{esc(file)}">{esc(text)}</a></li>' for file, text in pages)
+        parts.append("</ul>")
+    _write_page(target, "taylorik: reproduction", "\n".join(parts) + "\n", figs, {}, True)
