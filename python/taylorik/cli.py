@@ -195,6 +195,12 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("--out", default="plan-output", metavar="DIR", help="output folder (default: plan-output)")
     q.add_argument("--animate", action="store_true", help="also write motion.gif (needs Pillow)")
     q.add_argument(
+        "--html",
+        action="store_true",
+        help="also write motion.html, an interactive page that opens offline (written for a "
+        "failed run too, up to the failure)",
+    )
+    q.add_argument(
         "--frames",
         type=int,
         default=60,
@@ -360,8 +366,11 @@ def cmd_plan(args) -> int:
             damping=args.damping,
             startup=args.startup,
         )
-    except BaseException:
-        if made:
+    except BaseException as exc:
+        if args.html and getattr(exc, "partial", None) is not None:  # show where it failed
+            exc.partial.to_html(out / "motion.html", robot, failure=exc)
+            print(f"wrote {out}/motion.html up to the failure", file=sys.stderr)
+        elif made:
             with contextlib.suppress(OSError):
                 out.rmdir()  # only if still empty
         raise
@@ -387,6 +396,9 @@ def cmd_plan(args) -> int:
     if args.animate:
         plots.animate(res, robot, out / "motion.gif", frames=args.frames)
         written.append("motion.gif")
+    if args.html:
+        res.to_html(out / "motion.html", robot)
+        written.append("motion.html")
     unit = dict(zip(res._names(), res._units()))
     for joint, (first, last, excess) in res.limit_violations.items():
         print(

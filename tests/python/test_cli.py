@@ -178,6 +178,20 @@ def test_animate_writes_a_gif(capsys, tmp_path):
     assert sorted(os.listdir(tmp_path)) == sorted(OUTPUTS + ["motion.gif"])
 
 
+def test_html_writes_the_interactive_page_next_to_the_figures(capsys, tmp_path):
+    code, out, err = run(capsys, "--robot", "planar5", "--duration", "1", "--html", "--out", tmp_path)
+    assert code == 0, err
+    assert sorted(os.listdir(tmp_path)) == sorted(OUTPUTS + ["motion.html"])
+    assert "motion.html" in out and "<title>planar5</title>" in (tmp_path / "motion.html").read_text()
+
+
+def test_html_of_a_failed_plan_shows_the_run_up_to_the_failure(capsys, tmp_path):
+    code, out, err = run(capsys, "--robot", "puma560", "--size", "0.2", "--html", "--out", tmp_path / "o")
+    assert code == 2 and "diverged" in err and "motion.html up to the failure" in err
+    assert os.listdir(tmp_path / "o") == ["motion.html"]
+    assert "run stopped" in (tmp_path / "o" / "motion.html").read_text()
+
+
 def test_animate_without_pillow_says_so_before_planning(capsys, tmp_path, monkeypatch):
     no_planning(monkeypatch)
     monkeypatch.setitem(sys.modules, "PIL", None)  # import PIL raises ImportError
