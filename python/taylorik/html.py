@@ -274,7 +274,8 @@ def _motion(result, robot, frames, curve, spheres) -> dict:
                 len=0.78,
                 y=0.02,
                 yanchor="bottom",
-                currentvalue=dict(prefix="t = ", suffix=" s"),
+                currentvalue=dict(prefix="t = ", suffix=" s", font=dict(color="#222222")),
+                font=dict(color="rgba(0,0,0,0)"),  # a label per step would overlap: the time shows above
                 steps=[
                     dict(label=f"{t:.3g}", method="animate", args=[[str(i)], still])
                     for i, t in enumerate(times)
@@ -633,7 +634,8 @@ def _write_shared_script(folder: Path) -> None:
 def write_index(path, figures, table, paper_table, convergence, *, pages=(), notes: str = "") -> None:
     """The reproduction's index page at ``path`` (Plotly's script shared in its folder).
 
-    ``figures``: (page file, case, scheme, σ s, h, max error m, paper's m or None) per run;
+    ``figures``: (page file, case, scheme, σ s, h, max error m, the paper's: m, a text or None)
+    per run;
     ``table`` and ``paper_table``: {(σ, h): max error m} of Table 1, taylorik's and the
     paper's; ``convergence``: {(arm, scheme): taylorik.studies.Convergence}; ``pages``:
     further (file, description) links."""
@@ -650,10 +652,12 @@ def write_index(path, figures, table, paper_table, convergence, *, pages=(), not
         "<th>paper</th><th>ratio</th><th>run</th></tr>"
     )
     for page, case, scheme, sigma, h, ours, paper in figures:
-        ratio = "—" if paper is None else f"{ours / paper:.3f}"
+        number = isinstance(paper, (int, float))
+        ratio = f"{ours / paper:.3f}" if number else "—"
+        shown = f"{paper:.4e}" if number else esc(paper or "—")
         parts.append(
             f"<tr><td>{esc(case)}</td><td>{esc(scheme)}</td><td>{sigma:g}</td><td>{h:g}</td>"
-            f"<td>{ours:.4e}</td><td>{'—' if paper is None else f'{paper:.4e}'}</td><td>{ratio}</td>"
+            f"<td>{ours:.4e}</td><td>{shown}</td><td>{ratio}</td>"
             f'<td><a href="{esc(page)}">interactive page</a></td></tr>'
         )
     parts.append("</table>")

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import __version__, experiments, plots, studies
+from . import __version__, experiments, html, plots, studies
 from . import paths
 from .planner import PoseTask
 from .robot import load_robot
@@ -31,6 +31,9 @@ FIGURE_TITLES = {
     "fig5": "Fig. 5: PUMA560, Taylor (Eq. 8), σ = 0.001 s, h = 0.2",
     "ur5": "UR5, Taylor (Eq. 8), σ = 0.01 s, h = 0.2 (set-up of taylorik's choosing)",
 }
+
+
+OBSTACLE_TITLE = "Eq. 3: the Panda's elbow clears a sphere with Obstacles(margin=0.02, gain=0.05)"
 
 
 @dataclass
@@ -56,8 +59,9 @@ def _save(fig, path: Path) -> None:
 
 
 def reproduce(out: str | Path = "results", quick: bool = False, progress=print) -> dict:
-    """Run everything, write figures, ``table1.csv``, ``convergence.csv`` and
-    ``report.md`` into ``out``; return the numbers as a dict."""
+    """Run everything, write figures, ``table1.csv``, ``convergence.csv``,
+    ``report.md``, a web page per run and ``index.html`` linking them into ``out``;
+    return the numbers as a dict."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     started = time.perf_counter()
@@ -71,6 +75,7 @@ def reproduce(out: str | Path = "results", quick: bool = False, progress=print) 
         res = setup.run()
         res.save(out / f"{key}.npz")
         _save(plots.figure(res, setup.robot, FIGURE_TITLES[key]), out / f"{key}.png")
+        res.to_html(out / f"{key}.html", setup.robot, title=FIGURE_TITLES[key], shared_script=True)
         paper = experiments.PAPER_FIGURE_ERRORS.get(key)
         rows.append(
             Row(
@@ -157,12 +162,42 @@ def reproduce(out: str | Path = "results", quick: bool = False, progress=print) 
     limits = eq3.joint_limit_runs()
     obstacle = eq3.obstacle_runs()
     _save(plots.eq3(drift, limits, obstacle), out / "eq3.png")
+    obstacle.avoided.to_html(
+        out / "eq3_obstacle.html",
+        obstacle.robot,
+        title=OBSTACLE_TITLE,
+        obstacles=[obstacle.sphere],
+        shared_script=True,
+    )
     say("[eq. 3] drift, joint limits and obstacle runs done")
 
     elapsed = time.perf_counter() - started
     _write_report(out / "report.md", rows, table, conv, quick, elapsed, pose, (drift, limits, obstacle))
+    html.write_index(
+        out / "index.html",
+        [
+            (
+                f"{k}.html",
+                r.case,
+                r.scheme,
+                r.sigma,
+                r.h,
+                r.max_error,
+                "order 1e-11" if k == "fig3" else r.paper,
+            )
+            for k, r in zip(setups, rows)
+        ],
+        table,
+        experiments.PAPER_TABLE1,
+        conv,
+        pages=[
+            ("eq3_obstacle.html", OBSTACLE_TITLE),
+            ("report.md", "report.md: every number beside the paper's"),
+        ],
+        notes=f"taylorik {__version__}, {'quick' if quick else 'full'} run, {elapsed:.1f} s.",
+    )
     _print_summary(rows, table, conv, say)
-    say(f"wrote {out}/report.md, figures and tables in {elapsed:.1f} s")
+    say(f"wrote {out}/report.md, {out}/index.html, figures and tables in {elapsed:.1f} s")
     return {"figures": rows, "table1": table, "convergence": conv, "elapsed": elapsed}
 
 

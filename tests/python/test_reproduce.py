@@ -1,6 +1,8 @@
 import csv
 import subprocess
 import sys
+import urllib.request
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -141,3 +143,47 @@ def test_experiments_are_ready_arguments():
     setup = experiments.five_link("euler").replace(sigma=0.02)
     res = setup.run()
     assert res.scheme == "euler" and res.sigma == 0.02 and len(res.t) == 501
+
+
+# ---- the web pages ---------------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def index(quick_run, open_page):
+    return open_page(quick_run[0] / "index.html")
+
+
+def test_index_loads_from_disk_with_the_network_blocked_and_no_console_errors(index):
+    assert index.problems == []
+
+
+def test_index_links_a_page_per_run_and_every_link_resolves(index):
+    opened = index
+    links = opened.page.evaluate("Array.from(document.querySelectorAll('a')).map((a) => a.href)")
+    pages = {"fig1", "fig2", "fig3", "fig4", "fig5", "ur5", "eq3_obstacle"}
+    assert {f"{name}.html" for name in pages} <= {link.rsplit("/", 1)[-1] for link in links}
+    for link in links:  # all relative: file:// URLs of files in the output folder
+        assert link.startswith("file://") and Path(urllib.request.url2pathname(link[7:])).is_file(), link
+
+
+def test_index_has_table1_and_log_log_convergence_plots_with_values_on_hover(index):
+    opened = index
+    table = opened.page.inner_text("#table1")
+    for (sigma, h), paper in experiments.PAPER_TABLE1.items():
+        assert f"{paper:.4e}" in table
+    assert "8.3267e-04" in opened.page.inner_text("#figures")  # Fig. 1's maximum in the paper
+    for arm in ("planar5", "puma560", "ur5"):
+        div = f"convergence_{arm}"
+        axes = opened.figure(div, "[gd._fullLayout.xaxis.type, gd._fullLayout.yaxis.type]")
+        assert axes == ["log", "log"]
+        hover = opened.figure(div, "gd._fullData.map((d) => d.hovertemplate)")
+        assert len(hover) == 2 and all("%{y:.4e} m" in h for h in hover)
+
+
+def test_every_page_of_the_reproduction_stays_small_and_shares_one_plotly_script(quick_run):
+    out, _ = quick_run
+    pages = sorted(out.glob("*.html"))
+    assert len(pages) == 8  # six runs, the obstacle run and the index
+    for page in pages:
+        assert page.stat().st_size < 10e6 and '<script src="plotly.min.js"></script>' in page.read_text()
+    assert (out / "plotly.min.js").stat().st_size > 1e6
