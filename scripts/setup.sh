@@ -6,8 +6,9 @@
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
+# chromium: the headless browser of the web pages' tests (Playwright drives it; it downloads none)
 packages=(build-essential python3-venv python3-dev libeigen3-dev liborocos-kdl-dev
-          liburdfdom-dev libgtest-dev libbenchmark-dev clang-format)
+          liburdfdom-dev libgtest-dev libbenchmark-dev clang-format chromium)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

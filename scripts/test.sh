@@ -20,5 +20,6 @@ git ls-files '*.cpp' '*.hpp' 2>/dev/null | xargs clang-format --dry-run -Werror 
 echo "== C++ tests (ctest)"
 ctest --test-dir build/cpp-tests --output-on-failure || status=1
 echo "== Python tests (pytest)"
+export TAYLORIK_REQUIRE_BROWSER=1   # setup.sh installed chromium and playwright: the browser tests run
 .venv/bin/python -m pytest tests/python "$@" || status=1
 exit $status
