@@ -234,6 +234,7 @@ def _motion(result, robot, frames, curve, spheres) -> dict:
         margin=dict(l=0, r=0, t=40, b=0),
         legend=dict(x=0.01, y=0.98),
         scene=dict(
+            domain=dict(y=[0.1, 1]),  # below it, the slider and the buttons
             xaxis=dict(title="x (m)", range=ranges[0]),
             yaxis=dict(title="y (m)", range=ranges[1]),
             zaxis=dict(title="z (m)", range=ranges[2]),
