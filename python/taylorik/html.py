@@ -531,10 +531,12 @@ tr.failure td, tr.failure th { color: #b00; font-weight: 600; }
 """
 
 #: Moves the time plots' cursors to the motion's frame while it plays or the slider moves.
-#: A relayout of many subplots is slow: while one runs, only the latest frame's time waits, so
-#: the cursors never hold the animation back. ``body.dataset.frame`` says which frame the 3-D
-#: plot has drawn (set once Plotly has drawn it), ``body.dataset.cursor`` the cursors' time.
+#: A relayout of many subplots is slow (0.1 s in a software-rendering browser): at most one
+#: runs every CURSOR_MS, always for the latest frame, so that the cursors do not hold the
+#: animation back and still end where it stops. ``body.dataset.frame`` says which frame the
+#: 3-D plot has drawn (set once Plotly has drawn it), ``body.dataset.cursor`` the cursors' time.
 SYNC = """
+const CURSOR_MS = 250;
 let pending = 0, wanted = null, busy = false;
 function moveCursors(i) {
   pending = i;
@@ -554,8 +556,7 @@ function flushCursors() {
     return Plotly.relayout(gd, update);
   })).then(() => {
     document.body.dataset.cursor = String(t);
-    busy = false;
-    if (wanted !== null) flushCursors();
+    setTimeout(() => { busy = false; if (wanted !== null) flushCursors(); }, CURSOR_MS);
   });
 }
 function hookCursors() {

@@ -118,9 +118,11 @@ def test_moving_the_slider_draws_the_arm_at_the_matching_sample(page, run, plana
 def test_play_runs_the_arm_through_the_samples_and_pause_stops_it(page, run, planar5):
     frames = rule(len(run.t), tk.html.FRAMES)
     start = int(page.page.evaluate("document.body.dataset.frame"))
-    page.page.get_by_text("Play").click()
+    play, pause = (page.page.get_by_text(label).bounding_box() for label in ("Play", "Pause"))
+    # the mouse at the buttons: a locator's click would wait for the playing page to be still
+    page.page.mouse.click(play["x"] + play["width"] / 2, play["y"] + play["height"] / 2)
     page.page.wait_for_function(f"Number(document.body.dataset.frame) > {start}")
-    page.page.get_by_text("Pause").click()
+    page.page.mouse.click(pause["x"] + pause["width"] / 2, pause["y"] + pause["height"] / 2)
     # the frame under way when Pause was pressed is drawn to the end: then the slider's step
     # and the frame drawn agree
     page.page.wait_for_function(
