@@ -169,7 +169,7 @@ def _link_points(robot, q: np.ndarray) -> np.ndarray:
     return robot.link_positions(q)
 
 
-def _motion(result, robot, frames, curve, spheres) -> dict:
+def _motion(result, robot, frames, curve, spheres):
     import plotly.graph_objects as go
 
     arms = [_link_points(robot, result.q[k]) for k in frames]
@@ -327,7 +327,7 @@ def _stop_mark(stop, xref: str, yref: str, label: bool) -> list[dict]:
     ]
 
 
-def _error(result, curve, stop) -> dict:
+def _error(result, curve, stop):
     import plotly.graph_objects as go
 
     peak = int(np.nanargmax(result.error_norm)) if np.isfinite(result.error_norm).any() else 0
@@ -382,7 +382,7 @@ def _error(result, curve, stop) -> dict:
     return go.Figure(traces, layout)
 
 
-def _joints(result, curve, stop) -> dict:
+def _joints(result, curve, stop):
     import plotly.graph_objects as go
     from plotly.subplots import make_subplots
 

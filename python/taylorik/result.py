@@ -397,10 +397,11 @@ class Result:
         header with the robot, task, formula, σ, h and the headline numbers. It opens from disk
         with no network. Frames and curves are decimated (see :mod:`taylorik.html`).
 
-        ``obstacles``: spheres (centre (3,) m, radius m) to draw; ``failure``: the exception
-        whose ``partial`` this result is (or a text), marked on the time axes (without it, a
-        first non-finite row is marked); ``shared_script``: write Plotly's script once as
-        ``plotly.min.js`` beside the page instead of inlining it (about 5 MB) in every page.
+        ``obstacles``: spheres (centre (3,) m, radius m) or Obstacles objectives to draw;
+        ``failure``: the exception whose ``partial`` this result is (or a text), marked on
+        the time axes (without it, a first non-finite row is marked); ``shared_script``:
+        write Plotly's script once as ``plotly.min.js`` beside the page instead of inlining
+        it (about 5 MB) in every page.
         A path whose folder is missing or cannot be written raises InvalidInputError before
         any work; the page appears whole or not at all."""
         from .html import write_run_page

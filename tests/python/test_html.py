@@ -164,9 +164,17 @@ def test_joint_plots_show_q_qdot_and_the_urdf_limits(page, run, planar5):
 
 
 def test_obstacles_are_drawn_as_spheres(run, planar5, tmp_path):
-    run.to_html(tmp_path / "run.html", planar5, obstacles=[((3.0, 1.0, 0.0), 0.25)], shared_script=True)
-    (sphere,) = [t for t in figures_in(tmp_path / "run.html")["motion"]["data"] if t["type"] == "surface"]
-    assert sphere["name"] == "obstacle 1"
+    objective = tk.objectives.Obstacles([((1.0, 2.0, 0.0), 0.1)])
+    run.to_html(
+        tmp_path / "run.html", planar5, obstacles=[((3.0, 1.0, 0.0), 0.25), objective], shared_script=True
+    )
+    spheres = [t for t in figures_in(tmp_path / "run.html")["motion"]["data"] if t["type"] == "surface"]
+    assert [s["name"] for s in spheres] == ["obstacle 1", "obstacle 2"]
+
+
+def test_an_obstacle_that_is_not_a_sphere_is_refused(run, planar5, tmp_path):
+    with pytest.raises(tk.InvalidInputError, match=r"obstacles\[0\]: .* radius > 0"):
+        run.to_html(tmp_path / "run.html", planar5, obstacles=[((0.0, 0.0, 0.0), -1.0)])
 
 
 def test_a_partial_result_renders_with_the_failure_marked_on_the_time_axes(planar5, open_page, tmp_path):
