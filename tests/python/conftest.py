@@ -31,8 +31,10 @@ def rng():
 # ---- a real browser: Debian's headless Chromium driven by Playwright ----------------------------
 
 #: Software WebGL (SwiftShader) for the 3-D plots: a CI machine has no GPU, and recent
-#: Chromium no longer falls back to it on its own.
-CHROMIUM_ARGS = ["--use-angle=swiftshader", "--enable-unsafe-swiftshader"]
+#: Chromium no longer falls back to it on its own. The page itself is composited in software:
+#: through SwiftShader it cost the GPU process twice the CPU (4.5 s against 2.2 s for a run's
+#: page and a failed run's, measured with psutil on a 2-core machine).
+CHROMIUM_ARGS = ["--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--disable-gpu-compositing"]
 
 
 @pytest.fixture(scope="session")
