@@ -123,6 +123,7 @@ PlanOptions position_options(double sigma, double h,
   o.h = h;
   o.task = std::make_shared<taylorik::PositionTask>("xyz");
   o.objectives = std::move(obj);
+  o.startup = taylorik::Startup::euler;  // single steps from q: Eq. 9 needs no next sample
   return o;
 }
 

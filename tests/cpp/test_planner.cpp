@@ -48,6 +48,7 @@ PlanOptions options(const std::string& formula, double sigma, double h) {
   o.sigma = sigma;
   o.h = h;
   o.task = std::make_shared<taylorik::PositionTask>("xy");
+  o.startup = taylorik::Startup::euler;  // the paper's Eq. 9, which the references write out
   return o;
 }
 

@@ -651,6 +651,7 @@ TEST(StepperFailure, DivergedStepBlocksFurtherStepsUntilReset) {
   o.sigma = 0.01;
   o.h = 0.2;
   o.max_error_growth = 0.1;
+  o.startup = taylorik::Startup::euler;  // steps without the next sample
   const Eigen::VectorXd q0 = Eigen::VectorXd::Constant(6, 0.3);
   Stepper s(r, q0, o);
   StepInput in;
