@@ -3,10 +3,11 @@
 Speed: the PUMA560 position task (astroid a = 0.15 m, Taylor, h = 0.2) with
 the one-pass backend, the KDL backend, a hand-written fixed-size C++ loop for
 that one arm (benchmarks/handwritten_puma.hpp) and a plain numpy
-implementation of the same recurrence (below). Accuracy against cost: Euler
-and Taylor at several σ, SciPy's solve_ivp (BDF, LSODA) on the continuous
-scheme (Eq. 4), and Newton position IK at every sample (KDL's
-ChainIkSolverPos_NR, warm started).
+implementation of the same recurrence (below). Accuracy against cost: every
+built-in formula (taylorik.formulas) at several σ, the tolerance mode, SciPy's
+solve_ivp (BDF, LSODA, Radau, DOP853) on the continuous scheme (Eq. 4), and
+Newton position IK at every sample (KDL's ChainIkSolverPos_NR, warm started),
+with CPU time and kinematics evaluations.
 """
 
 from __future__ import annotations
@@ -17,14 +18,14 @@ from pathlib import Path
 
 import numpy as np
 
-from . import _core, experiments
+from . import _core, experiments, formulas
 from .errors import TaylorIKError
 
 try:
     from . import _bench
 except ImportError:  # wheels are built without the yardsticks (TAYLORIK_BUILD_BENCH_MODULE)
     _bench = None
-from .planner import Stepper, make_options
+from .planner import Stepper, make_options, plan
 
 __all__ = ["speed", "accuracy", "sweep_scaling", "main"]
 
@@ -223,26 +224,45 @@ def accuracy(progress=print, quick: bool = False) -> list[dict]:
     robot, path, q0 = base.robot, base.path, base.q0
     rows = []
     sigmas = (0.01, 0.001) if quick else (0.01, 0.001, 1e-4)
-    for scheme in ("euler", "taylor"):
+    from .tolerance import _cost
+
+    labels = {"euler": "euler (Eq. 6)", "taylor": "taylor (Eq. 8)"}
+    for scheme in formulas.names():
+        f = formulas.get(scheme)
         for sigma in sigmas:
             c0 = time.process_time()
-            res = base.replace(sigma=sigma, scheme=scheme).run()
+            # plan()'s default start-up (the paper's set-up pins Eq. 9; not here)
+            res = plan(robot, path, q0, sigma=sigma, h=0.2, scheme=f)
             rows.append(
                 dict(
-                    method=f"{scheme} (Eq. {'6' if scheme == 'euler' else '8'})",
+                    method=labels.get(scheme, f"{scheme} (order {f.order})"),
                     setting=f"sigma = {sigma:g} s, h = 0.2",
                     max_error=res.max_error,
                     cpu=time.process_time() - c0,
+                    evaluations=_cost(f, len(res.t) - 1),
                 )
             )
             progress(f"[accuracy] {rows[-1]['method']} {rows[-1]['setting']}: {res.max_error:.3e} m")
+    for tol in (1e-8,) if quick else (1e-8, 1e-12, 1e-14):
+        c0 = time.process_time()
+        res = plan(robot, path, q0, tol=tol)
+        rows.append(
+            dict(
+                method="tolerance mode plan(tol=)",
+                setting=f"tol = {tol:g}: {res.scheme}, sigma = {res.sigma:.3g}",
+                max_error=res.max_error,
+                cpu=time.process_time() - c0,
+                evaluations=sum(r.cost for r in res.tolerance_runs),
+            )
+        )
+        progress(f"[accuracy] {rows[-1]['method']} {rows[-1]['setting']}: {res.max_error:.3e} m")
     # Eq. 4 integrated with an adaptive stiff / switching solver; μ = h/σ at the
     # paper's σ = 0.01 s, h = 0.2: 20 1/s. Error on a 1 ms grid.
     t_eval = np.arange(0, 10.0 + 1e-12, 1e-3)
     rhs, offset = _continuous_rhs(robot, path, q0, mu=20.0)
     desired = path.position(t_eval) + offset
     tolerances = (1e-4, 1e-7) if quick else (1e-4, 1e-6, 1e-8, 1e-10)
-    for method in ("BDF", "LSODA"):
+    for method in ("BDF", "LSODA", "Radau", "DOP853"):
         for rtol in tolerances:
             c0 = time.process_time()
             sol = solve_ivp(rhs, (0, 10.0), q0, method=method, t_eval=t_eval, rtol=rtol, atol=rtol * 1e-3)
@@ -334,9 +354,10 @@ def main(out: str | Path = "bench", quick: bool = False, progress=print) -> dict
     acc = accuracy(progress=progress, quick=quick)
     progress("")
     progress("Accuracy against cost: PUMA560 task, maximum tip error and CPU time")
-    progress(f"{'method':<32} {'setting':<28} {'max error (m)':>14} {'CPU (s)':>9}")
+    progress(f"{'method':<32} {'setting':<40} {'max error (m)':>14} {'CPU (s)':>9} {'kin. evals':>11}")
     for r in acc:
-        progress(f"{r['method']:<32} {r['setting']:<28} {r['max_error']:>14.3e} {r['cpu']:>9.3f}")
+        ev = f"{r['evaluations']:>11d}" if "evaluations" in r else f"{'—':>11}"
+        progress(f"{r['method']:<32} {r['setting']:<40} {r['max_error']:>14.3e} {r['cpu']:>9.3f} {ev}")
     _plot_accuracy(acc, out / "accuracy_vs_cost.png")
     progress(f"wrote {out}/accuracy_vs_cost.png")
     return {"speed": sp, "sweep": sc, "overhead": overhead, "accuracy": acc}
@@ -350,7 +371,7 @@ def _plot_accuracy(rows, path: Path) -> None:
     groups = {}
     for r in rows:
         groups.setdefault(r["method"], []).append(r)
-    for (name, rs), marker in zip(groups.items(), "osD^vP"):
+    for (name, rs), marker in zip(groups.items(), "osD^vP<>*hX"):
         cpu = [max(r["cpu"], 1e-4) for r in rs]
         ax.loglog(cpu, [r["max_error"] for r in rs], marker=marker, label=name)
     ax.set_xlabel("CPU time (s)")

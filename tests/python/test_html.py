@@ -118,18 +118,25 @@ def test_moving_the_slider_draws_the_arm_at_the_matching_sample(page, run, plana
 def test_play_runs_the_arm_through_the_samples_and_pause_stops_it(page, run, planar5):
     frames = rule(len(run.t), tk.html.FRAMES)
     start = int(page.page.evaluate("document.body.dataset.frame"))
+    # in the viewport first: a mouse click outside it reaches nothing
+    page.page.get_by_text("Play").scroll_into_view_if_needed()
     play, pause = (page.page.get_by_text(label).bounding_box() for label in ("Play", "Pause"))
     # the mouse at the buttons: a locator's click would wait for the playing page to be still
     page.page.mouse.click(play["x"] + play["width"] / 2, play["y"] + play["height"] / 2)
     page.page.wait_for_function(f"Number(document.body.dataset.frame) > {start}")
     page.page.mouse.click(pause["x"] + pause["width"] / 2, pause["y"] + pause["height"] / 2)
-    # the frame under way when Pause was pressed is drawn to the end: then the slider's step
-    # and the frame drawn agree
-    page.page.wait_for_function(
-        "String(document.getElementById('motion')._fullLayout.sliders[0].active)"
-        " === document.body.dataset.frame"
-    )
-    i = int(page.page.evaluate("document.body.dataset.frame"))
+    # the frame under way when Pause was pressed is drawn to the end: wait until the drawn
+    # frame has not changed for 0.6 s (a frame lasts 40 ms), then until the throttled
+    # cursors (every 250 ms) have caught up with it
+    frame = page.page.evaluate("document.body.dataset.frame")
+    for _ in range(50):
+        page.page.wait_for_timeout(600)
+        now = page.page.evaluate("document.body.dataset.frame")
+        if now == frame:
+            break
+        frame = now
+    i = int(frame)
+    page.page.wait_for_function(f"Number(document.body.dataset.cursor) === DATA.frame_times[{i}]")
     assert i > start
     np.testing.assert_array_equal(arm_drawn(page), planar5.link_positions(run.q[frames[i]]))
     assert cursors_at(page, planar5.dof) == run.t[frames[i]]
@@ -179,7 +186,7 @@ def test_an_obstacle_that_is_not_a_sphere_is_refused(run, planar5, tmp_path):
 
 def test_a_partial_result_renders_with_the_failure_marked_on_the_time_axes(planar5, open_page, tmp_path):
     with pytest.raises(tk.DivergenceError) as info:
-        tk.plan(planar5, tk.paths.tricuspid(0.5), Q0, sigma=0.01, h=1.2, check_h=False)
+        tk.plan(planar5, tk.paths.tricuspid(0.5), Q0, sigma=0.01, h=1.2, check_h=False, startup="euler")
     partial = info.value.partial
     partial.to_html(tmp_path / "failed.html", planar5, failure=info.value, shared_script=True)
     opened = open_page(tmp_path / "failed.html")
