@@ -147,17 +147,29 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument(
         "--scheme",
         choices=list(_core.Formula.names()),
-        default="taylor",
+        default=None,
         help="taylor: Eq. 8, O(sigma^4); euler: Eq. 6, O(sigma^2); taylor5/6/7: orders 5 to 7 "
         "(taylorik formulas lists them; default: taylor)",
     )
     q.add_argument(
-        "--sigma", type=float, default=0.01, metavar="S", help="sampling time in seconds (default: 0.01)"
+        "--sigma",
+        type=float,
+        default=None,
+        metavar="S",
+        help="sampling time in seconds (default: 0.01, or chosen with --tol)",
+    )
+    q.add_argument(
+        "--tol",
+        type=float,
+        default=None,
+        metavar="M",
+        help="tolerance mode: the largest tip error in metres; chooses the formula, h and (unless "
+        "given) sigma at the least cost",
     )
     q.add_argument(
         "--h",
         type=float,
-        default=0.2,
+        default=None,
         help="step length, 0 < h < 2/3 for taylor, 0 < h < 2 for euler (default: 0.2)",
     )
     q.add_argument(
@@ -208,10 +220,11 @@ def build_parser() -> argparse.ArgumentParser:
     )
     q.add_argument(
         "--startup",
-        choices=["euler", "rk4"],
-        default="rk4",
-        help="first steps by rk4 (default: keeps the formula's order when the path starts with a "
-        "non-zero acceleration) or euler (the paper's Eq. 9)",
+        choices=["euler", "rk4", "refined"],
+        default=None,
+        help="first steps by rk4 (keeps orders up to 4 when the path starts with a non-zero "
+        "acceleration), refined (a 16 times finer run, for higher orders) or euler (the paper's "
+        "Eq. 9); default: rk4 up to order 4, refined above",
     )
     q.add_argument("--out", default="plan-output", metavar="DIR", help="output folder (default: plan-output)")
     q.add_argument("--animate", action="store_true", help="also write motion.gif (needs Pillow)")
@@ -386,6 +399,7 @@ def cmd_plan(args) -> int:
             anchor=not args.no_anchor,
             damping=args.damping,
             startup=args.startup,
+            tol=args.tol,
         )
     except BaseException as exc:
         if args.html and getattr(exc, "partial", None) is not None:  # show where it failed

@@ -142,7 +142,8 @@ def reproduce(out: str | Path = "results", quick: bool = False, progress=print) 
     # The formula family (beyond the paper): every built-in formula on each arm
     family = {}
     for arm, make in experiments.FAMILY_ARMS.items():
-        family[arm] = studies.family_convergence(make(), progress=say)
+        grid = studies.FAMILY_SIGMAS[:5] if quick else studies.FAMILY_SIGMAS
+        family[arm] = studies.family_convergence(make(), grid, progress=say)
     _save(
         plots.convergence(family["puma560"], "Formula family, PUMA560, Table-1 astroid, recommended h"),
         out / "formulas_puma560.png",
@@ -288,8 +289,8 @@ def _write_report(
         L.append(
             "Every built-in formula (`taylorik formulas`) on each arm's task, at its recommended h, "
             "with plan()'s default start-up (rk4 up to order 4, refined above). Each cell: the slope "
-            "fitted over the σ range named (points at the rounding floor left out), and the end "
-            "slope between its two smallest σ, where the error is asymptotic. Figure for PUMA560: "
+            "fitted over the σ range named (points at the rounding floor left out), and the local "
+            "slopes between neighbouring σ of that range, coarse to fine. Figure for PUMA560: "
             "[formulas_puma560.png](formulas_puma560.png); numbers in `formulas.csv`.\n"
         )
         first = next(iter(family.values()))
@@ -297,8 +298,9 @@ def _write_report(
         L.append("|---|" + "---|" * len(first))
         for arm, studies_ in family.items():
             cells = [
-                f"{c.slope:.2f}, end {c.end_slope:.2f} (σ {c.sigmas[c.used].max():.3g} … "
-                f"{c.sigmas[c.used].min():.3g})"
+                f"{c.slope:.2f} (σ {c.sigmas[c.used].max():.3g} … {c.sigmas[c.used].min():.3g}; local "
+                + " ".join(f"{v:.1f}" for v in c.local_slopes)
+                + ")"
                 if c.used.sum() >= 2
                 else "—"
                 for c in studies_

@@ -50,15 +50,13 @@ class Convergence:
         return bool(abs(self.slope - self.order) <= 0.5)
 
     @property
-    def end_slope(self) -> float:
-        """Slope between the two smallest σ in the fit: the asymptotic order, where a
-        whole-range fit of a high-order formula is pulled down by its coarse σ."""
+    def local_slopes(self) -> np.ndarray:
+        """Slopes between neighbouring σ in the fit, coarse to fine: a high-order formula's
+        rise towards its order (its coarse σ are not yet asymptotic) and, near the rounding
+        floor, its fall."""
         k = np.nonzero(self.used)[0]
-        if k.size < 2:
-            return float("nan")
-        a, b = k[-2], k[-1]
-        fall = self.max_errors[a] / self.max_errors[b]
-        return float(np.log(fall) / np.log(self.sigmas[a] / self.sigmas[b]))
+        e, s = self.max_errors[k], self.sigmas[k]
+        return np.log(e[:-1] / e[1:]) / np.log(s[:-1] / s[1:])
 
     @property
     def excluded(self) -> np.ndarray:

@@ -147,3 +147,16 @@ def test_cli_prints_the_table_and_a_design(capsys):
     assert main(["formulas", "--design", "5", "4"]) == 0
     out = capsys.readouterr().out
     assert "designed_s5_p4" in out and "c = (" in out
+
+
+@pytest.mark.parametrize("arm", ["puma560", "panda"])
+def test_every_formula_reaches_its_order_before_the_rounding_floor(arm):
+    from taylorik import experiments, studies
+
+    for c in studies.family_convergence(experiments.FAMILY_ARMS[arm]()):
+        # The local slopes rise towards the order as σ halves (coarse σ are pre-asymptotic)
+        # and fall at the floor; the steepest comes within 0.25 of the order (measured: 6.8
+        # for taylor7, 5.9-6.0 for taylor6). With the rk4 start-up instead of the refined
+        # one, taylor7's stops near 6.3 and this fails.
+        assert c.local_slopes.max() >= c.order - 0.25, (c.scheme, c.local_slopes)
+        assert c.local_slopes.max() <= c.order + 0.5, (c.scheme, c.local_slopes)
