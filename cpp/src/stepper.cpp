@@ -12,6 +12,7 @@
 #include "so3.hpp"
 #include "step_core.hpp"
 #include "taylorik/errors.hpp"
+#include "taylorik/tasks/position.hpp"
 #include "taylorik/workspace.hpp"
 
 namespace taylorik {
@@ -70,7 +71,19 @@ class Core final : public StepCore {
         hi_(n_),
         free_(n_),
         base_(n_),
-        Jw_(M, n_) {
+        Jw_(M, n_),
+        linear_(3, n_),
+        mu_(o.h / o.sigma) {
+    // The paper's task on the one-pass kinematics: the chain straight into
+    // e, v and J, without the Workspace and the Task's virtual evaluate()
+    // (the same values: e = f(q) − p and J's rows copied, nothing computed
+    // differently), as taylorik 0.1's loop did.
+    const auto* position = dynamic_cast<const PositionTask*>(task_.get());
+    if (M <= 3 && position && o.backend == Backend::onepass) {
+      flat_ = &robot_.flat_chain();
+      for (int i = 0; i < task_->rows(); ++i) axes_[i] = position->axes()[i];
+      xyz_ = M == 3 && axes_[0] == 0 && axes_[1] == 1 && axes_[2] == 2;
+    }
     e_.setZero();
     e_data_ = e_.data();
     rows_ = M;
@@ -87,7 +100,7 @@ class Core final : public StepCore {
     const JointMap qk(history_.col(head_).data(), n_);
     // kinematics → e_k, v_k, J
     task_rows(qk.data(), in.now, e_, v_, J_);
-    position_ = ws_.position();
+    position_ = tip_;
     Eigen::Map<TaskVector>(error, M) = e_;
     if (!guard_error()) return status_;
     // J⁺ through the Cholesky factor of J Jᵀ (+ λ² I), watching σ_min
@@ -111,7 +124,7 @@ class Core final : public StepCore {
       if (startup) {
         qnext_ += qk;
       } else {
-        for (int j = 0; j < s_; ++j) qnext_ += c[j] * past(j);
+        add_past(c);
       }
     } else {
       if (startup) {
@@ -132,7 +145,7 @@ class Core final : public StepCore {
     // or with saturated joints the velocity the saturated step takes.
     if (qdot) {
       Eigen::Map<JointVector> qd(qdot, n_);
-      qd.noalias() = J_.transpose() * chol_.solve(v_ - (o_.h / o_.sigma) * e_);
+      qd.noalias() = J_.transpose() * chol_.solve(v_ - mu_ * e_);
       if (saturated_) {
         qd += (d_ - dtask_) / (b * o_.sigma);
       } else if (has_u_) {
@@ -150,7 +163,7 @@ class Core final : public StepCore {
   Status evaluate(const Reference& ref, double* error, double* qdot) override {
     const JointMap qk(history_.col(head_).data(), n_);
     task_rows(qk.data(), ref, e_, v_, J_);
-    position_ = ws_.position();
+    position_ = tip_;
     Eigen::Map<TaskVector>(error, M) = e_;
     if (qdot) Eigen::Map<JointVector>(qdot, n_).setConstant(std::numeric_limits<double>::quiet_NaN());
     if (!guard_error()) return status_;
@@ -158,7 +171,7 @@ class Core final : public StepCore {
     if (!objectives_velocity(qk.data(), double(k_) * o_.sigma)) return status_;
     if (qdot) {
       Eigen::Map<JointVector> qd(qdot, n_);
-      qd.noalias() = J_.transpose() * chol_.solve(v_ - (o_.h / o_.sigma) * e_);
+      qd.noalias() = J_.transpose() * chol_.solve(v_ - mu_ * e_);
       if (has_u_) qd += null_;
     }
     return status_;
@@ -195,9 +208,41 @@ class Core final : public StepCore {
     return JointMap(history_.col(i).data(), n_);
   }
 
+  // Σ_j c_j q_{k−j} added to qnext_, each element in j order as Eigen's
+  // qnext_ += c_j q_{k−j} would (the same bits), written out so that GCC
+  // keeps it in the step: the Eigen form ran out of line, a call per term.
+  void add_past(const std::vector<double>& c) {
+    const int n = N == Eigen::Dynamic ? n_ : N;
+    double* __restrict x = qnext_.data();  // no q_{k−j} is qnext_'s storage
+    for (int j = 0; j < s_; ++j) {
+      const double cj = c[j];
+      const double* __restrict p = past(j).data();
+      for (int i = 0; i < n; ++i) x[i] += cj * p[i];
+    }
+  }
+
+  // e, v and J at q, and the tip f(q) in tip_ (the rk4 stages call this too).
   void task_rows(const double* q, const Reference& ref, TaskVector& e, TaskVector& v, TaskJacobian& J) {
+    if constexpr (M <= 3) {
+      if (xyz_) {
+        flat_->position_jacobian(q, tip_, J.data());
+        e = tip_.template head<M>() - ref.p.template head<M>();
+        v = ref.pdot.template head<M>();
+        return;
+      }
+      if (flat_) {
+        flat_->position_jacobian(q, tip_, linear_.data());
+        for (int i = 0; i < M; ++i) {
+          e(i) = tip_(axes_[i]) - ref.p(i);
+          v(i) = ref.pdot(i);
+          J.row(i) = linear_.row(axes_[i]);
+        }
+        return;
+      }
+    }
     ws_.update(q, task_->needs_rotation());
     task_->evaluate(ws_, ref, e.data(), v.data(), J.data());
+    tip_ = ws_.position();
   }
 
   bool fail(Status s, std::string why) {
@@ -211,8 +256,15 @@ class Core final : public StepCore {
   }
 
   // ‖e_k‖ ≤ ‖e_0‖ + max_error_growth, and finite.
-  bool guard_error() {
+  TAYLORIK_INLINE bool guard_error() {
     if (error_limit2_ < 0.0) error_limit2_ = std::pow(e_.norm() + o_.max_error_growth, 2);
+    // A finite ‖e‖² within the limit means a finite e: one test on the usual path.
+    const double e2 = e_.squaredNorm();
+    if (e2 <= error_limit2_ && std::isfinite(e2)) return true;
+    return guard_error_in_full();
+  }
+
+  bool guard_error_in_full() {
     if (!e_.allFinite())
       return fail(Status::diverged, "the run diverged at " + at() + ": the error is not finite");
     if (e_.squaredNorm() > error_limit2_) {
@@ -220,7 +272,7 @@ class Core final : public StepCore {
                   "the run diverged at " + at() + ": the error norm " + str(e_.norm()) +
                       " exceeds ||e_0|| + max_error_growth = " + str(std::sqrt(error_limit2_)));
     }
-    return true;
+    return true;  // (an infinite max_error_growth passes an overflowing ‖e‖²)
   }
 
   // q_{k+1} finite and within max_joint_step of q_k.
@@ -242,35 +294,41 @@ class Core final : public StepCore {
   // Factor J Jᵀ (+ λ²I) into chol_ and watch its smallest eigenvalue. λ_min is
   // needed only where it could be a new minimum or fall below the threshold;
   // elsewhere a bound rules both out. With `may_stop`, an undamped step below
-  // the threshold fails.
-  bool factor_and_watch(const JointMap& qk, bool may_stop) {
+  // the threshold fails. Inline, in the step, but for the watch's rarer work.
+  TAYLORIK_INLINE bool factor_and_watch(const JointMap& qk, bool may_stop) {
     A_.noalias() = J_ * J_.transpose();
     chol_.compute(A_);
-    if (!MinEigenvalue<M>::rules_out(A_, chol_, std::max(min_eigen_, threshold2_))) {
-      const double lmin = watch_.value(A_, chol_, k_);
-      if (lmin < min_eigen_) {
-        min_eigen_ = lmin;
-        min_step_ = k_;
-        q_at_min_ = qk;
-        J_at_min_ = J_;
-      }
-      // Near the threshold the decision is taken on the exact value ("near":
-      // within twice the threshold plus the eigenvalue's noise, ~1e-8·σ_max).
-      const double near = 2 * o_.singular_threshold + 1e-7 * std::sqrt(A_.trace());
-      const double smin = lambda2_ == 0.0 && std::sqrt(std::max(0.0, lmin)) < near
-                              ? exact_singular_value(J_)
-                              : std::numeric_limits<double>::infinity();
-      if (may_stop && smin < o_.singular_threshold) {
-        singular_value_ = smin;
-        return fail(Status::singular, "the task Jacobian is singular at " + at() + ", q = " + vec_str(qk) +
-                                          ": smallest singular value " + str(smin) +
-                                          " < singular_threshold = " + str(o_.singular_threshold) +
-                                          "; pass damping > 0 to carry on with damped least squares");
-      }
+    if (!MinEigenvalue<M>::rules_out(A_, chol_, std::max(min_eigen_, threshold2_)) && !watch(qk, may_stop)) {
+      return false;
     }
     if (lambda2_ > 0.0) {
       A_.diagonal().array() += lambda2_;
       chol_.compute(A_);
+    }
+    return true;
+  }
+
+  // λ_min of A_ where the bound could not rule out a new minimum or the threshold.
+  bool watch(const JointMap& qk, bool may_stop) {
+    const double lmin = watch_.value(A_, chol_, k_);
+    if (lmin < min_eigen_) {
+      min_eigen_ = lmin;
+      min_step_ = k_;
+      q_at_min_ = qk;
+      J_at_min_ = J_;
+    }
+    // Near the threshold the decision is taken on the exact value ("near":
+    // within twice the threshold plus the eigenvalue's noise, ~1e-8·σ_max).
+    const double near = 2 * o_.singular_threshold + 1e-7 * std::sqrt(A_.trace());
+    const double smin = lambda2_ == 0.0 && std::sqrt(std::max(0.0, lmin)) < near
+                            ? exact_singular_value(J_)
+                            : std::numeric_limits<double>::infinity();
+    if (may_stop && smin < o_.singular_threshold) {
+      singular_value_ = smin;
+      return fail(Status::singular, "the task Jacobian is singular at " + at() + ", q = " + vec_str(qk) +
+                                        ": smallest singular value " + str(smin) +
+                                        " < singular_threshold = " + str(o_.singular_threshold) +
+                                        "; pass damping > 0 to carry on with damped least squares");
     }
     return true;
   }
@@ -290,9 +348,12 @@ class Core final : public StepCore {
   // u_k = Σ objectives' velocities at q_k, and its null-space part (I − J⁺J) u_k
   // through the step's factor of J Jᵀ (+ λ² I: with damping the matching
   // damped projector I − Jᵀ(JJᵀ + λ²I)⁻¹J).
-  bool objectives_velocity(const double* q, double t) {
+  TAYLORIK_INLINE bool objectives_velocity(const double* q, double t) {
     has_u_ = !o_.objectives.empty();
-    if (!has_u_) return true;
+    return !has_u_ || add_objectives(q, t);
+  }
+
+  bool add_objectives(const double* q, double t) {
     u_.setZero();
     const ObjectiveContext ctx{robot_, q, q0_.data(), t};
     for (const auto& obj : o_.objectives) {
@@ -378,7 +439,7 @@ class Core final : public StepCore {
     TaskMatrix As = Js_ * Js_.transpose();
     As.diagonal().array() += lambda2_;
     chol_s_.compute(As);
-    JointVector qd = Js_.transpose() * chol_s_.solve(vs_ - (o_.h / o_.sigma) * es_);
+    JointVector qd = Js_.transpose() * chol_s_.solve(vs_ - mu_ * es_);
     if (!o_.objectives.empty()) {  // + (I − J⁺J) u at this stage
       JointVector u = JointVector::Zero(n_);
       const ObjectiveContext ctx{robot_, q.data(), q0_.data(), t};
@@ -416,6 +477,13 @@ class Core final : public StepCore {
   TaskMatrix Aw_;
   SmallCholesky<M> cholw_;
   bool has_u_ = false, saturated_ = false;
+  // the direct route of task_rows(): the chain, the task's axes, whether they are x, y, z
+  const FlatChain* flat_ = nullptr;
+  int axes_[3] = {0, 1, 2};
+  bool xyz_ = false;
+  Eigen::Matrix<double, 3, N> linear_;
+  Eigen::Vector3d tip_ = Eigen::Vector3d::Zero();
+  const double mu_;  // Eq. 9's gain h/σ
 };
 
 template <int M>

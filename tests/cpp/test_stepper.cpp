@@ -364,6 +364,59 @@ TEST_P(StepperRun, StepsGivePlansRowsBitForBit) {
               batch.min_singular_value, long(batch.min_singular_step));
 }
 
+namespace {
+// A PositionTask behind a Task of another type: the step cannot see that it is
+// one and takes the general route (Workspace and the virtual evaluate()).
+class OpaquePositionTask final : public taylorik::Task {
+ public:
+  explicit OpaquePositionTask(const std::string& axes) : inner_(axes) {}
+  int rows() const override { return inner_.rows(); }
+  int position_rows() const override { return inner_.position_rows(); }
+  std::vector<int> position_axes() const override { return inner_.position_axes(); }
+  bool needs_rotation() const override { return false; }
+  std::string name() const override { return "Opaque" + inner_.name(); }
+  void evaluate(const taylorik::Workspace& ws, const Reference& ref, double* e, double* v,
+                double* J) const override {
+    inner_.evaluate(ws, ref, e, v, J);
+  }
+
+ private:
+  PositionTask inner_;
+};
+}  // namespace
+
+// The step reads a PositionTask straight from the one-pass chain: the same
+// bits as through the Task interface, for every axis order and both start-ups.
+TEST(StepperDirectRoute, PositionTaskGivesTheTaskInterfacesBits) {
+  const Robot r = puma560();
+  const Eigen::VectorXd q0 = Eigen::VectorXd::Zero(6);
+  const Samples smp = astroid(r, q0, 0.15, 0.01);
+  for (const std::string axes : {"xyz", "zyx", "xz", "y"}) {
+    for (const Startup startup : {Startup::euler, Startup::rk4}) {
+      RowMatrix p(smp.rows(), axes.size()), pdot(smp.rows(), axes.size());
+      for (std::size_t i = 0; i < axes.size(); ++i) {
+        p.col(i) = smp.p.col(axes[i] - 'x');
+        pdot.col(i) = smp.pdot.col(axes[i] - 'x');
+      }
+      PlanOptions o;
+      o.sigma = 0.01;
+      o.h = 0.2;
+      o.startup = startup;
+      o.task = std::make_shared<PositionTask>(axes);
+      const PlanResult direct = taylorik::plan(r, p, pdot, q0, o);
+      o.task = std::make_shared<OpaquePositionTask>(axes);
+      const PlanResult general = taylorik::plan(r, p, pdot, q0, o);
+      const std::string what = axes + (startup == Startup::rk4 ? ", rk4" : ", euler");
+      EXPECT_EQ(first_difference(direct.q, general.q), -1) << what;
+      EXPECT_EQ(first_difference(direct.error, general.error), -1) << what;
+      EXPECT_EQ(first_difference(direct.actual, general.actual), -1) << what;
+      EXPECT_EQ(first_difference(direct.qdot, general.qdot), -1) << what;
+      EXPECT_EQ(direct.min_singular_value, general.min_singular_value) << what;
+      EXPECT_GT(direct.error.rowwise().norm().maxCoeff(), 0.0) << what;  // a run that moved
+    }
+  }
+}
+
 TEST_P(StepperRun, ClosedLoopOnItsOwnQIsOpenLoop) {
   const RunCase& c = GetParam();
   const Robot r = c.robot();
