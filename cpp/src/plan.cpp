@@ -16,6 +16,28 @@ namespace {
 using detail::str;
 using detail::vec_str;
 
+// Every entry of x[0 … n) finite, without a branch per entry: x − x is 0 for
+// a finite x and NaN for ±inf or NaN, and a NaN survives the sums (four
+// independent ones, so that the additions need not wait on each other).
+bool all_finite(const double* x, Eigen::Index n) {
+  double s[4] = {0.0, 0.0, 0.0, 0.0};
+  Eigen::Index i = 0;
+  for (; i + 4 <= n; i += 4) {
+    for (int j = 0; j < 4; ++j) s[j] += x[i + j] - x[i + j];
+  }
+  for (; i < n; ++i) s[0] += x[i] - x[i];
+  return s[0] + s[1] + s[2] + s[3] == 0.0;
+}
+
+// The whole array at once when its rows are back to back (numpy's C order).
+bool all_finite(const Eigen::Ref<const RowMatrix>& a) {
+  if (a.outerStride() == a.cols()) return all_finite(a.data(), a.size());
+  for (Eigen::Index r = 0; r < a.rows(); ++r) {
+    if (!all_finite(a.row(r).data(), a.cols())) return false;
+  }
+  return true;
+}
+
 // Shapes, finiteness, length and memory of the samples (the options are
 // checked by PlanOptions::validate when the step is made).
 void check_samples(const Robot& robot, const Eigen::Ref<const RowMatrix>& desired,
@@ -52,7 +74,7 @@ void check_samples(const Robot& robot, const Eigen::Ref<const RowMatrix>& desire
   const std::pair<const char*, const Eigen::Ref<const RowMatrix>*> arrays[] = {{"desired", &desired},
                                                                                {"velocity", &velocity}};
   for (const auto& [name, a] : arrays) {
-    if (!a->allFinite()) {
+    if (!all_finite(*a)) {
       Eigen::Index r = 0;
       while (a->row(r).allFinite()) ++r;
       throw InvalidArgument(std::string(name) + " row " + std::to_string(r) + " has a non-finite entry");
@@ -99,9 +121,16 @@ PlanResult run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P, const E
   r.qdot.resize(N + 1, robot.dof());
   r.q.row(0) = q0.transpose();
 
+  // x, y, z (the paper's task): whole rows, without the loops of a general p.
+  const bool xyz = p == 3 && axes == std::vector<int>{0, 1, 2};
   auto load = [&](Eigen::Index k, Reference& ref) {
-    ref.p.head(p) = P.row(k).transpose();
-    ref.pdot.head(p) = V.row(k).transpose();
+    if (p == 3) {
+      ref.p = Eigen::Map<const Eigen::Vector3d>(P.row(k).data());
+      ref.pdot = Eigen::Map<const Eigen::Vector3d>(V.row(k).data());
+    } else {
+      ref.p.head(p) = P.row(k).transpose();
+      ref.pdot.head(p) = V.row(k).transpose();
+    }
     if (rotation) {
       ref.R = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(rotation->row(k).data());
       ref.omega = omega->row(k).transpose();
@@ -110,7 +139,11 @@ PlanResult run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P, const E
   // Row k's tip on the position rows (its error the step writes itself).
   auto record = [&](Eigen::Index k) {
     const Eigen::Vector3d& tip = core->position();
-    for (int i = 0; i < p; ++i) r.actual(k, i) = tip(axes[i]);
+    if (xyz) {
+      Eigen::Map<Eigen::Vector3d>(r.actual.row(k).data()) = tip;
+    } else {
+      for (int i = 0; i < p; ++i) r.actual(k, i) = tip(axes[i]);
+    }
   };
   // Rows 0 … k of the run so far, with the exact smallest singular value.
   auto head = [&](Eigen::Index k) {
