@@ -225,3 +225,28 @@ TEST(Planner, InterruptStopsTheRunWithTheRowsDone) {
   taylorik::plan(r, task.p, task.pdot, q0, o, [&] { return ++polls < 0; });
   EXPECT_EQ(polls, 10000 / taylorik::kInterruptInterval);  // polled at 4096 and 8192
 }
+
+TEST(Planner, GivenStartUpRowsReplaceTheStartUpSteps) {
+  // A run given its own rows q_1 … q_{s−1} as start_up reproduces itself bit for bit: the
+  // given rows go in as the stepper's closed loop puts measured joints in.
+  const Robot r = planar5();
+  const Eigen::VectorXd q0 = Eigen::VectorXd::Constant(5, M_PI / 18);
+  const double sigma = 0.01, h = 0.15;
+  const Task task = tricuspid(r, q0, sigma);
+  PlanOptions o = options("taylor", sigma, h);
+  o.startup = taylorik::Startup::rk4;
+  const auto first = taylorik::plan(r, task.p, task.pdot, q0, o);
+  const taylorik::RowMatrix rows = first.q.middleRows(1, 4);
+  const Eigen::Ref<const taylorik::RowMatrix> given(rows);
+  const auto again = taylorik::plan(r, task.p, task.pdot, q0, o, {}, &given);
+  EXPECT_EQ(again.q, first.q);
+  EXPECT_EQ(again.error, first.error);
+  // Other rows change the run from row 1 on, and a wrong shape is refused.
+  taylorik::RowMatrix moved = rows;
+  moved(0, 0) += 1e-6;
+  const Eigen::Ref<const taylorik::RowMatrix> other(moved);
+  EXPECT_NE(taylorik::plan(r, task.p, task.pdot, q0, o, {}, &other).q.row(5), first.q.row(5));
+  const taylorik::RowMatrix three = rows.topRows(3);
+  const Eigen::Ref<const taylorik::RowMatrix> short_rows(three);
+  EXPECT_THROW(taylorik::plan(r, task.p, task.pdot, q0, o, {}, &short_rows), taylorik::InvalidArgument);
+}

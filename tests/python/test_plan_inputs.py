@@ -68,3 +68,34 @@ def test_last_sample_is_watched_for_singularity(planar5):
     last = np.linalg.svd(planar5.jacobian(res.q[-1])[:2], compute_uv=False).min()
     assert res.min_singular_time == pytest.approx(t[-1])
     assert res.min_singular_value == pytest.approx(last, abs=1e-12)
+
+
+def test_refined_start_up_is_the_finer_runs_values_at_the_coarse_instants(puma560):
+    path, q0, sigma = tk.paths.circle(0.1), np.zeros(6), 0.01
+    res = tk.plan(puma560, path, q0, sigma=sigma, h=0.2, scheme="taylor7", duration=1.0)
+    assert res.scheme == "taylor7"  # order 7: plan()'s default start-up is the refined one
+    fine = tk.plan(puma560, path, q0, sigma=sigma / 16, h=0.2, scheme="taylor7", duration=0.11, startup="rk4")
+    # rows 1 … s−1 are the finer run's rows 16, 32, …, bit for bit (plan_samples copies them)
+    np.testing.assert_array_equal(res.q[1:11], fine.q[16:176:16])
+    rk4 = tk.plan(puma560, path, q0, sigma=sigma, h=0.2, scheme="taylor7", duration=1.0, startup="rk4")
+    assert res.max_error < rk4.max_error / 10  # the circle starts accelerating: rk4's O(σ⁴) start shows
+
+
+@pytest.mark.parametrize(
+    "start_up, match",
+    [
+        (np.zeros((3, 6)), r"start_up has shape \(3, 6\); expected \(4, 6\)"),
+        (np.full((4, 6), np.nan), "start_up row 0"),
+        ("rows", "start_up must be an array of numbers"),
+    ],
+)
+def test_bad_start_up_rows_are_refused(puma560, start_up, match):
+    s = experiments.puma560()
+    res = s.run(duration=0.1)
+    with pytest.raises(tk.InvalidInputError, match=match):
+        tk.plan_samples(puma560, res.desired, res.velocity, np.zeros(6), 0.01, 0.2, start_up=start_up)
+
+
+def test_unknown_startup_lists_the_accepted(puma560):
+    with pytest.raises(tk.InvalidInputError, match="accepted are 'euler' .*, 'rk4' and 'refined'"):
+        tk.plan(puma560, tk.paths.circle(0.1), np.zeros(6), startup="rk2")
