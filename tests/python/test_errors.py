@@ -375,13 +375,22 @@ def test_formulas_given_by_the_user():
     assert ab2.order == 2 and isinstance(ab2, tk.Formula)
 
 
-def test_odd_argument_types_are_taylorik_errors(planar5, tmp_path):
+def test_backend_of_another_type_is_invalid_input(planar5):
     with pytest.raises(tk.InvalidInputError, match="backend = None"):
         planar5.pose(np.zeros(5), backend=None)
+
+
+def test_startup_of_another_type_is_invalid_input(planar5):
     with pytest.raises(tk.InvalidInputError, match="startup = 3"):
         bad_plan(planar5, startup=3)
+
+
+def test_undecodable_file_name_is_urdf_not_found(tmp_path):
     with pytest.raises(tk.URDFNotFoundError):
         tk.Robot.from_urdf(str(tmp_path / "\udcff.urdf"), "a", "b")
+
+
+def test_junk_or_missing_file_is_not_a_readable_result(tmp_path):
     junk = tmp_path / "junk.npz"
     junk.write_bytes(b"not a zip")
     for path in (junk, tmp_path / "missing.npz"):
