@@ -1,5 +1,6 @@
 """Where a Robot's URDF comes from: explicit file and string loaders, paths that
-look like XML, byte-order marks, NUL bytes, and pickles that never re-read the file."""
+look like XML, byte-order marks, NUL bytes, and pickles that never re-read the file;
+and the URDFError, naming the reason, for a file or chain that cannot be used."""
 
 import pathlib
 import pickle
@@ -120,3 +121,110 @@ def test_plan_command_takes_urdf_as_a_file_name(tmp_path, monkeypatch, capsys):
         )
         == 0
     ), capsys.readouterr().err
+
+
+# ---- what from_urdf refuses, and how it says so --------------------------------------
+
+
+def urdf(body: str) -> str:
+    return f'<?xml version="1.0"?><robot name="t">{body}</robot>'
+
+
+ONE_JOINT = (
+    '<link name="a"/><link name="b"/><joint name="j" type="{type}"><parent link="a"/>'
+    '<child link="b"/><axis xyz="0 0 1"/>{extra}</joint>'
+)
+
+
+def test_missing_file_is_file_not_found_with_the_path(tmp_path):
+    missing = tmp_path / "nope.urdf"
+    with pytest.raises(FileNotFoundError, match="nope.urdf") as info:
+        tk.Robot.from_urdf(missing, "a", "b")
+    assert isinstance(info.value, tk.URDFNotFoundError) and isinstance(info.value, ValueError)
+    with pytest.raises(tk.URDFNotFoundError, match="not a regular file"):
+        tk.Robot.from_urdf(tmp_path, "a", "b")
+
+
+def test_undecodable_file_name_is_urdf_not_found(tmp_path):
+    with pytest.raises(tk.URDFNotFoundError):
+        tk.Robot.from_urdf(str(tmp_path / "\udcff.urdf"), "a", "b")
+
+
+@pytest.mark.parametrize(
+    "text, match",
+    [
+        ("<robot", "urdfdom rejected"),  # not XML
+        ("<html><body/></html>", "urdfdom rejected"),  # XML, not a URDF
+        (urdf('<link name="a"/><link name="a"/>'), "urdfdom rejected"),  # duplicate link
+        (urdf(ONE_JOINT.format(type="revolute", extra="")), "limits"),  # urdfdom's own reason
+    ],
+)
+def test_unreadable_urdf_passes_urdfdoms_message_on(text, match):
+    with pytest.raises(tk.URDFError, match=match):
+        tk.Robot.from_urdf(text, "a", "b")
+
+
+def test_a_binary_file_is_refused_naming_the_file(tmp_path):
+    f = tmp_path / "arm.urdf"
+    f.write_bytes(b"\x00\xff binary junk")
+    with pytest.raises(tk.URDFError, match="arm.urdf"):
+        tk.Robot.from_urdf(f, "a", "b")
+
+
+def test_unknown_base_or_tip_link_lists_the_links_that_exist(features_urdf):
+    with pytest.raises(
+        tk.URDFError, match=r"base link 'bse' is not in the URDF; its links are: base_link, camera"
+    ):
+        tk.Robot.from_urdf(features_urdf, "bse", "tool0")
+    with pytest.raises(tk.URDFError, match="tip link 'tool9'"):
+        tk.Robot.from_urdf(features_urdf, "world", "tool9")
+
+
+@pytest.mark.parametrize(
+    "base, tip, match",
+    [
+        ("tool0", "world", "not below base"),
+        ("l2", "l1", "not below base"),
+        ("base_link", "camera", "no movable joint"),
+        ("l4", "l4", "no movable joint"),
+        ("world", "finger", "mimic"),
+        ("world", "free_body", "floating joints are not supported"),
+    ],
+)
+def test_unusable_chains_say_why(features_urdf, base, tip, match):
+    with pytest.raises(tk.URDFError, match=match):
+        tk.Robot.from_urdf(features_urdf, base, tip)
+
+
+def test_planar_joint_is_rejected():
+    text = urdf(ONE_JOINT.format(type="planar", extra=""))
+    with pytest.raises(tk.URDFError, match="planar joints are not supported"):
+        tk.Robot.from_urdf(text, "a", "b")
+
+
+def test_zero_joint_axis_and_swapped_limits_are_refused():
+    zero_axis = urdf(ONE_JOINT.format(type="continuous", extra="").replace('xyz="0 0 1"', 'xyz="0 0 0"'))
+    with pytest.raises(tk.URDFError, match="axis must be a finite, non-zero vector"):
+        tk.Robot.from_urdf(zero_axis, "a", "b")
+    swapped = urdf(
+        ONE_JOINT.format(type="revolute", extra='<limit lower="1" upper="-1" effort="1" velocity="1"/>')
+    )
+    with pytest.raises(tk.URDFError, match="lower = 1.* > upper = -1"):
+        tk.Robot.from_urdf(swapped, "a", "b")
+
+
+def test_root_inertia_and_urdfdom_warnings_load_quietly(features_urdf, capfd):
+    robot = tk.Robot.from_urdf(features_urdf, "world", "tool0")
+    with pytest.raises(tk.URDFError):
+        tk.Robot.from_urdf("<robot", "a", "b")
+    out, err = capfd.readouterr()  # file-descriptor level: C++ output would show here
+    assert robot.dof == 4 and out == "" and err == ""
+
+
+def test_from_urdf_and_load_robot_check_their_argument_types():
+    with pytest.raises(tk.InvalidInputError, match="urdf must be"):
+        tk.Robot.from_urdf(42, "a", "b")
+    with pytest.raises(tk.InvalidInputError, match="base must be a link name"):
+        tk.Robot.from_urdf("<robot/>", None, "b")
+    with pytest.raises(tk.InvalidInputError, match="'kuka' is not bundled"):
+        tk.load_robot("kuka")
