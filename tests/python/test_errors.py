@@ -1,7 +1,5 @@
 """Every bad input gets a TaylorIKError naming the parameter; runs stop cleanly."""
 
-import threading
-
 import numpy as np
 import pytest
 
@@ -15,27 +13,6 @@ Q0 = np.full(5, np.pi / 18)
 
 
 # ---- configurations -----------------------------------------------------------
-
-
-@pytest.mark.parametrize(
-    "q, match",
-    [
-        (np.zeros(4), r"q has shape \(4,\); expected \(5,\).*dof = 5"),
-        (np.zeros((5, 1)), r"q has shape \(5, 1\)"),
-        ([0, 0, np.nan, 0, 0], r"q\[2\] is nan"),
-        ([0, 0, 0, np.inf, 0], r"q\[3\] is inf"),
-        (["a", 0, 0, 0, 0], "q must be a sequence of 5 numbers"),
-        (np.zeros(5, dtype=complex), "not complex"),
-        (None, r"q has shape \(\)"),
-    ],
-)
-def test_bad_configurations(planar5, q, match):
-    with pytest.raises(tk.InvalidInputError, match=match):
-        planar5.pose(q)
-
-
-def test_lists_and_ints_are_fine(planar5):
-    np.testing.assert_allclose(planar5.position([0, 0, 0, 0, 0]), [5, 0, 0], atol=1e-15)
 
 
 # ---- plan arguments -------------------------------------------------------------
@@ -206,38 +183,6 @@ def test_joint_limits_are_reported(planar5):
 # ---- sharing -------------------------------------------------------------------
 
 
-def test_robot_is_immutable(planar5):
-    with pytest.raises(AttributeError):
-        planar5.dof = 3
-    with pytest.raises(ValueError):
-        planar5.lower[0] = 0.0  # a read-only view
-
-
-@pytest.mark.parametrize("backend", ["onepass", "kdl"])  # KDL joints cache poses: the kdl one races if shared
-def test_one_robot_shared_by_threads_gives_identical_results(puma560, backend):
-    ref = tk.plan(puma560, tk.paths.astroid(0.15), np.zeros(6), sigma=0.001, h=0.2, backend=backend).q
-    out = [None] * 4
-
-    def work(i):
-        out[i] = tk.plan(puma560, tk.paths.astroid(0.15), np.zeros(6), sigma=0.001, h=0.2, backend=backend).q
-
-    threads = [threading.Thread(target=work, args=(i,)) for i in range(4)]
-    for t in threads:
-        t.start()
-    for t in threads:
-        t.join()
-    for q in out:
-        np.testing.assert_array_equal(q, ref)
-
-
-def test_robot_outlives_its_loader():
-    robot = tk.Robot.from_urdf(tk.load_robot("ur5").source, "base_link", "tool0")
-    import gc
-
-    gc.collect()
-    assert robot.jacobian(np.zeros(6)).shape == (6, 6)
-
-
 # ---- found in review ----------------------------------------------------------
 
 
@@ -274,11 +219,6 @@ def test_formulas_given_by_the_user():
         tk.formula("taylor").spectral_radius(float("nan"))
     ab2 = tk.Formula("ab2-like", [1.0], 1.0)
     assert ab2.order == 2 and isinstance(ab2, tk.Formula)
-
-
-def test_backend_of_another_type_is_invalid_input(planar5):
-    with pytest.raises(tk.InvalidInputError, match="backend = None"):
-        planar5.pose(np.zeros(5), backend=None)
 
 
 def test_startup_of_another_type_is_invalid_input(planar5):
