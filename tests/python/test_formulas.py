@@ -147,3 +147,16 @@ def test_cli_prints_the_table_and_a_design(capsys):
     assert main(["formulas", "--design", "5", "4"]) == 0
     out = capsys.readouterr().out
     assert "designed_s5_p4" in out and "c = (" in out
+
+
+def test_user_formulas_check_their_coefficients_and_report_order_and_interval():
+    with pytest.raises(tk.InvalidInputError, match="c has 101 entries; accepted are 1 to 16"):
+        tk.Formula("long", [1.0] + [0.0] * 100, 1.0)
+    with pytest.raises(tk.InvalidInputError, match="c must be a sequence of real numbers"):
+        tk.Formula("x", "abc", 1.0)
+    # z² − 2z + 1: a double root on the unit circle, not zero-stable: no convergent h
+    assert tk.Formula("x", [2.0, -1.0], 2.0).convergent_h[1] == 0.0
+    with pytest.raises(tk.InvalidInputError, match="must be finite"):
+        tk.formula("taylor").spectral_radius(float("nan"))
+    ab2 = tk.Formula("ab2-like", [1.0], 1.0)
+    assert ab2.order == 2 and isinstance(ab2, tk.Formula)

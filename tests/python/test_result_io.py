@@ -270,6 +270,14 @@ def test_load_wants_a_path(tmp_path):
         tk.Result.load(tmp_path)
 
 
+def test_junk_or_missing_file_is_not_a_readable_result(tmp_path):
+    junk = tmp_path / "junk.npz"
+    junk.write_bytes(b"not a zip")
+    for path in (junk, tmp_path / "missing.npz"):
+        with pytest.raises(tk.InvalidInputError, match="not a readable taylorik result"):
+            tk.Result.load(path)
+
+
 # ---- item 9: the CSV header survives joint names with commas and quotes ---------------
 
 
