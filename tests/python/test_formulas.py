@@ -160,3 +160,16 @@ def test_user_formulas_check_their_coefficients_and_report_order_and_interval():
         tk.formula("taylor").spectral_radius(float("nan"))
     ab2 = tk.Formula("ab2-like", [1.0], 1.0)
     assert ab2.order == 2 and isinstance(ab2, tk.Formula)
+
+
+def test_euler_and_taylor_float_coefficients_meet_their_conditions_to_rounding():
+    for name, order in [("euler", 2), ("taylor", 4)]:
+        f = tk.formula(name)
+        j = np.arange(f.steps)
+        c = np.array(f.c)
+        conditions = [np.sum(c * (-j) ** r) + (f.b if r == 1 else 0) for r in range(order + 1)]
+        np.testing.assert_allclose(conditions[:order], 1.0, atol=1e-14)  # exact rationals, rounding
+        assert abs(conditions[order] - 1.0) > 0.5
+        assert f.order == order
+    assert tk.formula("taylor").convergent_h[1] == pytest.approx(2 / 3, abs=1e-12)
+    assert tk.formula("euler").convergent_h[1] == pytest.approx(2, abs=1e-12)

@@ -92,19 +92,6 @@ def test_shapes_dtypes_and_metadata(planar5):
     assert planar5.pose([0, 0, 0, 0, 0]).shape == (4, 4)  # lists of ints are fine
 
 
-def test_formula_coefficients_meet_the_taylor_conditions():
-    for name, order in [("euler", 2), ("taylor", 4)]:
-        f = tk.formula(name)
-        j = np.arange(f.steps)
-        c = np.array(f.c)
-        conditions = [np.sum(c * (-j) ** r) + (f.b if r == 1 else 0) for r in range(order + 1)]
-        np.testing.assert_allclose(conditions[:order], 1.0, atol=1e-14)  # exact rationals, rounding
-        assert abs(conditions[order] - 1.0) > 0.5
-        assert f.order == order
-    assert tk.formula("taylor").convergent_h[1] == pytest.approx(2 / 3, abs=1e-12)
-    assert tk.formula("euler").convergent_h[1] == pytest.approx(2, abs=1e-12)
-
-
 @pytest.mark.parametrize(
     "urdf, base, tip",
     [
