@@ -120,8 +120,8 @@ void FlatChain::pass(const double* q, Eigen::Vector3d& p, Eigen::Matrix3d* R, do
   // pairs (a store-forwarding stall per joint).
   Eigen::Vector3d x = Eigen::Vector3d::UnitX(), y = Eigen::Vector3d::UnitY(), z = Eigen::Vector3d::UnitZ(),
                   o = Eigen::Vector3d::Zero();
-  // Forced inline: GCC keeps it out of line in the full pass otherwise (a call
-  // per joint, 25% slower in BM_Kinematics).
+  // Forced inline: GCC keeps it out of line in the full pass otherwise, and a
+  // call per joint slows the kinematics down (benchmarks/README.md).
   auto apply = [&](const Eigen::Matrix3d& C, const Eigen::Vector3d& t, bool identity)
       __attribute__((always_inline)) {
     o += x * t(0) + y * t(1) + z * t(2);

@@ -74,8 +74,8 @@ Formula::Formula(std::string name, std::vector<double> c, double b)
 }
 
 // The built-in formulas are made once: the constructor's scan for h_max
-// solves ~700 companion eigenproblems (3 ms, half of a σ = 0.001 PUMA560 run),
-// and every PlanOptions starts from taylor().
+// solves ~700 companion eigenproblems, a cost comparable to a whole short plan
+// (benchmarks/README.md), and every PlanOptions starts from taylor().
 Formula Formula::euler() {
   static const Formula f("euler", std::vector<Rational>{{1, 1}}, Rational{1, 1});
   return f;

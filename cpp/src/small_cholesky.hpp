@@ -6,9 +6,9 @@
 #include <cmath>
 #include <limits>
 
-// GCC keeps compute() and solve() out of line inside the large step function
-// (perf: 11% of a PUMA560 step in the two calls); forced inline they fuse
-// with the fixed-size code around them.
+// GCC keeps compute() and solve() out of line inside the large step function,
+// where the two calls were a sizeable part of a step (benchmarks/README.md);
+// forced inline they fuse with the fixed-size code around them.
 #if defined(__GNUC__)
 #define TAYLORIK_INLINE inline __attribute__((always_inline))
 #else
@@ -20,8 +20,8 @@ namespace taylorik {
 /// A = L Lᵀ for a symmetric positive definite M×M A, M ≤ 6, fully unrolled.
 ///
 /// Written by hand because Eigen's LLT runs its general unblocked loop out of
-/// line even for a fixed 3×3 matrix: measured at 17% of a PUMA560 step
-/// (perf, BM_Plan/1/0). The arithmetic is the textbook one, in the same order
+/// line even for a fixed 3×3 matrix, a sizeable part of a step (figure:
+/// benchmarks/README.md). The arithmetic is the textbook one, in the same order
 /// (column by column), so it rounds like Eigen's.
 template <int M>
 class SmallCholesky {

@@ -73,8 +73,9 @@ class Interrupted : public Error {
 /// Polled by plan() every kInterruptInterval steps; returning true stops the
 /// run with Interrupted. The Python bindings check for Ctrl-C here.
 using Interrupt = std::function<bool()>;
-/// Steps between two polls: about 1.4 ms of a PUMA560 run (8 ms with KDL's
-/// solvers), so a stop comes well within 0.1 s at a cost below 0.1%.
+/// Steps between two polls: few enough that a stop comes promptly, with either
+/// backend, and enough that polling costs nothing measurable (figures:
+/// benchmarks/README.md).
 constexpr Eigen::Index kInterruptInterval = 4096;
 
 /// Bytes plan() allocates for its result: (N+1)·(2 dof + p + m) doubles.
