@@ -37,8 +37,8 @@ FRAMES = 200
 CURVE_POINTS = 2000
 #: The shared script's file name, beside the pages that use it.
 PLOTLY_FILE = "plotly.min.js"
-#: Real-time playback, but no faster than this many milliseconds a frame (a browser
-#: redraws a 3-D scene in about 10-30 ms).
+#: Real-time playback, but at most one frame every this many milliseconds, so that the
+#: browser has the time to redraw the 3-D scene.
 MIN_FRAME_MS = 40
 
 DESIRED = dict(color="#d62728", width=3, dash="dash")
@@ -535,7 +535,7 @@ tr.failure td, tr.failure th { color: #b00; font-weight: 600; }
 """
 
 #: Moves the time plots' cursors to the motion's frame while it plays or the slider moves.
-#: A relayout of many subplots is slow (0.1 s in a software-rendering browser): at most one
+#: A relayout of many subplots is slow, slower still in a software-rendering browser: at most one
 #: runs every CURSOR_MS, always for the latest frame, so that the cursors do not hold the
 #: animation back and still end where it stops. ``body.dataset.frame`` says which frame the
 #: 3-D plot has drawn (set once Plotly has drawn it), ``body.dataset.cursor`` the cursors' time.

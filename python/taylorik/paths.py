@@ -387,8 +387,8 @@ def _planar(x: np.ndarray, y: np.ndarray) -> np.ndarray:
 
 
 # The *_both functions give (s(φ), s'(φ) φ̇) in one pass: each cosine and sine computed once
-# and no (K, 3) temporaries (for 10,001 samples each costs about 60 µs of page faults), with
-# the expressions of the single functions, so the same bits.
+# and no (K, 3) temporaries (each a fresh allocation that costs page faults), with the
+# expressions of the single functions, so the same bits.
 
 
 def _tricuspid(p, a):
@@ -416,8 +416,8 @@ def _dastroid(p, a):
 
 
 def _astroid_both(p, dp, a):
-    # c**3 stays numpy's pow, as taylorik 0.1 computed it: c·c·c would save 0.5 ms of the
-    # PUMA560 Table-1 task at σ = 1 ms, but differs by an ulp, which moves table1.csv's 7th
+    # c**3 stays numpy's pow, as taylorik 0.1 computed it: c·c·c would be faster
+    # (benchmarks/README.md), but differs by an ulp, which moves table1.csv's 7th
     # digit at σ = 1 ms (3e-6 relative): the paper reproduction keeps its exact numbers
     c, s = np.cos(p), np.sin(p)
     c2, s2 = c**2, s**2

@@ -208,7 +208,7 @@ class Result:
         p = self.error.shape[1] - self.orientation_rows
         with np.errstate(over="ignore"):  # a diverged partial result may hold huge values
             # np.linalg.norm(e, axis=1) term by term, in its order (the same bits) but with no
-            # (N+1, p) temporaries: a fifth of plan()'s time outside the core at σ = 1 ms
+            # (N+1, p) temporaries, which were a large part of plan()'s time outside the core
             columns = [self.error[:, i] for i in range(p)]
             norm = columns[0] * columns[0] if p else np.zeros(len(self.t))
             for c in columns[1:]:
