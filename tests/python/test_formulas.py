@@ -160,3 +160,29 @@ def test_every_formula_reaches_its_order_before_the_rounding_floor(arm):
         # one, taylor7's stops near 6.3 and this fails.
         assert c.local_slopes.max() >= c.order - 0.25, (c.scheme, c.local_slopes)
         assert c.local_slopes.max() <= c.order + 0.5, (c.scheme, c.local_slopes)
+
+
+def test_user_formulas_check_their_coefficients_and_report_order_and_interval():
+    with pytest.raises(tk.InvalidInputError, match="c has 101 entries; accepted are 1 to 16"):
+        tk.Formula("long", [1.0] + [0.0] * 100, 1.0)
+    with pytest.raises(tk.InvalidInputError, match="c must be a sequence of real numbers"):
+        tk.Formula("x", "abc", 1.0)
+    # z² − 2z + 1: a double root on the unit circle, not zero-stable: no convergent h
+    assert tk.Formula("x", [2.0, -1.0], 2.0).convergent_h[1] == 0.0
+    with pytest.raises(tk.InvalidInputError, match="must be finite"):
+        tk.formula("taylor").spectral_radius(float("nan"))
+    ab2 = tk.Formula("ab2-like", [1.0], 1.0)
+    assert ab2.order == 2 and isinstance(ab2, tk.Formula)
+
+
+def test_euler_and_taylor_float_coefficients_meet_their_conditions_to_rounding():
+    for name, order in [("euler", 2), ("taylor", 4)]:
+        f = tk.formula(name)
+        j = np.arange(f.steps)
+        c = np.array(f.c)
+        conditions = [np.sum(c * (-j) ** r) + (f.b if r == 1 else 0) for r in range(order + 1)]
+        np.testing.assert_allclose(conditions[:order], 1.0, atol=1e-14)  # exact rationals, rounding
+        assert abs(conditions[order] - 1.0) > 0.5
+        assert f.order == order
+    assert tk.formula("taylor").convergent_h[1] == pytest.approx(2 / 3, abs=1e-12)
+    assert tk.formula("euler").convergent_h[1] == pytest.approx(2, abs=1e-12)
