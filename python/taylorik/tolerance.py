@@ -167,7 +167,7 @@ def _unreached(tol, sigma, runs, results) -> TaylorIKError:
     exc = ToleranceError(
         f"tol = {tol:.3g} m is not reachable {where}: the best built-in formula, {r.scheme} with "
         f"h = {r.h:.4g} at sigma = {r.sigma:.4g} s, reaches {r.max_error:.3g} m"
-        + (" (a smaller sigma or tol=None with sigma free may reach it)" if sigma is not None else "")
+        + (" (a smaller sigma, or sigma left free, may reach it)" if sigma is not None else "")
     )
     exc.best = _with_runs(results[i], runs) if i in results else None
     exc.runs = tuple(runs)
