@@ -300,6 +300,52 @@ def accuracy(progress=print, quick: bool = False) -> list[dict]:
     return rows
 
 
+def tolerance_against_grid(progress=print, quick: bool = False) -> list[dict]:
+    """The tolerance mode's chosen run against the cheapest point of a grid search
+    (tolerance.grid_costs), in kinematics evaluations."""
+    from .tolerance import grid_costs
+
+    arms = (
+        {"puma560": experiments.puma560}
+        if quick
+        else {
+            "puma560": experiments.puma560,
+            "ur5": experiments.ur5,
+            "planar5": experiments.five_link,
+        }
+    )
+    rows = []
+    for arm, make in arms.items():
+        s = make()
+        points = grid_costs(plan, s.robot, s.path, s.q0)
+        for tol in (1e-6, 1e-10, 1e-14) if quick else (1e-6, 1e-8, 1e-10, 1e-12, 1e-14):
+            res = plan(s.robot, s.path, s.q0, tol=tol)
+            key = (res.scheme, res.sigma)
+            chosen = next(r for r in reversed(res.tolerance_runs) if (r.scheme, r.sigma) == key)
+            best = min((p for p in points if p[3] <= tol), key=lambda p: p[2])
+            rows.append(
+                dict(
+                    arm=arm,
+                    tol=tol,
+                    scheme=res.scheme,
+                    sigma=res.sigma,
+                    max_error=res.max_error,
+                    cost=chosen.cost,
+                    runs=len(res.tolerance_runs),
+                    total=sum(r.cost for r in res.tolerance_runs),
+                    grid=best,
+                )
+            )
+            r = rows[-1]
+            progress(
+                f"{arm:<8} tol {tol:.0e}: {r['scheme']:<8} sigma {r['sigma']:.3e} s, "
+                f"error {r['max_error']:.2e} m, "
+                f"cost {r['cost']} ({r['runs']} runs, {r['total']} in all); grid best {best[2]} "
+                f"({best[0]}, sigma {best[1]:.3g} s): ratio {r['cost'] / best[2]:.2f}"
+            )
+    return rows
+
+
 def main(out: str | Path = "bench", quick: bool = False, progress=print) -> dict:
     if _bench is None:
         raise TaylorIKError(
@@ -360,7 +406,13 @@ def main(out: str | Path = "bench", quick: bool = False, progress=print) -> dict
         progress(f"{r['method']:<32} {r['setting']:<40} {r['max_error']:>14.3e} {r['cpu']:>9.3f} {ev}")
     _plot_accuracy(acc, out / "accuracy_vs_cost.png")
     progress(f"wrote {out}/accuracy_vs_cost.png")
-    return {"speed": sp, "sweep": sc, "overhead": overhead, "accuracy": acc}
+    progress("")
+    progress(
+        "Tolerance mode against a grid search (every formula, sigma in steps of 2^(1/2)), "
+        "cost in kinematics evaluations"
+    )
+    tolerance = tolerance_against_grid(progress=progress, quick=quick)
+    return {"speed": sp, "sweep": sc, "overhead": overhead, "accuracy": acc, "tolerance": tolerance}
 
 
 def _plot_accuracy(rows, path: Path) -> None:

@@ -20,14 +20,16 @@ from . import formulas
 from .errors import DivergenceError, InvalidInputError, SingularityError, TaylorIKError
 from .studies import rounding_floor
 
-__all__ = ["ToleranceRun", "ToleranceError", "plan_to_tolerance"]
+__all__ = ["ToleranceRun", "ToleranceError", "plan_to_tolerance", "GRID_SIGMAS", "grid_costs"]
 
 #: Steps of the coarser pilot run per formula (the finer one has twice as many).
-PILOT_STEPS = 64
+PILOT_STEPS = 128
 #: Aim this far below tol when predicting σ, so that the first verified run usually meets it.
 SAFETY = 0.7
 #: Refinements of σ after the first predicted run, per formula.
 MAX_REFINEMENTS = 4
+#: Larger σ tried after a run that meets tol with room to spare.
+GROWTH_STEPS = 2
 
 
 class ToleranceRun(NamedTuple):
@@ -126,12 +128,29 @@ def plan_to_tolerance(
         for _ in range(1 + MAX_REFINEMENTS):
             res, err = run(f, hh, s)
             if err <= tol:
-                return _with_runs(res, runs)
+                return _with_runs(_grown(run, f, hh, s, res, err, tol), runs)
             if not np.isfinite(err):
                 s /= 2
                 continue
             s *= (SAFETY * tol / err) ** (1.0 / p)
     raise _unreached(tol, None, runs, results)
+
+
+def _grown(run, f, h, s, res, err, tol):
+    """A run far below tol came from a pessimistic pilot slope (the pilots are coarse):
+    near the asymptote the error follows σ^order, so grow σ by that order, at most twice,
+    keeping each larger σ that still meets tol."""
+    for _ in range(GROWTH_STEPS):
+        if err <= 0 or err > SAFETY * tol:
+            break
+        bigger = s * (SAFETY * tol / err) ** (1.0 / f.order)
+        if bigger <= s * 1.05:
+            break
+        r, e = run(f, h, bigger)
+        if not e <= tol:
+            break
+        s, res, err = bigger, r, e
+    return res
 
 
 def _fixed_sigma(run, candidates, step_of, tol, sigma, vary_h, runs, results):
@@ -172,3 +191,25 @@ def _unreached(tol, sigma, runs, results) -> TaylorIKError:
     exc.best = _with_runs(results[i], runs) if i in results else None
     exc.runs = tuple(runs)
     return exc
+
+
+#: σ (s) of the grid search the tolerance mode is measured against: steps of √2
+#: from 0.1 s to 2.4e-4 s, so that the cheapest grid point lies within √2 of the
+#: cheapest σ of each formula.
+GRID_SIGMAS = tuple(0.1 / 2 ** (i / 2) for i in range(18))
+
+
+def grid_costs(plan, robot, path, q0, sigmas=GRID_SIGMAS) -> list[tuple[str, float, int, float]]:
+    """(formula, σ, cost, max error) of every built-in formula at its recommended h and
+    plan()'s default start-up over ``sigmas``: the grid search for the tolerance mode's benchmark."""
+    out = []
+    for name in formulas.names():
+        f = formulas.get(name)
+        h = formulas.optimal_h(f)[0]
+        for s in sigmas:
+            try:
+                err = plan(robot, path, q0, sigma=s, h=h, scheme=f).max_error
+            except (DivergenceError, SingularityError):
+                continue
+            out.append((name, s, _cost(f, math.ceil(path.duration / s - 1e-9)), err))
+    return out

@@ -1,13 +1,11 @@
 """Tolerance mode: plan(..., tol=) meets tol at close to the least cost."""
 
-import math
-
 import numpy as np
 import pytest
 
 import taylorik as tk
 from taylorik import experiments, formulas
-from taylorik.tolerance import ToleranceError, _cost
+from taylorik.tolerance import ToleranceError, grid_costs
 
 SETUPS = {
     "puma560": experiments.puma560,
@@ -15,10 +13,6 @@ SETUPS = {
     "planar5": experiments.five_link,
 }
 TOLS = (1e-6, 1e-8, 1e-10, 1e-12, 1e-14)
-#: The grid search's σ: halvings of 2^(1/2) from 0.1 s down to about 2.4e-4 s (18 values),
-#: fine enough that the cheapest grid point is within √2 of the cheapest σ of a formula.
-GRID_SIGMAS = tuple(0.1 / 2 ** (i / 2) for i in range(18))
-
 _grid_cache: dict = {}
 
 
@@ -26,17 +20,7 @@ def grid(arm: str):
     """(cost, max error) of every built-in formula at its recommended h over GRID_SIGMAS."""
     if arm not in _grid_cache:
         s = SETUPS[arm]()
-        points = []
-        for name in formulas.names():
-            f = formulas.get(name)
-            h = formulas.optimal_h(f)[0]
-            for sigma in GRID_SIGMAS:
-                try:
-                    err = tk.plan(s.robot, s.path, s.q0, sigma=sigma, h=h, scheme=f).max_error
-                except (tk.DivergenceError, tk.SingularityError):
-                    continue
-                points.append((_cost(f, math.ceil(s.path.duration / sigma - 1e-9)), err))
-        _grid_cache[arm] = points
+        _grid_cache[arm] = [(c, e) for _, _, c, e in grid_costs(tk.plan, s.robot, s.path, s.q0)]
     return _grid_cache[arm]
 
 
