@@ -69,6 +69,10 @@ PYBIND11_MODULE(_bench, m) {
           for (Eigen::Index k = 0; k + 1 < P.rows(); ++k) {
             in.now.p.head(p) = P.row(k).transpose();
             in.now.pdot.head(p) = Pdot.row(k).transpose();
+            if (st.in_startup()) {  // the rk4 start-up reads the next sample
+              in.next.p.head(p) = P.row(k + 1).transpose();
+              in.next.pdot.head(p) = Pdot.row(k + 1).transpose();
+            }
             if (st.step(in, out) != taylorik::Status::ok) throw std::runtime_error(st.message());
             q.row(k + 1) = out.q.transpose();
           }

@@ -101,7 +101,10 @@ def speed(sigma: float = 1e-4, numpy_sigma: float = 0.01, repeats: int = 5, prog
     ref = setup.run()
     P, V, q0 = ref.desired, ref.velocity, setup.q0
     steps = len(P) - 1
-    options = {b: make_options(setup.robot, sigma, 0.2, backend=b) for b in ("onepass", "kdl")}
+    # Eq. 9's start-up, as the set-up and taylorik 0.1's loop have it: the outputs agree bit for bit
+    options = {
+        b: make_options(setup.robot, sigma, 0.2, backend=b, startup="euler") for b in ("onepass", "kdl")
+    }
 
     def core(backend, interruptible=False):
         return _core.plan(
@@ -136,7 +139,7 @@ def speed(sigma: float = 1e-4, numpy_sigma: float = 0.01, repeats: int = 5, prog
     t1 = experiments.puma560(sigma=0.001, h=0.2)
     r1 = t1.run()
     t_plan, _ = _best(lambda: t1.run(), repeats)
-    o1 = make_options(t1.robot, 0.001, 0.2)
+    o1 = make_options(t1.robot, 0.001, 0.2, startup="euler")
     t_loop, _ = _best(
         lambda: _core.plan(t1.robot._core, r1.desired, r1.velocity, None, None, t1.q0, o1), repeats
     )
@@ -173,7 +176,7 @@ def python_step(setup, P, V, repeats: int = 5, steps: int = 20_000) -> dict:
     best = {"out=": float("inf"), "new array": float("inf")}
     for _ in range(repeats):
         for mode in best:
-            st = Stepper(setup.robot, setup.q0, setup.sigma, 0.2)
+            st = Stepper(setup.robot, setup.q0, setup.sigma, 0.2, startup="euler")  # no next sample
             step = st.step
             t0 = time.perf_counter()
             if mode == "out=":
