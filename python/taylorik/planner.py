@@ -431,7 +431,14 @@ def plan(
     duration: float | None = None,
     anchor: bool = True,
     tol: float | None = None,
-    **options,
+    damping: float = 0.0,
+    singular_threshold: float = 1e-4,
+    check_h: bool = True,
+    max_error_growth: float = 1.0,
+    max_joint_step: float = np.pi,
+    backend: str = "onepass",
+    startup: str | None = None,
+    objectives=(),
 ) -> Result:
     """Plan a joint trajectory that makes the tip of ``robot`` follow ``path``.
 
@@ -453,7 +460,7 @@ def plan(
     so it starts at the tip's position at q0, and turn a path's orientation so
     it starts at the tool's (R(t) R(0)ᵀ R_tool; its angular velocity is kept);
     else the path's own coordinates and orientations.
-    options (see :func:`plan_samples`): damping λ (m) > 0 for damped least
+    The options (as in :func:`plan_samples`): damping λ (m) > 0 for damped least
     squares through singularities; singular_threshold (m/rad) at which an
     undamped run stops; check_h=False to allow a non-convergent h;
     max_error_growth (m) and max_joint_step (rad or m), the divergence guards;
@@ -462,7 +469,8 @@ def plan(
     on Eq. 4, see plan_samples) or "refined" (the formula itself on a grid 16 times
     finer over the start-up interval, then every 16th value); default None: rk4
     for formulas of order up to 4, refined above, where rk4's O(σ⁴) start-up
-    error would cap the order (docs/formulas.md).
+    error would cap the order (docs/formulas.md); objectives: Eq. 3's null-space
+    objectives (taylorik.objectives).
     Defaults: sigma = 0.01 s, h = 0.2, scheme "taylor" (taylorik.formulas.names()
     lists the built-in formulas).
 
@@ -471,6 +479,16 @@ def plan(
     at the least cost, and ``res.tolerance_runs`` lists the runs it took. When
     no built-in formula reaches tol, ToleranceError says the best error reached.
     """
+    options = dict(
+        damping=damping,
+        singular_threshold=singular_threshold,
+        check_h=check_h,
+        max_error_growth=max_error_growth,
+        max_joint_step=max_joint_step,
+        backend=backend,
+        startup=startup,
+        objectives=objectives,
+    )
     if tol is not None:
         from .tolerance import plan_to_tolerance
 
