@@ -19,7 +19,7 @@ import numpy as np
 from . import _core
 from .errors import InvalidInputError
 
-__all__ = ["get", "names", "table", "design", "optimal_h", "Row"]
+__all__ = ["get", "names", "table", "format_table", "row", "design", "optimal_h", "Row"]
 
 #: Most past values a formula may use (the core's Formula::kMaxSteps).
 MAX_PAST = _core.Formula.max_steps
@@ -257,7 +257,10 @@ def design(
         return _checked(fam, [], name, past, order)
     rng = np.random.default_rng(seed)
     d = len(fam.free)
-    nm = dict(method="Nelder-Mead", options=dict(xatol=1e-8, fatol=1e-10, maxiter=300 * d, adaptive=True))
+    # 300 iterations per free coefficient, at most 1500: a search with 16 past values and
+    # order 1 (16 free coefficients) then ends in about a minute instead of over ten.
+    iterations = min(300 * d, 1500)
+    nm = dict(method="Nelder-Mead", options=dict(xatol=1e-8, fatol=1e-10, maxiter=iterations, adaptive=True))
     best_t, best, closest = None, np.inf, np.inf
     for _ in range(starts):
         t0 = rng.normal(0.0, 0.5, d)

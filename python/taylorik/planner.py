@@ -489,6 +489,14 @@ def plan(
         startup=startup,
         objectives=objectives,
     )
+    if not isinstance(robot, Robot):
+        raise InvalidInputError(f"robot must be a taylorik.Robot, not {type(robot).__name__}")
+    if not isinstance(path, Path):
+        raise InvalidInputError(f"path must be a taylorik.paths.Path, not {type(path).__name__}")
+    if task is not None and axes is not None:
+        raise InvalidInputError("give task or axes, not both (axes is shorthand for PositionTask(axes))")
+    q0 = as_vector(q0, robot.dof, "q0")
+    duration = path.duration if duration is None else _number(duration, "duration", "s", positive=True)
     if tol is not None:
         from .tolerance import plan_to_tolerance
 
@@ -510,15 +518,7 @@ def plan(
     sigma = 0.01 if sigma is None else sigma
     h = 0.2 if h is None else h
     scheme = "taylor" if scheme is None else scheme
-    if not isinstance(robot, Robot):
-        raise InvalidInputError(f"robot must be a taylorik.Robot, not {type(robot).__name__}")
-    if not isinstance(path, Path):
-        raise InvalidInputError(f"path must be a taylorik.paths.Path, not {type(path).__name__}")
-    if task is not None and axes is not None:
-        raise InvalidInputError("give task or axes, not both (axes is shorthand for PositionTask(axes))")
-    q0 = as_vector(q0, robot.dof, "q0")
     sigma = _number(sigma, "sigma", "s", positive=True)
-    duration = path.duration if duration is None else _number(duration, "duration", "s", positive=True)
     if task is None:
         planar = axes is None and robot.is_planar(q0)
         task = PositionTask(

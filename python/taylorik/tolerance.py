@@ -17,7 +17,7 @@ from typing import NamedTuple
 import numpy as np
 
 from . import formulas
-from .errors import DivergenceError, InvalidInputError, SingularityError, TaylorIKError
+from .errors import DivergenceError, InvalidInputError, JointLimitError, SingularityError, TaylorIKError
 from .studies import rounding_floor
 
 __all__ = ["ToleranceRun", "ToleranceError", "plan_to_tolerance", "GRID_SIGMAS", "grid_costs"]
@@ -89,20 +89,34 @@ def plan_to_tolerance(
     from .planner import formula
 
     candidates = [formula(f) for f in candidates]
+    if h is not None and options.get("check_h", True):  # a given h rules out formulas it does not fit
+        candidates = [f for f in candidates if h < f.convergent_h[1]]
+        if not candidates:
+            raise InvalidInputError(
+                f"h = {h}: outside the convergent interval of every formula tried (taylorik formulas "
+                f"lists them): give a smaller h, or leave h out for the tolerance mode to choose it"
+            )
     runs: list[ToleranceRun] = []
     results = {}
 
     def run(f, hh, s):
         steps = math.ceil(duration / s - 1e-9)
-        try:
-            res = plan(robot, path, q0, sigma=s, h=hh, scheme=f, duration=duration, **options)
-            err = res.max_error
-        except (DivergenceError, SingularityError):
-            res, err = None, math.inf
+        res, err = None, math.inf
+        if steps >= f.steps:  # fewer steps than the formula's start-up: not a candidate
+            try:
+                res = plan(robot, path, q0, sigma=s, h=hh, scheme=f, duration=duration, **options)
+                err = res.max_error
+            except (DivergenceError, SingularityError, JointLimitError):
+                pass
         runs.append(ToleranceRun(f.name, hh, s, err, _cost(f, steps, startup)))
         if res is not None:
             results[len(runs) - 1] = res
         return res, err
+
+    def cheapest_met():
+        """The cheapest run so far within tol (a pilot may be one: a path at rest has no error)."""
+        met = [i for i in results if runs[i].max_error <= tol]
+        return _with_runs(results[min(met, key=lambda i: runs[i].cost)], runs) if met else None
 
     def step_of(f):
         return formulas.optimal_h(f)[0] if h is None else h
@@ -128,11 +142,15 @@ def plan_to_tolerance(
         for _ in range(1 + MAX_REFINEMENTS):
             res, err = run(f, hh, s)
             if err <= tol:
-                return _with_runs(_grown(run, f, hh, s, res, err, tol), runs)
+                _grown(run, f, hh, s, res, err, tol)
+                return cheapest_met()
             if not np.isfinite(err):
                 s /= 2
                 continue
             s *= (SAFETY * tol / err) ** (1.0 / p)
+    found = cheapest_met()
+    if found is not None:
+        return found
     raise _unreached(tol, None, runs, results)
 
 
@@ -180,7 +198,10 @@ def _unreached(tol, sigma, runs, results) -> TaylorIKError:
     finite = [i for i, r in enumerate(runs) if np.isfinite(r.max_error)]
     where = f"at sigma = {sigma:g} s" if sigma is not None else "with sigma free"
     if not finite:
-        return ToleranceError(f"tol = {tol:.3g} m: every run {where} failed (diverged or met a singularity)")
+        return ToleranceError(
+            f"tol = {tol:.3g} m: every run {where} failed (diverged, met a singularity or a joint "
+            f"limit, or had fewer steps than the formula's start-up: lengthen the duration or shorten sigma)"
+        )
     i = min(finite, key=lambda i: runs[i].max_error)
     r = runs[i]
     exc = ToleranceError(

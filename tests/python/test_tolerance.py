@@ -74,3 +74,47 @@ def test_given_scheme_is_kept():
     assert res.scheme == "taylor" and res.max_error <= 1e-8
     assert {r.scheme for r in res.tolerance_runs} == {"taylor"}
     assert np.isfinite(res.q).all()
+
+
+def test_a_path_at_rest_is_met_by_the_first_pilot(puma560):
+    still = tk.paths.from_functions(
+        lambda t: np.zeros((np.size(t), 3)), lambda t: np.zeros((np.size(t), 3)), 10.0
+    )
+    res = tk.plan(puma560, still, np.zeros(6), tol=1e-9)
+    assert res.max_error <= 1e-9  # no error at all: the cheapest run, a pilot, is the answer
+    assert res.tolerance_runs and min(r.cost for r in res.tolerance_runs) == next(
+        r.cost for r in res.tolerance_runs if (r.scheme, r.sigma) == (res.scheme, res.sigma)
+    )
+
+
+def test_a_given_h_rules_out_the_formulas_it_does_not_fit():
+    s = experiments.puma560()
+    res = tk.plan(s.robot, s.path, s.q0, tol=1e-8, h=0.5)  # taylor5/6/7 converge only below 0.46
+    assert res.scheme in ("euler", "taylor") and res.max_error <= 1e-8
+    with pytest.raises(tk.InvalidInputError, match="h = 2.5: outside the convergent interval"):
+        tk.plan(s.robot, s.path, s.q0, tol=1e-8, h=2.5)
+
+
+def test_a_sigma_too_coarse_for_the_longer_formulas_skips_them():
+    s = experiments.puma560()
+    # 10 steps: taylor7 needs 11 and is skipped, the others run; none reaches 1e-3 m there
+    with pytest.raises(ToleranceError, match="not reachable at sigma = 1 s") as info:
+        tk.plan(s.robot, s.path, s.q0, tol=1e-3, sigma=1.0)
+    assert [r.max_error for r in info.value.runs if r.scheme == "taylor7"][0] == float("inf")
+    assert info.value.best is not None and np.isfinite(info.value.best.max_error)
+
+
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        (dict(duration=0), "duration = 0 s: must be > 0"),
+        (dict(duration=-1), "duration = -1 s: must be > 0"),
+        (dict(q0=np.zeros(3)), "q0"),
+        (dict(path="circle"), "path must be a taylorik.paths.Path"),
+    ],
+)
+def test_tolerance_mode_checks_its_inputs_first(kwargs, match):
+    s = experiments.puma560()
+    args = dict(path=s.path, q0=s.q0) | kwargs
+    with pytest.raises(tk.InvalidInputError, match=match):
+        tk.plan(s.robot, args.pop("path"), args.pop("q0"), tol=1e-8, **args)
