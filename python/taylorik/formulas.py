@@ -67,6 +67,10 @@ def _zero_stability(c) -> float:
 def _h_max(c, b) -> float:
     """Right end of the convergent interval (0, h_max) (0 when there is none), to about 1e-6.
 
+    Formula.convergent_h finds it exactly, but with some 700 eigenproblems one by one;
+    the designer needs it for thousands of candidates, so this version scans batched
+    grids (_radii) to the precision a search needs.
+
     The sum of the roots is c_0 − h, so beyond h = c_0 + s one root lies
     outside the unit circle: the scan stops there."""
     if b <= 0 or _zero_stability(c) >= 1.0:
@@ -183,6 +187,13 @@ class _Family:
         self.pivots = pivots
         self.free = [j for j in range(self.n) if j not in pivots]
         self.M = M
+        # x is affine in t: its float form x0 + B t serves the search, which evaluates it
+        # thousands of times; the exact form is for the formula finally returned
+        d = len(self.free)
+        x0 = self.exact([Fraction(0)] * d)
+        self._x0 = np.array([float(v) for v in x0])
+        units = [self.exact([Fraction(int(i == k)) for i in range(d)]) for k in range(d)]
+        self._B = np.array([[float(u[j] - x0[j]) for u in units] for j in range(self.n)]).reshape(self.n, d)
 
     def exact(self, t: list[Fraction]) -> list[Fraction]:
         x = [Fraction(0)] * self.n
@@ -193,7 +204,7 @@ class _Family:
         return x
 
     def floats(self, t) -> np.ndarray:
-        return np.array([float(v) for v in self.exact([Fraction(float(v)) for v in t])])
+        return self._x0 + self._B @ np.asarray(t, dtype=float)
 
 
 #: Largest modulus the designer lets a root of ρ(z)/(z − 1) have. Formulas

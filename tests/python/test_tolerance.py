@@ -40,7 +40,7 @@ def test_fixed_sigma_chooses_formula_and_h():
     s = experiments.puma560()
     res = tk.plan(s.robot, s.path, s.q0, sigma=0.01, tol=1e-9)
     assert res.sigma == 0.01 and res.max_error <= 1e-9
-    # Taylor (order 4) reaches 8.9e-8 m here (Table 1's neighbour): a higher order was needed
+    # Taylor (order 4) reaches 1.0e-7 m here at its recommended h: a higher order was needed
     assert formulas.get(res.scheme).order > 4
 
 
