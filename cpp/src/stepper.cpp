@@ -73,7 +73,9 @@ class Core final : public StepCore {
         base_(n_),
         Jw_(M, n_),
         linear_(3, n_),
-        mu_(o.h / o.sigma) {
+        mu_(o.h / o.sigma),
+        inv_sigma_(1.0 / o.sigma),
+        inv_bsigma_(1.0 / (o.formula.b() * o.sigma)) {
     // The paper's task on the one-pass kinematics: the chain straight into
     // e, v and J, without the Workspace and the Task's virtual evaluate()
     // (the same values: e = f(q) − p and J's rows copied, nothing computed
@@ -113,7 +115,13 @@ class Core final : public StepCore {
     const bool startup = k_ < s_ - 1;
     const double b = startup ? 1.0 : o_.formula.b();
     const TaskVector r = b * o_.sigma * v_ - o_.h * e_;
-    if (startup && o_.startup == Startup::rk4) {
+    // The scheme's own joint velocity at q_k is the one the step takes,
+    // q_{k+1} = Σ c_j q_{k−j} + bσ q̇_k: Eq. 3 with the paper's μ = h/(bσ)
+    // (h = 2μσ under Eq. 8), q̇_k = J⁺(v_k − μ e_k) + (I − J⁺J) u_k. It is
+    // the step's increment over bσ: no second solve.
+    const double per_bsigma = startup ? inv_sigma_ : inv_bsigma_;
+    const bool rk4 = startup && o_.startup == Startup::rk4;
+    if (rk4) {
       qnext_ = rk4_step(qk, in.now, in.next);
       base_ = qk;
       d_ = qnext_ - qk;
@@ -121,6 +129,7 @@ class Core final : public StepCore {
     } else if (!has_u_ && !limits_) {
       // Eq. 8 as it reads (Eq. 9 in the start-up), with nothing else to add
       qnext_.noalias() = J_.transpose() * chol_.solve(r);
+      if (qdot) Eigen::Map<JointVector>(qdot, n_) = qnext_ * per_bsigma;
       if (startup) {
         qnext_ += qk;
       } else {
@@ -141,15 +150,16 @@ class Core final : public StepCore {
     if (limits_ && !within_limits(qnext_) && !saturate(r, b * o_.sigma, qk)) return status_;
     if (limits_) qnext_ = base_ + d_;
     Eigen::Map<JointVector>(q_next, n_) = qnext_;
-    // The scheme's own joint velocity at q_k: Eq. 3, q̇_k = J⁺(v_k − (h/σ) e_k) + (I − J⁺J) u_k,
-    // or with saturated joints the velocity the saturated step takes.
-    if (qdot) {
+    // q̇_k (set above on the path without objectives): the step's increment
+    // over bσ, or under rk4 Eq. 4's velocity at q_k (Eq. 9's gain h/σ), and
+    // with saturated joints the velocity the saturated step takes.
+    if (qdot && (has_u_ || limits_ || rk4)) {
       Eigen::Map<JointVector> qd(qdot, n_);
-      qd.noalias() = J_.transpose() * chol_.solve(v_ - mu_ * e_);
-      if (saturated_) {
-        qd += (d_ - dtask_) / (b * o_.sigma);
-      } else if (has_u_) {
-        qd += null_;
+      if (rk4 && !saturated_) {
+        qd = dtask_ * per_bsigma;
+        if (has_u_) qd += null_;
+      } else {
+        qd = d_ * per_bsigma;
       }
     }
     stepped_ = true;
@@ -169,9 +179,10 @@ class Core final : public StepCore {
     if (!guard_error()) return status_;
     factor_and_watch(qk, false);
     if (!objectives_velocity(qk.data(), double(k_) * o_.sigma)) return status_;
-    if (qdot) {
+    if (qdot) {  // the velocity the next step would take (its μ = h/(bσ))
       Eigen::Map<JointVector> qd(qdot, n_);
-      qd.noalias() = J_.transpose() * chol_.solve(v_ - mu_ * e_);
+      const double mu = o_.h * (k_ < s_ - 1 ? inv_sigma_ : inv_bsigma_);
+      qd.noalias() = J_.transpose() * chol_.solve(v_ - mu * e_);
       if (has_u_) qd += null_;
     }
     return status_;
@@ -483,7 +494,8 @@ class Core final : public StepCore {
   bool xyz_ = false;
   Eigen::Matrix<double, 3, N> linear_;
   Eigen::Vector3d tip_ = Eigen::Vector3d::Zero();
-  const double mu_;  // Eq. 9's gain h/σ
+  const double mu_;                      // Eq. 9's gain h/σ
+  const double inv_sigma_, inv_bsigma_;  // 1/σ (the start-up's b = 1) and 1/(bσ)
 };
 
 template <int M>

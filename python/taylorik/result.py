@@ -160,7 +160,9 @@ class Result:
       sines of the tool axis's tilt), and ``max_orientation_error`` (rad) their
       largest angle (None for position tasks);
     - ``qdot`` (N+1, dof): the scheme's own joint velocity at each sample,
-      q̇_k = J⁺(v_k − (h/σ) e_k) at q_k (Eq. 4; rad/s or m/s; NaN in a failed row);
+      q̇_k = J⁺(v_k − μ e_k) + (I − J⁺J) u_k at q_k (Eq. 3 with the paper's
+      μ = h/(bσ), so that q_{k+1} = Σ c_j q_{k−j} + bσ q̇_k; b = 1 in the
+      start-up; rad/s or m/s; NaN in a failed row);
     - ``objectives``: the names of Eq. 3's null-space objectives of the run;
       ``min_clearance`` (m) to the obstacles of an Obstacles objective, at
       ``min_clearance_time`` (s) (None without obstacles);

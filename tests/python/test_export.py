@@ -33,6 +33,23 @@ def test_results_carry_speed_limits_and_units(run, puma560, features_urdf):
     assert res.csv_header()[7] == "qdot_j3 [m/s]"
 
 
+def test_qdot_is_the_velocity_the_step_takes_with_the_papers_mu(run, puma560):
+    # q_{k+1} = Σ c_j q_{k−j} + bσ q̇_k (Eq. 8, b = 2): q̇_k is the step's increment over bσ.
+    # The two sides differ by the rounding of a sum of five terms of size |q| ≤ 3 rad and of
+    # one division: a few ulps of 3 rad over bσ = 0.02 s, hence 1e-12 rad/s.
+    f = tk.formula("taylor")
+    s, k = f.steps, np.arange(f.steps - 1, len(run.q) - 1)
+    base = sum(c * run.q[k - j] for j, c in enumerate(f.c))
+    np.testing.assert_allclose(run.qdot[k], (run.q[k + 1] - base) / (f.b * 0.01), rtol=0, atol=1e-12)
+    # and it is Eq. 4 at q_k with μ = h/(bσ) (the paper's h = 2μσ), J⁺ from numpy's pinv;
+    # pinv and the core's Cholesky solve of J Jᵀ agree to κ(J)² ε relative (κ < 100 here)
+    for i in (s, len(run.q) // 2, len(run.q) - 1):
+        J = puma560.jacobian(run.q[i])[:3]
+        want = np.linalg.pinv(J) @ (run.velocity[i] - 0.2 / (f.b * 0.01) * run.error[i])
+        np.testing.assert_allclose(run.qdot[i], want, rtol=0, atol=1e-9 * np.abs(want).max())
+    assert s == 5
+
+
 def test_qddot_is_the_central_difference_of_qdot(run):
     np.testing.assert_array_equal(run.qddot, np.gradient(run.qdot, 0.01, axis=0, edge_order=2))
     # second-order differences are exact on a quadratic

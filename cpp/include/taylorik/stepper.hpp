@@ -28,8 +28,9 @@ struct StepInput {
 /// What a step writes. Sized by the Stepper (Stepper::make_output()).
 struct StepOutput {
   Eigen::VectorXd q;  ///< q_{k+1} (rad or m)
-  /// q̇_k, the scheme's joint velocity at q_k: J⁺(v_k − (h/σ) e_k) + (I − J⁺J) u_k
-  /// (rad/s or m/s; with saturated joints, the velocity the saturated step takes)
+  /// q̇_k, the scheme's joint velocity at q_k: J⁺(v_k − μ e_k) + (I − J⁺J) u_k with
+  /// the paper's μ = h/(bσ), the velocity the step takes (q_{k+1} = Σ c_j q_{k−j} + bσ q̇_k;
+  /// b = 1 in the start-up; rad/s or m/s; with saturated joints, the saturated step's)
   Eigen::VectorXd qdot;
   /// e_k at q_k (the task's rows: position m, orientation rad)
   Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxTaskRows, 1> error;
