@@ -16,14 +16,26 @@ from .robot import Robot, load_robot
 __all__ = ["drift_runs", "tightened_panda", "joint_limit_runs", "obstacle_runs"]
 
 
+#: The tool put on the PUMA560 for the drift runs (m, along the last joint's axis): the
+#: bundled arm's tip is its wrist centre, which the wrist joints do not move.
+PUMA_TOOL = (0.0, 0.0, 0.1)
+
+
 def drift_runs() -> dict[str, tuple[Result, Result]]:
     """(u = 0, RepetitiveMotion(gain=5)) on the paper's closed paths: the planar
-    five-link tricuspid (σ = 0.01 s, h = 0.15) and the PUMA560 astroid (h = 0.2),
-    and a 0.1 m circle on the Panda (σ = 0.01 s, h = 0.2, rk4 start-up)."""
+    five-link tricuspid (σ = 0.01 s, h = 0.15), the PUMA560 astroid (h = 0.2), bare and
+    with a 0.1 m tool (:data:`PUMA_TOOL`), and a 0.1 m circle on the Panda (σ = 0.01 s,
+    h = 0.2, rk4 start-up).
+
+    The bare PUMA560 has no drift to remove: its tip is the wrist centre, so the three
+    wrist joints are the position task's whole null space and J⁺ never moves them; with
+    the tool they take part, and the u = 0 run drifts."""
     out = {}
+    puma = experiments.puma560(sigma=0.01, h=0.2)
     for key, setup in (
         ("planar5", experiments.five_link(sigma=0.01, h=0.15)),
-        ("puma560", experiments.puma560(sigma=0.01, h=0.2)),
+        ("puma560", puma),
+        ("puma560 + 0.1 m tool", puma.replace(robot=puma.robot.with_tool(PUMA_TOOL))),
     ):
         out[key] = (setup.run(), setup.run(objectives=[objectives.RepetitiveMotion(gain=5.0)]))
     panda = load_robot("panda")

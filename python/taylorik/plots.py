@@ -352,7 +352,7 @@ def eq3(drift, limits, obstacle) -> Figure:
     to the sphere with and without Obstacles."""
     fig = Figure(figsize=(13, 4), layout="constrained")
     a, b, c = fig.subplots(1, 3)
-    for (key, (free, rep)), color in zip(drift.items(), ("tab:blue", "tab:orange", "tab:green")):
+    for (key, (free, rep)), color in zip(drift.items(), ("tab:blue", "tab:orange", "tab:red", "tab:green")):
         a.semilogy(
             free.t,
             np.linalg.norm(free.q - free.q[0], axis=1) + 1e-16,

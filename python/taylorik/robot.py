@@ -5,6 +5,8 @@ from __future__ import annotations
 import codecs
 import os
 from importlib import resources
+from xml.etree import ElementTree
+from xml.sax.saxutils import quoteattr
 
 import numpy as np
 
@@ -201,9 +203,55 @@ class Robot:
         J = self.jacobian(q)
         return bool(np.all(np.abs(J[[2, 3, 4]]) < 1e-12))
 
+    def with_tool(self, xyz, rpy=(0.0, 0.0, 0.0), name: str = "tool") -> "Robot":
+        """This arm with a tool: a link ``name`` fixed to the tip at offset ``xyz`` (m) and
+        roll-pitch-yaw ``rpy`` (rad), both in the tip frame as a URDF ``<origin>`` has them,
+        which becomes the new tip. A welding torch or spray gun moves the point the task
+        tracks off the last joint's axis; on an arm whose tip is the wrist centre (the
+        PUMA560's) that is what makes a position task use the wrist joints at all.
+
+        The new robot keeps the URDF text with the added link and fixed joint (it pickles
+        as that text)."""
+        offset, angles = (_three(v, label) for v, label in ((xyz, "xyz"), (rpy, "rpy")))
+        if not isinstance(name, str) or not name:
+            raise InvalidInputError(f"name must be a non-empty link name (str), not {name!r}")
+        root = ElementTree.fromstring(self._xml)
+        taken = {el.get("name") for el in root.iter() if el.tag in ("link", "joint")}
+        joint = f"{name}_joint"
+        for label in (name, joint):
+            if label in taken:
+                raise InvalidInputError(
+                    f"name = {name!r}: the URDF already has a link or joint named {label!r}; choose another"
+                )
+        added = (
+            f"<link name={quoteattr(name)}/>"
+            f'<joint name={quoteattr(joint)} type="fixed"><parent link={quoteattr(self.tip)}/>'
+            f'<child link={quoteattr(name)}/><origin xyz="{" ".join(map(repr, offset.tolist()))}" '
+            f'rpy="{" ".join(map(repr, angles.tolist()))}"/></joint>'
+        ).encode("utf-8")
+        end = self._xml.rindex(b"</robot>")
+        xml = self._xml[:end] + added + self._xml[end:]
+        return Robot(_core.Robot.from_urdf_string(xml, self.base, name), xml, self.source)
+
     def __repr__(self) -> str:
         src = f", source={self.source!r}" if self.source else ""
         return f"Robot(base={self.base!r}, tip={self.tip!r}, dof={self.dof}{src})"
+
+
+def _three(value, name: str) -> np.ndarray:
+    """``value`` as 3 finite floats (a point in m or angles in rad), or a clear error."""
+    try:
+        v = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise InvalidInputError(f"{name} must be 3 numbers, not {value!r}") from None
+    if v.shape != (3,):
+        raise InvalidInputError(
+            f"{name} has shape {v.shape}; expected 3 values (x, y, z or roll, pitch, yaw)"
+        )
+    for i, x in enumerate(v):
+        if not np.isfinite(x):
+            raise InvalidInputError(f"{name}[{i}] is {x}: values must be finite")
+    return v
 
 
 def _check_links(base, tip) -> None:

@@ -101,6 +101,24 @@ def test_repetitive_motion_panda_circle(panda, panda_free):
     assert 1.0 < grow1 < grow5 < 2.0
 
 
+@pytest.mark.parametrize(
+    "path",
+    [tk.paths.astroid(0.1), tk.paths.circle(0.1, normal=(0, 1, 0))],
+    ids=["astroid a=0.1 m", "circle in x-z"],
+)
+def test_repetitive_motion_panda_other_closed_paths_keep_the_error(panda, path):
+    # The x-y circle's +44% is that joint motion's O(σ⁴) constant (the ratio stays 1.42-1.45
+    # from σ = 0.02 to 0.005 s), not the objective's rule: on these closed paths the same
+    # gain leaves the error where it was. measured: astroid drift 0.129 -> 1.2e-6 rad, error
+    # 7.003e-8 -> 7.009e-8 m; x-z circle 0.118 -> 1.7e-6 rad, 1.223e-8 -> 1.237e-8 m.
+    run = dict(sigma=0.01, h=0.2, startup="rk4")
+    free = tk.plan(panda, path, PANDA_Q0, **run)
+    held = tk.plan(panda, path, PANDA_Q0, objectives=[RepetitiveMotion(gain=5.0)], **run)
+    assert drift(free) > 0.05
+    assert drift(held) <= drift(free) / 100
+    assert abs(held.max_error - free.max_error) <= 0.10 * free.max_error
+
+
 def test_repetitive_motion_keeps_the_order(panda):
     errors = [circle(panda, s, objectives=[RepetitiveMotion(gain=5.0)]).max_error for s in SIGMAS]
     # measured 3.918 (pairwise 3.87, 3.96; u = 0: 3.93): O(σ⁴) kept
@@ -117,6 +135,19 @@ def test_repetitive_motion_on_the_puma_changes_nothing_that_matters():
     assert drift(free) < 1e-7
     assert drift(held) <= drift(free) * (1 + 1e-6)
     assert held.max_error == pytest.approx(free.max_error, rel=0.01)
+
+
+def test_repetitive_motion_on_the_puma_with_a_tool():
+    # A 0.1 m tool moves the tip off the wrist centre: the wrist joints now move the tip,
+    # the position task has a null space that J⁺'s motion leaves uncorrected, and u = 0 drifts.
+    setup = puma560(sigma=0.01)
+    setup = setup.replace(robot=setup.robot.with_tool([0, 0, 0.1]))
+    free = setup.run()
+    held = setup.run(objectives=[RepetitiveMotion(gain=5.0)])
+    # measured: drift 1.37e-2 -> 7.6e-8 rad (1.8e5x); max error 1.406e-7 -> 1.405e-7 m
+    assert drift(free) > 1e-3
+    assert drift(held) <= drift(free) / 100
+    assert abs(held.max_error - free.max_error) <= 0.10 * free.max_error
 
 
 # ---- 2. JointLimits --------------------------------------------------------------------------

@@ -1,3 +1,4 @@
+import pickle
 import threading
 
 import numpy as np
@@ -172,3 +173,47 @@ def test_robot_outlives_its_loader():
 
     gc.collect()
     assert robot.jacobian(np.zeros(6)).shape == (6, 6)
+
+
+@pytest.mark.parametrize("name", ["puma560", "panda", "ur5"])
+def test_with_tool_is_the_tip_frame_times_the_tool_offset(name, rng):
+    from scipy.spatial.transform import Rotation
+
+    robot = tk.load_robot(name)
+    xyz, rpy = np.array([0.01, -0.02, 0.1]), np.array([0.3, -0.2, 1.1])
+    tool = robot.with_tool(xyz, rpy, name="torch")
+    T = np.eye(4)
+    T[:3, :3] = Rotation.from_euler("xyz", rpy).as_matrix()  # URDF rpy: fixed axes x, y, z
+    T[:3, 3] = xyz
+    for q in rng.uniform(-1.5, 1.5, (5, robot.dof)):
+        # one extra fixed frame: products of a few rotations of unit entries and lengths
+        # below 2 m, a few ulps each, hence 1e-14 (m; rotation entries are unitless)
+        np.testing.assert_allclose(tool.pose(q), robot.pose(q) @ T, rtol=0, atol=1e-14)
+        np.testing.assert_allclose(tool.pose(q, "kdl"), tool.pose(q), rtol=0, atol=1e-14)
+    assert tool.tip == "torch" and tool.dof == robot.dof and tool.joint_names == robot.joint_names
+    again = pickle.loads(pickle.dumps(tool))
+    assert again.tip == "torch" and np.array_equal(again.pose(q), tool.pose(q))
+
+
+def test_with_tool_puts_the_pumas_wrist_joints_into_the_position_task():
+    puma = tk.load_robot("puma560")
+    q = np.array([0.0, 0.5, -0.5, 0.3, 0.4, 0.2])
+    # the bundled PUMA's tip is the wrist centre: the wrist joints do not move it
+    assert np.abs(puma.jacobian(q)[:3, 3:]).max() < 1e-15
+    assert np.abs(puma.with_tool([0, 0, 0.1]).jacobian(q)[:3, 3:]).max() > 0.01
+
+
+@pytest.mark.parametrize(
+    "args, match",
+    [
+        (([0, 0],), r"xyz has shape \(2,\); expected 3 values"),
+        (([0, 0, np.inf],), r"xyz\[2\] is inf"),
+        (([0, 0, 0.1], [0, np.nan, 0]), r"rpy\[1\] is nan"),
+        (([0, 0, 0.1], (0, 0, 0), "tool0"), r"already has a link or joint named 'tool0'"),
+        (([0, 0, 0.1], (0, 0, 0), "joint1"), r"already has a link or joint named 'joint1'"),
+        (([0, 0, 0.1], (0, 0, 0), ""), r"name must be a non-empty link name"),
+    ],
+)
+def test_with_tool_bad_input_names_the_parameter(puma560, args, match):
+    with pytest.raises(tk.InvalidInputError, match=match):
+        puma560.with_tool(*args)
