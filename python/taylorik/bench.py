@@ -167,6 +167,31 @@ def speed(sigma: float = 1e-4, numpy_sigma: float = 0.01, repeats: int = 5, prog
     }
 
 
+def against_legacy(sigmas=(0.01, 0.001, 1e-4), repeats: int = 5) -> dict[float, tuple[float, float]]:
+    """plan()'s core against taylorik 0.1's loop on the PUMA560 Table-1 task at each σ (s):
+    {σ: (plan ns/step, 0.1 loop ns/step)}, best of ``repeats`` rounds, interleaved. The
+    results grow with the run (q, q̇, tip and error: 144 B a step, against 0.1's 96 B
+    without q̇), so the ratio shows what the memory of the larger result costs."""
+    out = {}
+    for sigma in sigmas:
+        setup = experiments.puma560(sigma=sigma, h=0.2)
+        ref = setup.run()
+        P, V, q0 = ref.desired, ref.velocity, setup.q0
+        o = make_options(setup.robot, sigma, 0.2, startup="euler")
+        runs = (
+            lambda: _core.plan(setup.robot._core, P, V, None, None, q0, o),
+            lambda: _bench.legacy_plan(setup.robot, P, V, q0, sigma, 0.2),
+        )
+        best = [float("inf"), float("inf")]
+        rounds = repeats * (20 if sigma >= 0.01 else 5 if sigma >= 0.001 else 1)  # short runs: more
+        for _ in range(rounds):
+            for i, fn in enumerate(runs):
+                best[i] = min(best[i], _best(fn, 1)[0])
+        steps = len(P) - 1
+        out[sigma] = (1e9 * best[0] / steps, 1e9 * best[1] / steps)
+    return out
+
+
 def python_step(setup, P, V, repeats: int = 5, steps: int = 20_000) -> dict:
     """Microseconds per ``Stepper.step`` call from Python on the PUMA560 task
     (numpy rows as inputs, ``out=`` reusing one array, and a fresh array per call)."""
@@ -388,6 +413,11 @@ def main(out: str | Path = "bench", quick: bool = False, progress=print) -> dict
         f"{sp['plan_seconds'] / sp['loop_seconds']:.2f} ({1e3 * sp['plan_seconds']:.2f} ms vs "
         f"{1e3 * sp['loop_seconds']:.2f} ms)",
     ]
+    for sigma, (a, b) in against_legacy(repeats=3 if quick else 5).items():
+        lines.append(
+            f"plan() / taylorik 0.1's loop, Table-1 task at sigma = {sigma:g} s ({round(10 / sigma)} steps): "
+            f"{a / b:.3f} ({a:.1f} vs {b:.1f} ns/step)"
+        )
     for k, v in sp["agreement"].items():
         lines.append(f"{k}: {v:.2e}")
     sc = sweep_scaling(repeats=2 if quick else 3)

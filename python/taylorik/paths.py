@@ -408,7 +408,8 @@ def _tricuspid_both(p, dp, a):
 
 
 def _astroid(p, a):
-    return _planar(a * np.cos(p) ** 3, a * np.sin(p) ** 3)
+    c, s = np.cos(p), np.sin(p)
+    return _planar(a * (c * c * c), a * (s * s * s))
 
 
 def _dastroid(p, a):
@@ -416,12 +417,12 @@ def _dastroid(p, a):
 
 
 def _astroid_both(p, dp, a):
-    # c**3 stays numpy's pow, as taylorik 0.1 computed it: c·c·c would be faster
-    # (benchmarks/README.md), but differs by an ulp, which moves table1.csv's 7th
-    # digit at σ = 1 ms (3e-6 relative): the paper reproduction keeps its exact numbers
+    # c³ as c²·c, not c**3: numpy's power has no fast path for 3 and calls pow() per
+    # element, 60 times slower, half of plan()'s time outside its core at σ = 1 ms; the
+    # product is within an ulp of pow's (the error of a run moves in its 7th digit)
     c, s = np.cos(p), np.sin(p)
-    c2, s2 = c**2, s**2
-    return (_planar(a * c**3, a * s**3), _planar(-3 * a * c2 * s * dp, 3 * a * s2 * c * dp))
+    c2, s2 = c * c, s * s
+    return (_planar(a * (c2 * c), a * (s2 * s)), _planar(-3 * a * c2 * s * dp, 3 * a * s2 * c * dp))
 
 
 def _circle(p, r):
