@@ -8,6 +8,7 @@ import numpy as np
 
 from .errors import InvalidInputError
 from .planner import formula, plan
+from .tolerance import rounding_floor
 
 __all__ = [
     "Convergence",
@@ -62,15 +63,6 @@ class Convergence:
     def excluded(self) -> np.ndarray:
         """σ values left out of the fit because their error reached the rounding floor."""
         return self.sigmas[~self.used]
-
-
-def rounding_floor(scale: float) -> float:
-    """Smallest error (m) a double-precision run resolves when positions are ≈ ``scale`` m.
-
-    Rounding q_k each step moves the tip by ≈ ε·scale, and the error cannot
-    settle below a few of those: runs at σ → 0 level off at 4-5 ε·scale
-    (planar arm 5e-15 m, PUMA560 6e-16 m), so 10 ε·scale is the floor."""
-    return 10 * np.finfo(float).eps * max(scale, 1.0)
 
 
 def convergence(

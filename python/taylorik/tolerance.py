@@ -18,9 +18,15 @@ import numpy as np
 
 from . import formulas
 from .errors import DivergenceError, InvalidInputError, JointLimitError, SingularityError, TaylorIKError
-from .studies import rounding_floor
 
-__all__ = ["ToleranceRun", "ToleranceError", "plan_to_tolerance", "GRID_SIGMAS", "grid_costs"]
+__all__ = [
+    "ToleranceRun",
+    "ToleranceError",
+    "plan_to_tolerance",
+    "rounding_floor",
+    "GRID_SIGMAS",
+    "grid_costs",
+]
 
 #: Steps of the coarser pilot run per formula (the finer one has twice as many).
 PILOT_STEPS = 128
@@ -30,6 +36,15 @@ SAFETY = 0.7
 MAX_REFINEMENTS = 4
 #: Larger σ tried after a run that meets tol with room to spare.
 GROWTH_STEPS = 2
+
+
+def rounding_floor(scale: float) -> float:
+    """Smallest error (m) a double-precision run resolves when positions are ≈ ``scale`` m.
+
+    Rounding q_k each step moves the tip by ≈ ε·scale, and the error cannot
+    settle below a few of those: runs at σ → 0 level off at 4-5 ε·scale
+    (planar arm 5e-15 m, PUMA560 6e-16 m), so 10 ε·scale is the floor."""
+    return 10 * np.finfo(float).eps * max(scale, 1.0)
 
 
 class ToleranceRun(NamedTuple):
