@@ -13,7 +13,7 @@ import tempfile
 
 from playwright.sync_api import sync_playwright
 
-from taylorik import experiments
+from taylorik.paper import experiments
 
 # as tests/python/conftest.py: software WebGL, no GPU needed
 CHROMIUM_ARGS = ["--use-angle=swiftshader", "--enable-unsafe-swiftshader"]

@@ -18,8 +18,9 @@ from pathlib import Path
 
 import numpy as np
 
-from . import _core, experiments, formulas
+from . import _core, formulas
 from .errors import TaylorIKError
+from .paper import experiments
 
 try:
     from . import _bench

@@ -11,8 +11,9 @@ from pathlib import Path
 
 import numpy as np
 
-from . import _core, experiments, paths, plots
+from . import _core, paths, plots
 from .errors import InvalidInputError, TaylorIKError
+from .paper import experiments
 from .planner import PoseTask, _reach, plan
 from .result import atomic_write
 from .robot import BUNDLED_ROBOTS, Robot, load_robot
@@ -471,7 +472,7 @@ def main(argv=None) -> int:
     args = build_parser().parse_args(_numbers_after_options(argv))
     try:
         if args.command == "reproduce":
-            from .reproduce import reproduce
+            from .paper.reproduce import reproduce
 
             reproduce(args.out, quick=args.quick)
             return 0

@@ -643,7 +643,7 @@ def write_index(path, figures, table, paper_table, convergence, *, pages=(), not
     ``figures``: (page file, case, scheme, σ s, h, max error m, the paper's: m, a text or None)
     per run;
     ``table`` and ``paper_table``: {(σ, h): max error m} of Table 1, taylorik's and the
-    paper's; ``convergence``: {(arm, scheme): taylorik.studies.Convergence}; ``pages``:
+    paper's; ``convergence``: {(arm, scheme): taylorik.paper.studies.Convergence}; ``pages``:
     further (file, description) links."""
     import plotly.graph_objects as go
 

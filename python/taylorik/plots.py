@@ -263,7 +263,7 @@ def animate(result: Result, robot: Robot, path: str | os.PathLike, frames: int =
 
 def convergence(studies, title: str = "") -> Figure:
     """Maximum error against σ on log-log axes, with σ² and σ⁴ reference lines.
-    ``studies``: one :class:`taylorik.studies.Convergence` or a list of them."""
+    ``studies``: one :class:`taylorik.paper.studies.Convergence` or a list of them."""
     studies = [studies] if hasattr(studies, "sigmas") else list(studies)
     fig = Figure(figsize=(6.5, 5), layout="constrained")
     ax = fig.add_subplot()

@@ -37,7 +37,7 @@ std::string urdf_path(const std::string& file) { return std::string(TAYLORIK_URD
 Robot puma560() { return Robot::from_urdf_file(urdf_path("puma560.urdf"), "base_link", "tool0"); }
 Robot panda() { return Robot::from_urdf_file(urdf_path("panda.urdf"), "panda_link0", "panda_link8"); }
 
-// Franka's "ready" pose (taylorik.experiments.PANDA_Q0).
+// Franka's "ready" pose (taylorik.paper.experiments.PANDA_Q0).
 Eigen::VectorXd panda_q0() {
   Eigen::VectorXd q(7);
   q << 0.0, -M_PI / 4, 0.0, -3 * M_PI / 4, 0.0, M_PI / 2, M_PI / 4;

@@ -10,6 +10,7 @@ import pytest
 import taylorik as tk
 from taylorik import cli
 from taylorik.cli import main
+from taylorik.paper import experiments
 
 OUTPUTS = sorted(cli.OUTPUTS)
 
@@ -103,7 +104,7 @@ def test_a_failed_plan_leaves_no_empty_output_folder(capsys, tmp_path):
 
 def test_a_path_file_with_orientations_and_a_pose_task(capsys, tmp_path):
     panda = tk.load_robot("panda")
-    tip = panda.position(tk.experiments.PANDA_Q0)
+    tip = panda.position(experiments.PANDA_Q0)
     t = np.linspace(0, 4, 9)
     quat = np.column_stack([np.zeros((9, 2)), np.sin(0.05 * t), np.cos(0.05 * t)])  # about z
     pts = tip + np.outer(np.sin(np.pi * t / 8), [0.05, 0.02, -0.03])
@@ -143,7 +144,7 @@ def test_a_bad_path_file_names_the_line(capsys, tmp_path, monkeypatch):
 
 def test_a_line_between_two_points(capsys, tmp_path):
     panda = tk.load_robot("panda")
-    start = panda.position(tk.experiments.PANDA_Q0)
+    start = panda.position(experiments.PANDA_Q0)
     end = start + [0.1, -0.05, -0.1]
     code, out, err = run(
         capsys,

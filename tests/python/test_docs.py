@@ -9,7 +9,7 @@ MISSING_DESIGN_NOTE = "DESIGN" + ".md"  # split, so this file does not cite it i
 
 def product_files():
     yield ROOT / "README.md"
-    yield from sorted((ROOT / "python" / "taylorik").glob("*.py"))
+    yield from sorted((ROOT / "python" / "taylorik").glob("**/*.py"))
     yield from sorted((ROOT / "tests" / "python").glob("*.py"))
     yield from sorted((ROOT / "docs").glob("*.md"))
 

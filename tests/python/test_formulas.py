@@ -151,7 +151,7 @@ def test_cli_prints_the_table_and_a_design(capsys):
 
 @pytest.mark.parametrize("arm", ["puma560", "panda"])
 def test_every_formula_reaches_its_order_before_the_rounding_floor(arm):
-    from taylorik import experiments, studies
+    from taylorik.paper import experiments, studies
 
     for c in studies.family_convergence(experiments.FAMILY_ARMS[arm]()):
         # The local slopes rise towards the order as σ halves (coarse σ are pre-asymptotic)

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import taylorik as tk
-from taylorik import experiments
+from taylorik.paper import experiments
 
 
 def test_ctrl_c_raises_keyboard_interrupt_within_0_1_s_with_the_partial_result():

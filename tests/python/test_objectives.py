@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 
 import taylorik as tk
-from taylorik.experiments import PANDA_Q0, five_link, puma560
+from taylorik.paper.experiments import PANDA_Q0, five_link, puma560
 from taylorik.objectives import Custom, JointLimits, Manipulability, Obstacles, RepetitiveMotion
 
 SIGMAS = (0.02, 0.01, 0.005)

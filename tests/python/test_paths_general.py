@@ -7,8 +7,8 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 import taylorik as tk
-import taylorik.experiments  # noqa: F401  (tk.experiments)
 from taylorik import paths
+from taylorik.paper import experiments
 
 T_IN = np.linspace(0.05, 9.95, 37)
 
@@ -124,7 +124,7 @@ def test_paper_curves_keep_their_numbers():
         np.stack([-r * np.sin(phi), r * np.cos(phi), 0 * phi], axis=1) * dphi[:, None],
     )
     assert paths.circle(0.1).period == 10.0 and paths.tricuspid().name == "tricuspid(a=0.5)"
-    res = tk.experiments.puma560(sigma=0.01, h=0.2).run()
+    res = experiments.puma560(sigma=0.01, h=0.2).run()
     assert f"{res.max_error:.6e}" == "1.465498e-07"  # table1.csv's digits, as before
 
 

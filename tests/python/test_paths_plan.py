@@ -7,7 +7,7 @@ from scipy.spatial.transform import Rotation
 
 import taylorik as tk
 from taylorik import paths
-from taylorik.experiments import PANDA_Q0
+from taylorik.paper.experiments import PANDA_Q0
 
 
 @pytest.fixture(scope="module")

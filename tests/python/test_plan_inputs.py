@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import taylorik as tk
-from taylorik import experiments
+from taylorik.paper import experiments
 
 
 def test_duration_not_a_whole_number_of_sigma_is_covered():

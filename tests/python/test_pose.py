@@ -14,7 +14,7 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 import taylorik as tk
-from taylorik.experiments import PANDA_Q0
+from taylorik.paper.experiments import PANDA_Q0
 
 PATH = tk.paths.astroid(a=0.1)
 SIGMAS = (0.02, 0.01, 0.005)

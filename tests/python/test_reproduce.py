@@ -1,3 +1,4 @@
+import ast
 import csv
 import subprocess
 import sys
@@ -8,7 +9,7 @@ import numpy as np
 import pytest
 
 import taylorik as tk
-from taylorik import experiments, studies
+from taylorik.paper import experiments, studies
 
 PNG = b"\x89PNG\r\n\x1a\n"
 
@@ -137,6 +138,16 @@ def test_plan_command_reports_bad_input_without_a_traceback(tmp_path):
     )
     assert proc.returncode == 2
     assert "h = 0.9" in proc.stderr and "Traceback" not in proc.stderr
+
+
+def test_import_taylorik_leaves_the_paper_subpackage_unloaded():
+    # a fresh interpreter: this one has imported taylorik.paper for the tests above
+    code = "import sys, taylorik; print(sorted(m for m in sys.modules if m.startswith('taylorik')))"
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    loaded = ast.literal_eval(proc.stdout)
+    assert "taylorik.planner" in loaded  # the library is there
+    assert [m for m in loaded if m == "taylorik.paper" or m.startswith("taylorik.paper.")] == []
 
 
 def test_experiments_are_ready_arguments():

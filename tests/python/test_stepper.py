@@ -12,7 +12,8 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 import taylorik as tk
-from taylorik.experiments import PANDA_Q0
+from taylorik.paper import experiments
+from taylorik.paper.experiments import PANDA_Q0
 
 OMEGA = np.array([0.0, 0.0, 0.05])  # rad/s about the base z axis, for the rotating samples
 
@@ -80,13 +81,13 @@ def make_run(case, startup, panda_robot=None):
     if key in _cache:
         return _cache[key]
     if case == "puma560-xyz":
-        setup = tk.experiments.puma560(sigma=0.01, h=0.2)
+        setup = experiments.puma560(sigma=0.01, h=0.2)
         task = tk.PositionTask("xyz")
         run = Run(
             setup.robot, setup.q0, setup.sigma, setup.h, task, startup, setup.run(task=task, startup=startup)
         )
     elif case == "planar5-xy":
-        setup = tk.experiments.five_link()  # sigma 0.01 s, h 0.15, tricuspid a = 0.5 m
+        setup = experiments.five_link()  # sigma 0.01 s, h 0.15, tricuspid a = 0.5 m
         task = tk.PositionTask("xy")
         run = Run(
             setup.robot, setup.q0, setup.sigma, setup.h, task, startup, setup.run(task=task, startup=startup)

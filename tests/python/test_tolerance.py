@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 import taylorik as tk
-from taylorik import experiments, formulas
+from taylorik import formulas
+from taylorik.paper import experiments
 from taylorik.tolerance import ToleranceError, grid_costs
 
 SETUPS = {

@@ -6,9 +6,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import InvalidInputError
-from .planner import formula, plan
-from .tolerance import rounding_floor
+from ..errors import InvalidInputError
+from ..planner import formula, plan
+from ..tolerance import rounding_floor
 
 __all__ = [
     "Convergence",
@@ -127,9 +127,9 @@ FAMILY_SIGMAS = tuple(0.04 / 2**i for i in range(7))
 
 def family_convergence(setup, sigmas=FAMILY_SIGMAS, names=None, progress=None) -> list[Convergence]:
     """A convergence study of every built-in formula (``names``: some of them) on
-    ``setup`` (taylorik.experiments.Setup), each at its recommended h
+    ``setup`` (taylorik.paper.experiments.Setup), each at its recommended h
     (taylorik.formulas.optimal_h) and plan()'s default start-up."""
-    from . import formulas
+    from .. import formulas
 
     out = []
     for name in names or formulas.names():

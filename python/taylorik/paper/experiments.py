@@ -12,10 +12,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import paths
-from .planner import plan
-from .result import Result
-from .robot import Robot, load_robot
+from .. import paths
+from ..planner import plan
+from ..result import Result
+from ..robot import Robot, load_robot
 
 __all__ = [
     "Setup",

@@ -8,10 +8,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import experiments, objectives, paths
-from .planner import plan
-from .result import Result
-from .robot import Robot, load_robot
+from .. import objectives, paths
+from . import experiments
+from ..planner import plan
+from ..result import Result
+from ..robot import Robot, load_robot
 
 __all__ = ["drift_runs", "tightened_panda", "joint_limit_runs", "obstacle_runs"]
 

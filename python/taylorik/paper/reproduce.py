@@ -11,10 +11,10 @@ from pathlib import Path
 
 import numpy as np
 
-from . import __version__, experiments, html, plots, studies
-from . import paths
-from .planner import PoseTask
-from .robot import load_robot
+from .. import __version__, html, paths, plots
+from ..planner import PoseTask
+from ..robot import load_robot
+from . import experiments, studies
 
 __all__ = ["reproduce", "FULL_SIGMAS", "QUICK_SIGMAS"]
 
