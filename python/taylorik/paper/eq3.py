@@ -14,7 +14,7 @@ from ..planner import plan
 from ..result import Result
 from ..robot import Robot, load_robot
 
-__all__ = ["drift_runs", "tightened_panda", "joint_limit_runs", "obstacle_runs"]
+__all__ = ["drift_runs", "tightened_panda", "joint_limit_runs", "obstacle_runs", "plot"]
 
 
 def drift_runs() -> dict[str, tuple[Result, Result]]:
@@ -106,3 +106,49 @@ def obstacle_runs(sigma: float = 0.01, margin: float = 0.02, gain: float = 0.05)
         obstacle.clearances(panda, free.q),
         obstacle.clearances(panda, avoided.q),
     )
+
+
+def plot(drift, limits, obstacle):
+    """The Eq. 3 runs: joint drift ‖q_k − q_0‖ with and without
+    RepetitiveMotion, the limited joint against its limit, and the clearance
+    to the sphere with and without Obstacles."""
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(13, 4), layout="constrained")
+    a, b, c = fig.subplots(1, 3)
+    for (key, (free, rep)), color in zip(drift.items(), ("tab:blue", "tab:orange", "tab:green")):
+        a.semilogy(
+            free.t,
+            np.linalg.norm(free.q - free.q[0], axis=1) + 1e-16,
+            color=color,
+            lw=1,
+            label=f"{key}, u = 0",
+        )
+        a.semilogy(
+            rep.t,
+            np.linalg.norm(rep.q - rep.q[0], axis=1) + 1e-16,
+            color=color,
+            lw=1,
+            ls="--",
+            label=f"{key}, RepetitiveMotion",
+        )
+    a.set_xlabel("t (s)")
+    a.set_ylabel(r"$\|q_k - q_0\|$ (rad)")
+    a.set_title("joint drift")
+    a.legend(fontsize="x-small")
+    j = limits.joint
+    b.plot(limits.free.t, limits.free.q[:, j], lw=1, label="u = 0")
+    b.plot(limits.limited.t, limits.limited.q[:, j], lw=1, label="JointLimits()")
+    b.axhline(limits.robot.lower[j], color="k", ls=":", lw=1, label="limit")
+    b.set_xlabel("t (s)")
+    b.set_ylabel(f"{limits.robot.joint_names[j]} (rad)")
+    b.set_title("a tightened joint limit")
+    b.legend(fontsize="x-small")
+    c.plot(obstacle.free.t, obstacle.free_clearance, lw=1, label="u = 0")
+    c.plot(obstacle.avoided.t, obstacle.avoided_clearance, lw=1, label="Obstacles()")
+    c.axhline(0.0, color="k", ls=":", lw=1, label="contact")
+    c.set_xlabel("t (s)")
+    c.set_ylabel("clearance to the sphere (m)")
+    c.set_title("an obstacle in the elbow's path")
+    c.legend(fontsize="x-small")
+    return fig

@@ -129,7 +129,7 @@ def reproduce(out: str | Path = "results", quick: bool = False, progress=print) 
             )
         pair = [conv[(arm, "euler")], conv[(arm, "taylor")]]
         _save(
-            plots.convergence(pair, f"Convergence, {make().name}, h = {make().h:g}"),
+            studies.plot_convergence(pair, f"Convergence, {make().name}, h = {make().h:g}"),
             out / f"convergence_{arm}.png",
         )
     with open(out / "convergence.csv", "w", newline="") as fh:
@@ -145,7 +145,9 @@ def reproduce(out: str | Path = "results", quick: bool = False, progress=print) 
         grid = studies.FAMILY_SIGMAS[:5] if quick else studies.FAMILY_SIGMAS
         family[arm] = studies.family_convergence(make(), grid, progress=say)
     _save(
-        plots.convergence(family["puma560"], "Formula family, PUMA560, Table-1 astroid, recommended h"),
+        studies.plot_convergence(
+            family["puma560"], "Formula family, PUMA560, Table-1 astroid, recommended h"
+        ),
         out / "formulas_puma560.png",
     )
     with open(out / "formulas.csv", "w", newline="") as fh:
@@ -169,7 +171,9 @@ def reproduce(out: str | Path = "results", quick: bool = False, progress=print) 
             f"{c.orientation_slope:.3f}"
         )
     _save(
-        plots.pose_convergence(list(pose.values()), "Pose tasks, Panda, astroid a = 0.1 m, Taylor, h = 0.3"),
+        studies.plot_pose_convergence(
+            list(pose.values()), "Pose tasks, Panda, astroid a = 0.1 m, Taylor, h = 0.3"
+        ),
         out / "pose_panda.png",
     )
 
@@ -179,7 +183,7 @@ def reproduce(out: str | Path = "results", quick: bool = False, progress=print) 
     drift = eq3.drift_runs()
     limits = eq3.joint_limit_runs()
     obstacle = eq3.obstacle_runs()
-    _save(plots.eq3(drift, limits, obstacle), out / "eq3.png")
+    _save(eq3.plot(drift, limits, obstacle), out / "eq3.png")
     obstacle.avoided.to_html(
         out / "eq3_obstacle.html",
         obstacle.robot,

@@ -19,6 +19,8 @@ __all__ = [
     "POSE_SIGMAS",
     "FAMILY_SIGMAS",
     "family_convergence",
+    "plot_convergence",
+    "plot_pose_convergence",
 ]
 
 #: σ grid (s): halvings from 0.02 s, small enough to be in the asymptotic range
@@ -174,3 +176,92 @@ def pose_convergence(
     pos, rot = np.array(pos), np.array(rot)
     slope = lambda e: float(np.polyfit(np.log10(sigmas), np.log10(e), 1)[0])  # noqa: E731
     return PoseConvergence(label or task.name, sigmas, pos, rot, slope(pos), slope(rot))
+
+
+def plot_convergence(studies, title: str = ""):
+    """Maximum error against σ on log-log axes, with σ² and σ⁴ reference lines.
+    ``studies``: one :class:`taylorik.paper.studies.Convergence` or a list of them."""
+    from matplotlib.figure import Figure
+
+    studies = [studies] if hasattr(studies, "sigmas") else list(studies)
+    fig = Figure(figsize=(6.5, 5), layout="constrained")
+    ax = fig.add_subplot()
+    markers = "osD^v<>"
+    for i, st in enumerate(studies):
+        (line,) = ax.loglog(
+            st.sigmas,
+            st.max_errors,
+            marker=markers[i % 7],
+            lw=1.2,
+            label=f"{st.label} (slope {st.slope:.2f})",
+        )
+        if (~st.used).any():
+            ax.loglog(
+                st.sigmas[~st.used],
+                st.max_errors[~st.used],
+                marker=markers[i % 7],
+                ls="none",
+                mfc="white",
+                color=line.get_color(),
+            )
+    s = np.array([min(st.sigmas.min() for st in studies), max(st.sigmas.max() for st in studies)])
+    styles = (":", "--", "-.", (0, (1, 3)), (0, (5, 3, 1, 3)), (0, (3, 1)))
+    for order, ls in zip(sorted({2, 4} | {st.order for st in studies}), styles):
+        # through a point 4x above the largest-σ point of a study of that order
+        match = [st for st in studies if st.order == order] or studies
+        anchor = 4 * max(st.max_errors[np.argmax(st.sigmas)] for st in match)
+        ax.loglog(
+            s, anchor * (s / s[-1]) ** order, color="grey", ls=ls, lw=1, label=rf"$\propto\sigma^{order}$"
+        )
+    if any((~st.used).any() for st in studies):
+        ax.plot(
+            [],
+            [],
+            marker="o",
+            ls="none",
+            mfc="white",
+            color="grey",
+            label="open: left out of the fit (rounding floor)",
+        )
+    ax.set_xlabel(r"$\sigma$ (s)")
+    ax.set_ylabel("maximum error (m)")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(loc="best", fontsize="small")
+    if title:
+        ax.set_title(title)
+    return fig
+
+
+def plot_pose_convergence(studies, title: str = ""):
+    """Position (m) and orientation (rad) maximum errors of pose tasks against
+    σ, log-log, with a σ⁴ reference line. ``studies``: PoseConvergence objects."""
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(6.5, 5), layout="constrained")
+    ax = fig.add_subplot()
+    for st, marker in zip(studies, "osD^"):
+        ax.loglog(
+            st.sigmas,
+            st.position_errors,
+            marker=marker,
+            lw=1.2,
+            label=f"{st.label}: position, m (slope {st.position_slope:.2f})",
+        )
+        ax.loglog(
+            st.sigmas,
+            st.orientation_errors,
+            marker=marker,
+            lw=1.2,
+            ls="-.",
+            label=f"{st.label}: orientation, rad (slope {st.orientation_slope:.2f})",
+        )
+    s = np.array([min(st.sigmas.min() for st in studies), max(st.sigmas.max() for st in studies)])
+    anchor = 4 * max(st.position_errors.max() for st in studies)
+    ax.loglog(s, anchor * (s / s[-1]) ** 4, color="grey", ls="--", lw=1, label=r"$\propto\sigma^4$")
+    ax.set_xlabel(r"$\sigma$ (s)")
+    ax.set_ylabel("maximum error (m or rad)")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(loc="lower right", fontsize="small")
+    if title:
+        ax.set_title(title)
+    return fig
