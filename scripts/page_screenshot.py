@@ -34,7 +34,8 @@ def main(out: str = "docs/images/run-page.png") -> None:
             page.mouse.click(rail["x"] + 0.45 * rail["width"], rail["y"] + rail["height"] / 2)
             page.wait_for_function(
                 "document.body.dataset.frame !== '0' && "
-                "DATA.frame_times[Number(document.body.dataset.frame)] === Number(document.body.dataset.cursor)"
+                "DATA.frame_times[Number(document.body.dataset.frame)] === "
+                "Number(document.body.dataset.cursor)"
             )
             page.evaluate("window.scrollTo(0, 0)")
             page.screenshot(path=out)
