@@ -37,7 +37,20 @@ DH_ALPHA = np.array([np.pi / 2, 0, -np.pi / 2, np.pi / 2, -np.pi / 2, 0])
 
 
 def numpy_puma560_kinematics(q):
-    """Tip position and 3×6 position Jacobian of the PUMA560 in numpy."""
+    """Tip position and 3×6 position Jacobian of the PUMA560 in numpy.
+
+    Parameters
+    ----------
+    q : numpy.ndarray, shape (6,)
+        Joint angles (rad).
+
+    Returns
+    -------
+    p : numpy.ndarray, shape (3,)
+        Tip position (m).
+    J : numpy.ndarray, shape (3, 6)
+        Position Jacobian (m/rad).
+    """
     R, o = np.eye(3), np.zeros(3)
     z, origins = [], []
     for i in range(6):
@@ -53,7 +66,28 @@ def numpy_puma560_kinematics(q):
 
 
 def numpy_taylor_plan(desired, velocity, q0, sigma, h):
-    """Eqs. 9 and 8 stepped in plain numpy (the usual way to prototype it)."""
+    """Eqs. 9 and 8 stepped in plain numpy (the usual way to prototype it).
+
+    Parameters
+    ----------
+    desired : numpy.ndarray, shape (N+1, 3)
+        Desired positions p_k (m), anchored.
+    velocity : numpy.ndarray, shape (N+1, 3)
+        Desired velocities ṗ_k (m/s).
+    q0 : numpy.ndarray, shape (6,)
+        Initial joint angles (rad).
+    sigma : float
+        Sampling time σ (s).
+    h : float
+        Step length h.
+
+    Returns
+    -------
+    q : numpy.ndarray, shape (N+1, 6)
+        Joint angles (rad).
+    err : numpy.ndarray, shape (N+1, 3)
+        Tracking errors e_k (m).
+    """
     c = np.array([5 / 24, 1 / 2, 1 / 4, 1 / 6, -1 / 8])
     q = np.empty((len(desired), 6))
     err = np.empty((len(desired), 3))
@@ -83,21 +117,54 @@ def _best(fn, repeats: int) -> tuple[float, object]:
 
 @dataclass
 class SpeedRow:
+    """One implementation's time on the speed task.
+
+    Attributes
+    ----------
+    name : str
+        The implementation.
+    steps : int
+        Steps of the run.
+    seconds : float
+        Best wall time of a run (s).
+    """
+
     name: str
     steps: int
     seconds: float
 
     @property
     def ns_per_step(self) -> float:
+        """Nanoseconds per step."""
         return 1e9 * self.seconds / self.steps
 
     @property
     def steps_per_second(self) -> float:
+        """Steps per second."""
         return self.steps / self.seconds
 
 
 def speed(sigma: float = 1e-4, numpy_sigma: float = 0.01, repeats: int = 5, progress=print) -> dict:
-    """Time the four implementations on the PUMA560 task; best of ``repeats``, interleaved."""
+    """Time the implementations on the PUMA560 task; best of ``repeats``, interleaved.
+
+    Parameters
+    ----------
+    sigma : float
+        Sampling time σ (s) of the C++ runs.
+    numpy_sigma : float
+        Sampling time σ (s) of the (slow) numpy run.
+    repeats : int
+        Rounds of timing.
+    progress : callable
+        Called with a line of text per stage (``print`` by default).
+
+    Returns
+    -------
+    dict
+        ``rows`` (SpeedRow), ``plan_seconds`` and ``loop_seconds`` (s), ``agreement``
+        (largest joint differences between implementations, rad) and ``python_step``
+        (see :func:`python_step`).
+    """
     setup = experiments.puma560(sigma=sigma, h=0.2)
     ref = setup.run()
     P, V, q0 = ref.desired, ref.velocity, setup.q0
@@ -169,8 +236,26 @@ def speed(sigma: float = 1e-4, numpy_sigma: float = 0.01, repeats: int = 5, prog
 
 
 def python_step(setup, P, V, repeats: int = 5, steps: int = 20_000) -> dict:
-    """Microseconds per ``Stepper.step`` call from Python on the PUMA560 task
-    (numpy rows as inputs, ``out=`` reusing one array, and a fresh array per call)."""
+    """Microseconds per ``Stepper.step`` call from Python on the PUMA560 task.
+
+    Numpy rows as inputs, ``out=`` reusing one array, and a fresh array per call.
+
+    Parameters
+    ----------
+    setup : taylorik.paper.experiments.Setup
+        The task.
+    P, V : numpy.ndarray, shape (N+1, 3)
+        Desired positions (m) and velocities (m/s).
+    repeats : int
+        Rounds of timing.
+    steps : int
+        Steps timed per round.
+
+    Returns
+    -------
+    dict
+        µs per call for "out=" and "new array".
+    """
     n = min(steps, len(P) - 1)
     rows_p, rows_v = list(P[:n]), list(V[:n])  # row views made before timing
     out = np.empty(6)
@@ -191,7 +276,20 @@ def python_step(setup, P, V, repeats: int = 5, steps: int = 20_000) -> dict:
 
 
 def sweep_scaling(repeats: int = 3, cases: int = 16) -> dict:
-    """Wall time of a sweep of PUMA560 Table 1-like runs on 1 and 2 worker threads."""
+    """Wall time of a sweep of PUMA560 Table 1-like runs on 1 and 2 worker threads.
+
+    Parameters
+    ----------
+    repeats : int
+        Rounds of timing.
+    cases : int
+        Runs in the sweep.
+
+    Returns
+    -------
+    dict
+        ``cases``, ``steps``, ``seconds`` {workers: s} and ``speedup``.
+    """
     from .sweeps import Case, sweep
 
     base = experiments.puma560(sigma=0.001, h=0.2)
@@ -221,7 +319,21 @@ def _continuous_rhs(robot, path, q0, mu):
 
 
 def accuracy(progress=print, quick: bool = False) -> list[dict]:
-    """Maximum error and CPU time of each method on the PUMA560 task, sampled every 1 ms."""
+    """Maximum error and CPU time of each method on the PUMA560 task, sampled every 1 ms.
+
+    Parameters
+    ----------
+    progress : callable
+        Called with a line of text per stage (``print`` by default).
+    quick : bool
+        Fewer σ and tolerances.
+
+    Returns
+    -------
+    list of dict
+        Per method and setting: ``method``, ``setting``, ``max_error`` (m), ``cpu`` (s)
+        and ``evaluations`` (kinematics evaluations) or ``failures``.
+    """
     from scipy.integrate import solve_ivp
 
     base = experiments.puma560(h=0.2)
@@ -305,8 +417,23 @@ def accuracy(progress=print, quick: bool = False) -> list[dict]:
 
 
 def tolerance_against_grid(progress=print, quick: bool = False) -> list[dict]:
-    """The tolerance mode's chosen run against the cheapest point of a grid search
-    (tolerance.grid_costs), in kinematics evaluations."""
+    """The tolerance mode's chosen run against the cheapest point of a grid search.
+
+    The grid is tolerance.grid_costs; costs in kinematics evaluations.
+
+    Parameters
+    ----------
+    progress : callable
+        Called with a line of text per stage (``print`` by default).
+    quick : bool
+        One arm and fewer tolerances.
+
+    Returns
+    -------
+    list of dict
+        Per arm and tol (m): the chosen ``scheme``, ``sigma`` (s), ``max_error`` (m),
+        ``cost``, ``runs``, ``total`` and the ``grid``'s best point.
+    """
     from .tolerance import grid_costs
 
     arms = (
@@ -351,6 +478,22 @@ def tolerance_against_grid(progress=print, quick: bool = False) -> list[dict]:
 
 
 def main(out: str | Path = "bench", quick: bool = False, progress=print) -> dict:
+    """Run every benchmark, print the tables and write ``accuracy_vs_cost.png`` into ``out``.
+
+    Parameters
+    ----------
+    out : str or pathlib.Path
+        The output folder.
+    quick : bool
+        Shorter runs (for tests).
+    progress : callable
+        Called with a line of text per stage (``print`` by default).
+
+    Returns
+    -------
+    dict
+        The numbers: ``speed``, ``sweep``, ``overhead``, ``accuracy``, ``tolerance``.
+    """
     if _bench is None:
         raise TaylorIKError(
             "taylorik bench needs the yardsticks module taylorik._bench: build with "

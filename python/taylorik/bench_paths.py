@@ -27,8 +27,24 @@ __all__ = ["plan_overhead", "main"]
 
 
 def plan_overhead(sigma: float = 0.001, repeats: int = 30, progress=print) -> dict:
-    """Seconds (best of ``repeats``) per run of each stage, for the astroid and a waypoint
-    path through it, and plan()'s time as a multiple of the core loop's."""
+    """Seconds per run of each stage, for the astroid and a waypoint path through it.
+
+    Parameters
+    ----------
+    sigma : float
+        Sampling time σ (s).
+    repeats : int
+        Rounds of timing (the best is kept).
+    progress : callable
+        Called with a line of text per stage (``print`` by default).
+
+    Returns
+    -------
+    dict
+        Per path, the best time (s) of "core", "plan_samples", "plan" and "sampling",
+        and plan()'s time as a multiple of the core loop's ("ratio", "samples_ratio");
+        "steps", the steps of a run.
+    """
     robot = load_robot("puma560")
     q0 = np.zeros(6)
     astroid = paths.astroid(0.15)
@@ -67,6 +83,7 @@ def plan_overhead(sigma: float = 0.001, repeats: int = 30, progress=print) -> di
 
 
 def main() -> None:
+    """Print :func:`plan_overhead`'s table (ms) as Markdown."""
     r = plan_overhead(progress=lambda _: None)
     print(f"PUMA560 Table-1 task, sigma = 1 ms, {r['steps']} steps, best of 30 (ms):")
     print("| path | core loop | plan_samples | plan() | plan()/core | sampling |")

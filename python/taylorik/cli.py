@@ -44,6 +44,12 @@ def _floats(text: str) -> list[float]:
 
 
 def build_parser() -> argparse.ArgumentParser:
+    """The command line of ``taylorik``: the reproduce, plan, formulas and bench commands.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+    """
     p = argparse.ArgumentParser(
         prog="taylorik",
         description="High-precision motion planning for redundant robot arms: the pseudo-inverse "
@@ -246,8 +252,11 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _numbers_after_options(argv: list[str]) -> list[str]:
-    """``--q0 -0.1,0.2`` as ``--q0=-0.1,0.2``: argparse takes a value starting with "-" for an
-    option unless it is a single negative number."""
+    """``--q0 -0.1,0.2`` as ``--q0=-0.1,0.2``.
+
+    Argparse takes a value starting with "-" for an option unless it is a single
+    negative number.
+    """
     out, i = [], 0
     while i < len(argv):
         a = argv[i]
@@ -266,11 +275,25 @@ def _numbers_after_options(argv: list[str]) -> list[str]:
 
 
 def default_q0(robot: Robot) -> np.ndarray:
-    """A start pose for an arm without one: zeros, moved 10% of the range inside the joint
-    limits where 0 is not; if the position Jacobian is near-singular there (smallest singular
-    value below a tenth of the reach bound, m/rad) or the tip is farther than 60% of the reach
-    from the base, the best-conditioned of 256 poses drawn with a fixed seed 10% inside the
-    limits (within ±π for unlimited joints) among those with the tip within 60% of the reach."""
+    """A start pose for an arm without one.
+
+    Zeros, moved 10% of the range inside the joint limits where 0 is not; if the
+    position Jacobian is near-singular there (smallest singular value below a
+    tenth of the reach bound, m/rad) or the tip is farther than 60% of the reach
+    from the base, the best-conditioned of 256 poses drawn with a fixed seed 10%
+    inside the limits (within ±π for unlimited joints) among those with the tip
+    within 60% of the reach.
+
+    Parameters
+    ----------
+    robot : Robot
+        The arm.
+
+    Returns
+    -------
+    numpy.ndarray, shape (dof,)
+        Joints (rad or m).
+    """
     lo, hi = robot.lower, robot.upper
     with np.errstate(invalid="ignore"):
         span = np.where(np.isfinite(hi - lo), hi - lo, 0.0)
@@ -373,6 +396,18 @@ def _prepare_out(folder: Path) -> bool:
 
 
 def cmd_plan(args) -> int:
+    """``taylorik plan``: plan one run and write its files into the output folder.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line (:func:`build_parser`).
+
+    Returns
+    -------
+    int
+        The exit status, 0.
+    """
     if args.animate:
         try:
             import PIL  # noqa: F401
@@ -454,6 +489,18 @@ def cmd_plan(args) -> int:
 
 
 def cmd_formulas(args) -> int:
+    """``taylorik formulas``: print the table of built-in formulas, or design one.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line (:func:`build_parser`).
+
+    Returns
+    -------
+    int
+        The exit status, 0.
+    """
     from . import formulas
 
     if args.design is None:
@@ -468,6 +515,19 @@ def cmd_formulas(args) -> int:
 
 
 def main(argv=None) -> int:
+    """Run the ``taylorik`` command.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The arguments; default ``sys.argv[1:]``.
+
+    Returns
+    -------
+    int
+        The exit status: 0, 2 for a TaylorIKError (bad input, a failed run), 1 for
+        an output that cannot be written.
+    """
     argv = sys.argv[1:] if argv is None else list(argv)
     args = build_parser().parse_args(_numbers_after_options(argv))
     try:

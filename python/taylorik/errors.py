@@ -1,5 +1,8 @@
-"""Exceptions of taylorik. Every error raised on purpose is a TaylorIKError;
-those caused by a bad input are ValueErrors too."""
+"""Exceptions of taylorik.
+
+Every error raised on purpose is a TaylorIKError; those caused by a bad input
+are ValueErrors too.
+"""
 
 __all__ = [
     "TaylorIKError",
@@ -31,16 +34,44 @@ class URDFNotFoundError(URDFError, FileNotFoundError):
 class SingularityError(TaylorIKError):
     """The task Jacobian became singular in an undamped run.
 
-    Attributes: ``step`` (k), ``time`` (kσ, s), ``q`` (q_k), ``value`` (its
-    smallest singular value)."""
+    Attributes
+    ----------
+    step : int
+        The step k at which it happened.
+    time : float
+        Its time kσ (s).
+    q : numpy.ndarray
+        The joints q_k (rad or m).
+    value : float
+        The task Jacobian's smallest singular value there (m/rad on position rows);
+        not set by a Stepper.
+    partial : taylorik.Result
+        From plan(): the run's rows 0 … step.
+    """
 
 
 class DivergenceError(TaylorIKError):
-    """The recurrence blew up. ``step`` is the first bad step and ``partial``
-    the :class:`taylorik.Result` of rows 0 … step."""
+    """The recurrence blew up.
+
+    Attributes
+    ----------
+    step : int
+        The first bad step.
+    partial : taylorik.Result
+        From plan(): the run's rows 0 … step.
+    """
 
 
 class JointLimitError(TaylorIKError):
-    """A joint limit and the task could not both hold (``JointLimits()`` with
-    ``infeasible="stop"``): the message names the joint and the time; ``step``
-    is the step and ``partial`` the :class:`taylorik.Result` of rows 0 … step."""
+    """A joint limit and the task could not both hold.
+
+    Raised by ``JointLimits()`` with ``infeasible="stop"``; the message names the
+    joint and the time.
+
+    Attributes
+    ----------
+    step : int
+        The step at which it happened.
+    partial : taylorik.Result
+        From plan(): the run's rows 0 … step.
+    """

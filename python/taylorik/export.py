@@ -24,13 +24,27 @@ NANOSECONDS = 1_000_000_000
 
 
 def _duration(t: float) -> dict:
-    """builtin_interfaces/Duration of t seconds (t ≥ 0), rounded to the nanosecond."""
+    """The builtin_interfaces/Duration of t seconds (t ≥ 0), rounded to the nanosecond."""
     sec, nanosec = divmod(int(round(t * NANOSECONDS)), NANOSECONDS)
     return {"sec": int(sec), "nanosec": int(nanosec)}
 
 
 def joint_trajectory(result: Result, *, stride: int = 1, accelerations: bool = False) -> dict:
-    """See :meth:`taylorik.Result.to_joint_trajectory`."""
+    """A result as a ROS 2 JointTrajectory dict: see :meth:`taylorik.Result.to_joint_trajectory`.
+
+    Parameters
+    ----------
+    result : Result
+        The run.
+    stride : int
+        Every stride-th sample (the last one always).
+    accelerations : bool
+        Also the accelerations (rad/s² or m/s²).
+
+    Returns
+    -------
+    dict
+    """
     if isinstance(stride, bool) or not isinstance(stride, (int, np.integer)) or stride < 1:
         raise InvalidInputError(f"stride = {stride!r}: must be an integer >= 1 (every stride-th sample)")
     n = len(result.t)
@@ -123,14 +137,34 @@ def _emit(mapping: dict, indent: int, out: list[str]) -> None:
 
 
 def yaml_text(data: dict, comment: str = "") -> str:
-    """``data`` (nested dicts, lists of numbers or of dicts, scalars) as YAML text."""
+    """``data`` as YAML text.
+
+    Parameters
+    ----------
+    data : dict
+        Nested dicts, lists of numbers or of dicts, scalars.
+    comment : str
+        Lines written first, as YAML comments.
+
+    Returns
+    -------
+    str
+    """
     out = [f"# {line}" for line in comment.splitlines()]
     _emit(data, 0, out)
     return "\n".join(out) + "\n"
 
 
 def write_yaml(path: str | os.PathLike, data: dict, comment: str = "") -> None:
-    """Write :func:`yaml_text` to ``path`` atomically (the old file stays if it fails)."""
+    """Write :func:`yaml_text` to ``path`` atomically (the old file stays if it fails).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file to write.
+    data, comment
+        As in :func:`yaml_text`.
+    """
     text = yaml_text(data, comment)
     with atomic_write(path, "w", encoding="utf-8", newline="\n") as fh:
         fh.write(text)

@@ -31,7 +31,17 @@ def names() -> list[str]:
 
 
 def get(name: str) -> _core.Formula:
-    """The built-in formula ``name`` (see :func:`names`)."""
+    """The built-in formula ``name``.
+
+    Parameters
+    ----------
+    name : str
+        One of :func:`names`.
+
+    Returns
+    -------
+    Formula
+    """
     if not isinstance(name, str):
         raise InvalidInputError(f"formula name must be a str, not {name!r}")
     return _core.Formula.by_name(name)
@@ -41,7 +51,8 @@ def _radii(c, b, hs) -> np.ndarray:
     """Largest root modulus of the error polynomial at each step length in ``hs``.
 
     The roots are the eigenvalues of companion matrices, batched (numpy) so
-    that a scan of hundreds of h costs one call."""
+    that a scan of hundreds of h costs one call.
+    """
     c = np.asarray(c, dtype=float)
     hs = np.atleast_1d(np.asarray(hs, dtype=float))
     s = c.size
@@ -72,7 +83,8 @@ def _h_max(c, b) -> float:
     grids (_radii) to the precision a search needs.
 
     The sum of the roots is c_0 − h, so beyond h = c_0 + s one root lies
-    outside the unit circle: the scan stops there."""
+    outside the unit circle: the scan stops there.
+    """
     if b <= 0 or _zero_stability(c) >= 1.0:
         return 0.0
     lo, hi = 0.0, float(c[0]) + len(c)
@@ -89,8 +101,21 @@ def optimal_h(f) -> tuple[float, float]:
     """The h in the convergent interval with the smallest spectral radius, and that radius.
 
     A smaller radius makes the error forget its start faster; the steady-state
-    tracking error, truncation/h, also prefers a large h, and the two agree
-    for the built-in formulas to within a few per cent of h_max."""
+    tracking error, truncation/h, also prefers a large h, and the two agree for
+    the built-in formulas to within a few per cent of h_max.
+
+    Parameters
+    ----------
+    f : Formula
+        A formula (:func:`get`, :func:`design` or taylorik.Formula).
+
+    Returns
+    -------
+    h : float
+        The step length h (dimensionless, as in plan()).
+    radius : float
+        The spectral radius of the error recurrence there.
+    """
     c, b = np.asarray(f.c), f.b
     h_max = f.convergent_h[1]
     if h_max <= 0:
@@ -111,17 +136,44 @@ def optimal_h(f) -> tuple[float, float]:
 
 @dataclass(frozen=True)
 class Row:
-    """One formula's line of the table."""
+    """One formula's line of the table.
+
+    Attributes
+    ----------
+    name : str
+        The formula's name.
+    instants : int
+        Values the formula ties together: q_{k+1} and s past ones.
+    order : int
+        p: tracking error O(σ^p).
+    h_max : float
+        Right end of the convergent interval (0, h_max).
+    h : float
+        Recommended h (smallest spectral radius).
+    radius : float
+        Spectral radius at that h.
+    """
 
     name: str
-    instants: int  #: values the formula ties together: q_{k+1} and s past ones
-    order: int  #: p: tracking error O(σ^p)
-    h_max: float  #: convergent interval (0, h_max)
-    h: float  #: recommended h (smallest spectral radius)
-    radius: float  #: spectral radius at that h
+    instants: int
+    order: int
+    h_max: float
+    h: float
+    radius: float
 
 
 def row(f) -> Row:
+    """The table's line of formula ``f``.
+
+    Parameters
+    ----------
+    f : Formula
+        A formula (:func:`get`, :func:`design` or taylorik.Formula).
+
+    Returns
+    -------
+    Row
+    """
     h, radius = optimal_h(f)
     return Row(f.name, f.steps + 1, f.order, f.convergent_h[1], h, radius)
 
@@ -132,6 +184,17 @@ def table() -> list[Row]:
 
 
 def format_table(rows: list[Row] | None = None) -> str:
+    """The table as text, a line per formula (what ``taylorik formulas`` prints).
+
+    Parameters
+    ----------
+    rows : list of Row, optional
+        Default :func:`table`.
+
+    Returns
+    -------
+    str
+    """
     rows = table() if rows is None else rows
     lines = [f"{'name':<10} {'instants':>8} {'order':>5} {'h interval':>16} {'h':>8} {'radius':>8}"]
     for r in rows:
@@ -155,7 +218,8 @@ def _rref(A, y):
     """Reduced row echelon form of [A | y] in exact rationals (Gauss-Jordan).
 
     Written here (not sympy) because the systems are at most 16 × 17 and
-    fractions.Fraction is all it needs. Returns (pivot columns, rows)."""
+    fractions.Fraction is all it needs. Returns (pivot columns, rows).
+    """
     M = [row[:] + [yi] for row, yi in zip(A, y)]
     pivots, r = [], 0
     cols = len(A[0])
@@ -240,13 +304,35 @@ def design(
     """A zero-stable formula with ``past`` past values and order ``order``.
 
     The Taylor conditions are solved exactly; the past + 1 − order free
-    coefficients are found by Nelder-Mead from ``starts`` random points, first
-    to make the formula zero-stable (every root of ρ(z)/(z − 1) of modulus at
-    most 1 − ZERO_STABILITY_MARGIN), then to maximise the convergent h
-    interval (``objective="h_range"``) or to minimise the spectral radius at
-    the best h (``"radius"``), and rounded to rationals with small
-    denominators (the conditions stay exact). Raises InvalidInputError when no
-    start reaches zero-stability, with the best root modulus found."""
+    coefficients are found by Nelder-Mead from ``starts`` random points, first to
+    make the formula zero-stable (every root of ρ(z)/(z − 1) of modulus at most
+    1 − ZERO_STABILITY_MARGIN), then to optimise ``objective``, and rounded to
+    rationals with small denominators (the conditions stay exact).
+
+    Parameters
+    ----------
+    past : int
+        s, the past values q_k … q_{k−s+1}, 1 to :data:`MAX_PAST`.
+    order : int
+        p, the order of the tracking error O(σ^p), at most past + 1.
+    objective : {"h_range", "radius"}
+        Maximise the convergent h interval, or minimise the spectral radius at the best h.
+    starts : int
+        Random starting points of the search.
+    seed : int
+        Seed of the random starting points.
+    name : str, optional
+        The formula's name; default ``designed_s{past}_p{order}``.
+
+    Returns
+    -------
+    Formula
+
+    Raises
+    ------
+    InvalidInputError
+        When no start reaches zero-stability, with the best root modulus found.
+    """
     from scipy.optimize import minimize
 
     if isinstance(past, bool) or not isinstance(past, (int, np.integer)) or not 1 <= past <= MAX_PAST:

@@ -49,8 +49,21 @@ FAILED = ' class="failure"'
 
 
 def decimate(count: int, limit: int) -> np.ndarray:
-    """Indices of the samples kept of ``count`` (N + 1) samples, at most ``limit`` (≥ 2):
-    0, s, 2s, … with s = ⌈N / (limit − 1)⌉, and N. All of them when count ≤ limit."""
+    """Indices of the samples kept of ``count`` (N + 1) samples.
+
+    0, s, 2s, … with s = ⌈N / (limit − 1)⌉, and N. All of them when count ≤ limit.
+
+    Parameters
+    ----------
+    count : int
+        Samples, N + 1.
+    limit : int
+        At most this many kept (≥ 2).
+
+    Returns
+    -------
+    numpy.ndarray of int
+    """
     if count <= 0:
         return np.zeros(0, dtype=int)
     n = count - 1
@@ -60,9 +73,24 @@ def decimate(count: int, limit: int) -> np.ndarray:
 
 
 def check_target(path) -> Path:
-    """``path`` as a Path if a page can be written there: its folder exists and takes a new
-    file, and ``path`` is not a folder. InvalidInputError naming ``path`` otherwise, before
-    anything is computed."""
+    """``path`` as a Path if a page can be written there.
+
+    Its folder exists and takes a new file, and ``path`` is not a folder.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The page's file.
+
+    Returns
+    -------
+    pathlib.Path
+
+    Raises
+    ------
+    InvalidInputError
+        Naming ``path``, before anything is computed.
+    """
     if not isinstance(path, (str, os.PathLike)):
         raise InvalidInputError(f"path must be a file path (str or os.PathLike), not {type(path).__name__}")
     target = Path(path)
@@ -94,7 +122,13 @@ def write_run_page(
     failure=None,
     shared_script: bool = False,
 ) -> None:
-    """Write ``result``'s page for ``robot`` to ``path`` (see :meth:`taylorik.Result.to_html`)."""
+    """Write ``result``'s page for ``robot`` to ``path``.
+
+    Parameters
+    ----------
+    result, robot, path, title, obstacles, failure, shared_script
+        As for :meth:`taylorik.Result.to_html`.
+    """
     target = check_target(path)
     if robot.dof != result.q.shape[1]:
         raise InvalidInputError(
@@ -145,7 +179,8 @@ def _failure(result, failure) -> tuple[float, str] | None:
 
     ``failure`` is the exception (a DivergenceError: its partial result ends at the
     failing step) or a text; without one, the first row with a non-finite q or q̇
-    (what a failed row holds) marks it."""
+    (what a failed row holds) marks it.
+    """
     if failure is not None:
         text = str(failure).strip().splitlines()[0] if str(failure).strip() else type(failure).__name__
         when = getattr(failure, "time", None)
@@ -640,11 +675,22 @@ def _write_shared_script(folder: Path) -> None:
 def write_index(path, figures, table, paper_table, convergence, *, pages=(), notes: str = "") -> None:
     """The reproduction's index page at ``path`` (Plotly's script shared in its folder).
 
-    ``figures``: (page file, case, scheme, σ s, h, max error m, the paper's: m, a text or None)
-    per run;
-    ``table`` and ``paper_table``: {(σ, h): max error m} of Table 1, taylorik's and the
-    paper's; ``convergence``: {(arm, scheme): taylorik.paper.studies.Convergence}; ``pages``:
-    further (file, description) links."""
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The page's file.
+    figures : sequence of tuple
+        Per run: (page file, case, scheme, σ (s), h, max error (m), the paper's:
+        m, a text or None).
+    table, paper_table : dict
+        {(σ (s), h): max error (m)} of Table 1, taylorik's and the paper's.
+    convergence : dict
+        {(arm, scheme): taylorik.paper.studies.Convergence}.
+    pages : sequence of (str, str)
+        Further (file, description) links.
+    notes : str
+        A line under the title.
+    """
     import plotly.graph_objects as go
 
     target = check_target(path)

@@ -19,7 +19,14 @@ Objective = _core.Objective
 
 class RepetitiveMotion(_core.RepetitiveMotion):
     """u = −κ (q − q_home): a closed path brings the joints back home.
-    ``q_home`` (rad or m) defaults to the run's q0; ``gain`` κ ≥ 0 (1/s)."""
+
+    Parameters
+    ----------
+    q_home : array_like, shape (dof,), optional
+        Home joints (rad or m); default the run's q0.
+    gain : float
+        κ ≥ 0 (1/s).
+    """
 
     def __init__(self, q_home=None, gain: float = 5.0):
         home = None if q_home is None else np.asarray(q_home, dtype=np.float64)
@@ -30,13 +37,25 @@ class RepetitiveMotion(_core.RepetitiveMotion):
 
 
 class JointLimits(_core.JointLimits):
-    """Keep every joint inside its URDF limits: a smooth push back within
-    ``margin`` (rad or m) of a limit, of strength ``gain`` (1/s), and with
-    ``hard=True`` (default) saturation in the null space (SNS), so that a limit
-    is never crossed while the task can be held. When it cannot,
-    ``infeasible="stop"`` ends the run with JointLimitError naming the joint
-    and the time; ``"relax"`` keeps the limits and gives up task accuracy for
-    those steps. Joints without limits (continuous) are ignored."""
+    """Keep every joint inside its URDF limits.
+
+    A smooth push back within ``margin`` of a limit and, with ``hard=True``,
+    saturation in the null space (SNS), so that a limit is never crossed while the
+    task can be held. Joints without limits (continuous) are ignored.
+
+    Parameters
+    ----------
+    margin : float
+        Distance from a limit at which the push starts (rad or m).
+    gain : float
+        Strength of the push (1/s).
+    hard : bool
+        Saturate in the null space (SNS) so that no limit is crossed.
+    infeasible : {"stop", "relax"}
+        When a limit and the task cannot both hold: "stop" ends the run with
+        JointLimitError naming the joint and the time; "relax" keeps the limits
+        and gives up task accuracy for those steps.
+    """
 
     def __init__(self, margin: float = 0.2, gain: float = 20.0, hard: bool = True, infeasible: str = "stop"):
         if infeasible not in ("stop", "relax"):
@@ -45,13 +64,27 @@ class JointLimits(_core.JointLimits):
 
 
 class Obstacles(_core.Obstacles):
-    """Keep the arm at least ``margin`` (m) away from spheres ``[(center (3,) m,
-    radius m), …]``. The links are the segments between consecutive joint
-    origins, base to tip, of radius ``link_radius``. Within ``influence`` (m)
-    beyond the margin a repulsion acts at each segment's closest point
-    through its Jacobian, rising smoothly from 0 and growing without bound
-    (a barrier, scaled by ``gain``, m/s) as the clearance nears the margin.
-    ``res.min_clearance`` reports the smallest clearance met."""
+    """Keep the arm at least ``margin`` away from spheres.
+
+    The links are the segments between consecutive joint origins, base to tip.
+    Within ``influence`` beyond the margin a repulsion acts at each segment's
+    closest point through its Jacobian, rising smoothly from 0 and growing without
+    bound (a barrier) as the clearance nears the margin. ``res.min_clearance``
+    reports the smallest clearance met.
+
+    Parameters
+    ----------
+    spheres : sequence of (center, radius)
+        Each a centre, shape (3,), in the base frame (m) and a radius (m).
+    margin : float
+        Smallest clearance to keep (m).
+    gain : float
+        Scale of the repulsion (m/s).
+    link_radius : float
+        Radius of the link segments (m).
+    influence : float
+        Distance beyond the margin within which the repulsion acts (m).
+    """
 
     def __init__(
         self,
@@ -76,20 +109,38 @@ class Obstacles(_core.Obstacles):
 
 
 class Manipulability(_core.Manipulability):
-    """Ascend the manipulability √det(J Jᵀ) of the tip's position rows (and
-    angular rows with ``orientation=True``), by central differences: 2·dof
-    kinematics evaluations per step. ``gain`` ≥ 0 (1/s per unit)."""
+    """Ascend the manipulability √det(J Jᵀ).
+
+    Of the tip's position rows (and angular rows with ``orientation=True``), by
+    central differences: 2·dof kinematics evaluations per step.
+
+    Parameters
+    ----------
+    gain : float
+        ≥ 0 (1/s per unit of manipulability).
+    orientation : bool
+        Include the angular rows of J.
+    """
 
     def __init__(self, gain: float = 1.0, orientation: bool = False):
         super().__init__(float(gain), bool(orientation))
 
 
 class Custom:
-    """An objective from Python, ``fn(q, t) -> u`` (q rad or m, t s, u (dof,)
-    rad/s or m/s), for prototyping. It holds the GIL at every step (the loop
-    calls back into Python: a few µs a step, see ``taylorik bench``). A
-    wrong shape or a non-finite u stops the run with DivergenceError naming
-    the objective (the partial result is kept)."""
+    """An objective from Python, ``fn(q, t) -> u``, for prototyping.
+
+    It holds the GIL at every step (the loop calls back into Python: a few µs a
+    step, see ``taylorik bench``). A wrong shape or a non-finite u stops the run
+    with DivergenceError naming the objective (the partial result is kept).
+
+    Parameters
+    ----------
+    fn : callable
+        ``fn(q, t)`` with q (dof,) joints (rad or m) and t the time (s); returns u,
+        shape (dof,), in rad/s or m/s.
+    name : str, optional
+        Name in messages and ``res.objectives``; default ``Custom(<fn's name>)``.
+    """
 
     def __init__(self, fn, name: str | None = None):
         if not callable(fn):

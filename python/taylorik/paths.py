@@ -66,7 +66,19 @@ _ROTATION_TOL = 1e-9
 
 
 class Sample(NamedTuple):
-    """One evaluation of a path at K times: arrays the caller owns (fresh, writable)."""
+    """One evaluation of a path at K times: arrays the caller owns (fresh, writable).
+
+    Attributes
+    ----------
+    position : numpy.ndarray, shape (K, 3)
+        Positions (m).
+    velocity : numpy.ndarray, shape (K, 3)
+        Velocities (m/s).
+    orientation : numpy.ndarray, shape (K, 3, 3), or None
+        Tool rotations; None when the path has no orientation.
+    angular_velocity : numpy.ndarray, shape (K, 3), or None
+        Angular velocities (rad/s) in the base frame, or None.
+    """
 
     position: np.ndarray  # (K, 3) m
     velocity: np.ndarray  # (K, 3) m/s
@@ -154,7 +166,7 @@ def _normal_rotation(normal) -> np.ndarray:
 
 
 def _scipy_rotation():
-    """scipy's Rotation class, or None when scipy is not installed (then only matrices work)."""
+    """SciPy's Rotation class, or None when scipy is not installed (then only matrices work)."""
     try:
         from scipy.spatial.transform import Rotation
     except ImportError:
@@ -180,17 +192,31 @@ def _times(t) -> np.ndarray:
 
 
 class Path:
-    """A desired tip path (m, s, base frame). Built directly,
-    ``Path(name, shape, dshape, period=10.0, timing="warp")`` is a shape: ``shape``
-    and ``dshape`` map phases φ (rad, (K,)) to points (K, 3) (m) and their
-    derivatives dS/dφ, traversed over ``period`` T (s) with the time scaling
-    ``timing`` (:data:`TIMINGS`); the other kinds are subclasses.
+    """A desired tip path (m, s, base frame).
+
+    Built directly, ``Path(name, shape, dshape, period=10.0, timing="warp")`` is a
+    shape traversed with a time scaling; the other kinds are subclasses.
 
     Every path has ``name``, ``duration`` (s; ``period`` is the same),
     ``has_orientation``, ``position(t)``, ``velocity(t)``, ``orientation(t)``
     and ``angular_velocity(t)`` (None without an orientation), ``sample(t)``
     (all at once), and ``placed()``, ``oriented()``, ``projected()``, which
-    return new paths. Paths are immutable."""
+    return new paths. Paths are immutable.
+
+    Parameters
+    ----------
+    name : str
+        Name in messages and results.
+    shape, dshape : callable
+        Map phases φ, shape (K,), in rad to points s(φ), shape (K, 3), in m and to
+        their derivatives dS/dφ (m/rad).
+    period : float
+        Time T over which φ runs from 0 to 2π (s).
+    timing : {"warp", "min_jerk"}
+        The time scaling φ(t) (:data:`TIMINGS`).
+    shapes : callable, optional
+        ``shapes(φ, φ̇)`` giving (s(φ), s'(φ) φ̇) in one pass (the built-in shapes' speed-up).
+    """
 
     def __init__(
         self,
@@ -257,9 +283,22 @@ class Path:
         )
 
     def sample(self, t, orientation: bool = True) -> Sample:
-        """Position (K, 3) m, velocity (K, 3) m/s and, when the path has one and
-        ``orientation`` is true, orientation (K, 3, 3) and angular velocity (K, 3)
-        rad/s (base frame) at the times ``t`` (s, (K,)); fresh arrays."""
+        """Everything the path gives at the times ``t``, in one evaluation; fresh arrays.
+
+        Parameters
+        ----------
+        t : array_like, shape (K,)
+            Times (s).
+        orientation : bool
+            Also the orientation and angular velocity, when the path has them.
+
+        Returns
+        -------
+        Sample
+            Position (K, 3) m, velocity (K, 3) m/s and, when the path has one and
+            ``orientation`` is true, orientation (K, 3, 3) and angular velocity (K, 3)
+            rad/s in the base frame (else None).
+        """
         t = _times(t)
         want = bool(orientation) and self.has_orientation
         s = self._local(t, want and self._constant_R is None)
@@ -289,28 +328,85 @@ class Path:
         return self._copy(_hold=()).sample(np.zeros(1), orientation=False).position[0]
 
     def position(self, t) -> np.ndarray:
-        """Points p(t) (K, 3), m, not anchored (the path's own coordinates)."""
+        """Points p(t), not anchored (the path's own coordinates).
+
+        Parameters
+        ----------
+        t : array_like, shape (K,)
+            Times (s).
+
+        Returns
+        -------
+        numpy.ndarray, shape (K, 3)
+            Positions (m).
+        """
         return self.sample(t, orientation=False).position
 
     def velocity(self, t) -> np.ndarray:
-        """Velocities ṗ(t) (K, 3), m/s."""
+        """Velocities ṗ(t).
+
+        Parameters
+        ----------
+        t : array_like, shape (K,)
+            Times (s).
+
+        Returns
+        -------
+        numpy.ndarray, shape (K, 3)
+            Velocities (m/s).
+        """
         return self.sample(t, orientation=False).velocity
 
     def orientation(self, t) -> np.ndarray | None:
-        """Tool rotations R(t) (K, 3, 3) in the base frame, or None without an orientation."""
+        """Tool rotations R(t) in the base frame.
+
+        Parameters
+        ----------
+        t : array_like, shape (K,)
+            Times (s).
+
+        Returns
+        -------
+        numpy.ndarray, shape (K, 3, 3), or None
+            Rotation matrices; None without an orientation.
+        """
         return self.sample(t).orientation
 
     def angular_velocity(self, t) -> np.ndarray | None:
-        """Angular velocities ω(t) (K, 3), rad/s in the base frame (Ṙ Rᵀ = [ω]×), or None."""
+        """Angular velocities ω(t) in the base frame (Ṙ Rᵀ = [ω]×).
+
+        Parameters
+        ----------
+        t : array_like, shape (K,)
+            Times (s).
+
+        Returns
+        -------
+        numpy.ndarray, shape (K, 3), or None
+            Angular velocities (rad/s); None without an orientation.
+        """
         return self.sample(t).angular_velocity
 
     @property
     def start(self) -> np.ndarray:
-        """p(0) (3,), m: the point that plan() moves to the tip when anchoring."""
+        """p(0), shape (3,), in m: the point that plan() moves to the tip when anchoring."""
         return self.position(np.zeros(1))[0]
 
     def phase(self, t) -> tuple[np.ndarray, np.ndarray]:
-        """φ(t) (rad) and φ̇(t) (rad/s) of a shape's time scaling."""
+        """φ(t) and φ̇(t) of a shape's time scaling.
+
+        Parameters
+        ----------
+        t : array_like
+            Times (s).
+
+        Returns
+        -------
+        phi : numpy.ndarray
+            Phases (rad).
+        dphi : numpy.ndarray
+            Their rates (rad/s).
+        """
         if not hasattr(self, "timing"):
             raise InvalidInputError(f"path {self.name!r} is not a shape: it has no phase")
         return self._phase(np.asarray(t, dtype=np.float64))
@@ -328,11 +424,26 @@ class Path:
 
     # -- new paths from this one ----------------------------------------------------------
     def placed(self, origin=None, rotation=None, normal=None) -> "Path":
-        """This path moved rigidly: p ↦ origin + A p (and R ↦ A R, ω ↦ A ω), with
-        A = ``rotation`` (3×3 matrix or scipy Rotation) or the smallest rotation
-        taking the base z axis onto ``normal`` (so a shape drawn in the x-y plane
-        comes to lie in the plane with that normal), or I. ``origin`` (m): where
-        the path's own origin goes (default: stays). Composes with earlier placements."""
+        """The path moved rigidly: p ↦ origin + A p (and R ↦ A R, ω ↦ A ω).
+
+        Composes with earlier placements. A is ``rotation``, or the smallest
+        rotation taking the base z axis onto ``normal`` (so a shape drawn in the x-y
+        plane comes to lie in the plane with that normal), or I.
+
+        Parameters
+        ----------
+        origin : array_like, shape (3,), optional
+            Where the path's own origin goes (m); default: it stays.
+        rotation : array_like, shape (3, 3), or scipy Rotation, optional
+            A rotation matrix.
+        normal : array_like, shape (3,), optional
+            The normal of the plane a planar shape is to lie in (instead of ``rotation``).
+
+        Returns
+        -------
+        Path
+            A new path.
+        """
         if rotation is not None and normal is not None:
             raise InvalidInputError("give rotation or normal, not both")
         A = (
@@ -354,14 +465,36 @@ class Path:
         return self._copy(_rotation=R_new, _origin=o_new, _constant_R=constant, name=f"{self.name}.placed()")
 
     def oriented(self, rotation) -> "Path":
-        """This path with the tool held at the constant orientation ``rotation``
-        (3×3 matrix or scipy Rotation, base frame) and zero angular velocity."""
+        """The path with the tool held at a constant orientation and zero angular velocity.
+
+        Parameters
+        ----------
+        rotation : array_like, shape (3, 3), or scipy Rotation
+            The tool's orientation in the base frame.
+
+        Returns
+        -------
+        Path
+            A new path.
+        """
         return self._copy(_constant_R=_rotation_matrix(rotation, "rotation"))
 
     def projected(self, axes) -> "Path":
-        """This path with the base coordinates not in ``axes`` (e.g. "xz") held at
-        their start value (zero velocity there): say so when a task is to leave a
-        moving coordinate out (plan() refuses to drop one silently)."""
+        """The path with the base coordinates not in ``axes`` held at their start value.
+
+        Their velocity is zero: say so when a task is to leave a moving coordinate out
+        (plan() refuses to drop one silently).
+
+        Parameters
+        ----------
+        axes : str or sequence
+            The coordinates kept, e.g. "xz".
+
+        Returns
+        -------
+        Path
+            A new path.
+        """
         from .planner import parse_axes
 
         keep = parse_axes(axes)
@@ -471,7 +604,21 @@ def _in_plane(path: Path, center, normal) -> Path:
 
 
 def tricuspid(a: float = 0.5, period: float = 10.0, *, timing: str = "warp") -> Path:
-    """Deltoid x = a(2cos φ + cos 2φ), y = a(2sin φ − sin 2φ); a in m (4.5 a across)."""
+    """Deltoid x = a(2cos φ + cos 2φ), y = a(2sin φ − sin 2φ), 4.5 a across.
+
+    Parameters
+    ----------
+    a : float
+        Size (m).
+    period : float
+        Duration T (s).
+    timing : {"warp", "min_jerk"}
+        The time scaling (:data:`TIMINGS`); "warp" is the paper's.
+
+    Returns
+    -------
+    Path
+    """
     a = _size(a, "a")
     return Path(
         f"tricuspid(a={a:g})",
@@ -484,7 +631,21 @@ def tricuspid(a: float = 0.5, period: float = 10.0, *, timing: str = "warp") -> 
 
 
 def astroid(a: float = 0.15, period: float = 10.0, *, timing: str = "warp") -> Path:
-    """Four-cusp hypocycloid x = a cos³φ, y = a sin³φ; a in m."""
+    """Four-cusp hypocycloid x = a cos³φ, y = a sin³φ.
+
+    Parameters
+    ----------
+    a : float
+        Size (m).
+    period : float
+        Duration T (s).
+    timing : {"warp", "min_jerk"}
+        The time scaling (:data:`TIMINGS`); "warp" is the paper's.
+
+    Returns
+    -------
+    Path
+    """
     a = _size(a, "a")
     return Path(
         f"astroid(a={a:g})",
@@ -499,9 +660,28 @@ def astroid(a: float = 0.15, period: float = 10.0, *, timing: str = "warp") -> P
 def circle(
     radius: float = 0.1, period: float = 10.0, *, center=None, normal=(0.0, 0.0, 1.0), timing: str = "warp"
 ) -> Path:
-    """Circle of ``radius`` r (m) once round: x = r cos φ, y = r sin φ about the
-    origin of the x-y plane; ``center`` (m) and ``normal`` place it in any plane
-    (its start is then center + r·(the image of the x axis))."""
+    """Circle once round: x = r cos φ, y = r sin φ about the origin of the x-y plane.
+
+    ``center`` and ``normal`` place it in any plane (its start is then
+    center + r·(the image of the x axis)).
+
+    Parameters
+    ----------
+    radius : float
+        r (m).
+    period : float
+        Duration T (s).
+    center : array_like, shape (3,), optional
+        Centre (m); default the origin.
+    normal : array_like, shape (3,)
+        Normal of the circle's plane.
+    timing : {"warp", "min_jerk"}
+        The time scaling (:data:`TIMINGS`).
+
+    Returns
+    -------
+    Path
+    """
     r = _size(radius, "radius")
     path = Path(
         f"circle(radius={r:g})",
@@ -524,9 +704,29 @@ def arc(
     duration: float = 10.0,
     timing: str = "min_jerk",
 ) -> Path:
-    """Arc of a circle of ``radius`` (m) from ``start_angle`` through ``angle`` (rad,
-    signed: > 0 counter-clockwise about ``normal``), about ``center`` (m, default the
-    origin), over ``duration`` (s), at rest at both ends (``timing``)."""
+    """Arc of a circle, at rest at both ends.
+
+    Parameters
+    ----------
+    radius : float
+        Radius (m).
+    angle : float
+        Angle swept (rad), signed: > 0 counter-clockwise about ``normal``.
+    start_angle : float
+        Angle of the start point (rad).
+    center : array_like, shape (3,), optional
+        Centre (m); default the origin.
+    normal : array_like, shape (3,)
+        Normal of the arc's plane.
+    duration : float
+        Duration (s).
+    timing : {"min_jerk", "warp"}
+        The time scaling (:data:`TIMINGS`).
+
+    Returns
+    -------
+    Path
+    """
     r = _size(radius, "radius")
     span = _real(angle, "angle", "rad")
     a0 = _real(start_angle, "start_angle", "rad")
@@ -546,8 +746,21 @@ def arc(
 
 
 def line(start, end, duration: float = 10.0, *, timing: str = "min_jerk") -> Path:
-    """Straight line from ``start`` to ``end`` (x, y, z in m) over ``duration`` (s),
-    at rest at both ends (minimum jerk by default; ``timing="warp"`` for the paper's)."""
+    """Straight line from ``start`` to ``end``, at rest at both ends.
+
+    Parameters
+    ----------
+    start, end : array_like, shape (3,)
+        x, y, z (m).
+    duration : float
+        Duration (s).
+    timing : {"min_jerk", "warp"}
+        The time scaling (:data:`TIMINGS`): minimum jerk by default, "warp" for the paper's.
+
+    Returns
+    -------
+    Path
+    """
     a, b = _point(start, "start"), _point(end, "end")
     if np.array_equal(a, b):
         raise InvalidInputError(f"start = end = {a.tolist()} m: a line needs two different points")
@@ -568,10 +781,12 @@ ENDS = ("rest", "free")
 
 
 class Waypoints(Path):
-    """A quintic (C⁴) interpolating spline through timed points (as scipy PPoly), from
-    :func:`waypoints`; derivatives are the spline's own (exact). Orientations,
-    if given, by scipy's RotationSpline (C², its exact angular rate turned into
-    the base frame). Before t = 0 and after the last time the path holds its end."""
+    """A quintic (C⁴) interpolating spline through timed points, from :func:`waypoints`.
+
+    As scipy PPoly; derivatives are the spline's own (exact). Orientations, if
+    given, by scipy's RotationSpline (C², its exact angular rate turned into the
+    base frame). Before t = 0 and after the last time the path holds its end.
+    """
 
     def __init__(self, name, spline, dspline, duration, rotations=None):
         self._init(name, duration)
@@ -595,7 +810,7 @@ class Waypoints(Path):
 
 
 def _rotations(value, count: int, name: str = "orientations"):
-    """scipy Rotations from (K, 3, 3) matrices, (K, 4) quaternions (x, y, z, w) or a Rotation."""
+    """SciPy Rotations from (K, 3, 3) matrices, (K, 4) quaternions (x, y, z, w) or a Rotation."""
     from scipy.spatial.transform import Rotation
 
     if isinstance(value, Rotation):
@@ -644,18 +859,35 @@ QUATERNION_TOL = 1e-5
 
 
 def waypoints(t, points, orientations=None, *, ends: str = "rest", name: str = "waypoints") -> Path:
-    """A path through ``points`` (K, 3) m at times ``t`` (K,) s, strictly increasing
-    (shifted to start at 0: the duration is t[-1] − t[0]).
+    """A path through timed points.
 
     Position: the quintic interpolating spline (scipy make_interp_spline, k = 5),
     four times continuously differentiable, so the Taylor formula keeps O(σ⁴) on
-    it; its velocity is the spline's exact derivative. ``ends="rest"`` (default):
-    velocity and acceleration zero at both ends (a robot starts and stops at rest);
-    ``"free"``: third and fourth derivatives zero there instead.
-    ``orientations``: (K, 3, 3) rotation matrices, (K, 4) unit quaternions
-    (qx, qy, qz, qw) or a scipy Rotation of K, interpolated by scipy's
-    RotationSpline (angular rate and acceleration continuous), with its exact
-    angular velocity in the base frame. Two points make a minimum-jerk line."""
+    it; its velocity is the spline's exact derivative. Orientations are
+    interpolated by scipy's RotationSpline (angular rate and acceleration
+    continuous), with its exact angular velocity in the base frame. Two points make
+    a minimum-jerk line.
+
+    Parameters
+    ----------
+    t : array_like, shape (K,)
+        Times (s), strictly increasing; shifted to start at 0, so the duration is
+        t[-1] − t[0].
+    points : array_like, shape (K, 3)
+        Positions (m).
+    orientations : array_like or scipy Rotation, optional
+        (K, 3, 3) rotation matrices, (K, 4) unit quaternions (qx, qy, qz, qw) or a
+        scipy Rotation of K.
+    ends : {"rest", "free"}
+        "rest": velocity and acceleration zero at both ends (a robot starts and
+        stops at rest); "free": third and fourth derivatives zero there instead.
+    name : str
+        The path's name.
+
+    Returns
+    -------
+    Path
+    """
     _needs_scipy("waypoints()")
     from scipy.interpolate import PPoly, make_interp_spline
     from scipy.spatial.transform import RotationSpline
@@ -710,13 +942,26 @@ _CSV_COLUMNS = ("t", "x", "y", "z", "qx", "qy", "qz", "qw")
 
 
 def from_csv(file: str | os.PathLike, *, ends: str = "rest") -> Path:
-    """A :func:`waypoints` path from a CSV file with columns t (s), x, y, z (m)
-    and optionally qx, qy, qz, qw (a unit quaternion, scalar last, base frame):
+    """A :func:`waypoints` path from a CSV file.
+
     4 or 8 columns, comma-separated, an optional header line naming them in this
     order, blank lines and lines starting with ``#`` skipped. Errors name the
     file, line and column: wrong column count, text that is not a number, NaN or
     infinity, times that do not increase, quaternions not of unit norm (to
-    :data:`QUATERNION_TOL`; accepted ones are normalised)."""
+    :data:`QUATERNION_TOL`; accepted ones are normalised).
+
+    Parameters
+    ----------
+    file : str or os.PathLike
+        A file with columns t (s), x, y, z (m) and optionally qx, qy, qz, qw (a
+        unit quaternion, scalar last, base frame).
+    ends : {"rest", "free"}
+        End conditions, as in :func:`waypoints`.
+
+    Returns
+    -------
+    Path
+    """
     if not isinstance(file, (str, bytes, os.PathLike)):
         raise InvalidInputError(f"file must be a path (str or os.PathLike), not {type(file).__name__}")
     shown = os.fsdecode(os.fspath(file))
@@ -846,15 +1091,35 @@ def from_functions(
     name: str = "custom",
     check: bool = True,
 ) -> Path:
-    """A path from your own vectorised functions of t (s, (K,)): ``position``
-    → (K, 3) m, ``velocity`` → (K, 3) m/s, and optionally ``orientation`` →
-    (K, 3, 3) rotations and ``angular_velocity`` → (K, 3) rad/s (base frame).
+    """A path from your own vectorised functions of t.
 
     With ``check`` (default), each derivative is compared with central differences
     of its function at 41 times over [0, duration], and a mismatch above 1e-4 of
     the path's speed (plus the differences' own error) is refused, naming the time:
-    an inconsistent velocity (zero, say) otherwise costs accuracy silently.
-    For process pools the functions must pickle (module-level functions, not lambdas)."""
+    an inconsistent velocity (zero, say) otherwise costs accuracy silently. For
+    process pools the functions must pickle (module-level functions, not lambdas).
+
+    Parameters
+    ----------
+    position : callable
+        t (s), shape (K,), → positions (K, 3) in m.
+    velocity : callable
+        t → velocities (K, 3) in m/s.
+    duration : float
+        Duration (s).
+    orientation : callable, optional
+        t → tool rotations (K, 3, 3), base frame; give it with ``angular_velocity``.
+    angular_velocity : callable, optional
+        t → angular velocities (K, 3) in rad/s, base frame.
+    name : str
+        The path's name.
+    check : bool
+        Check the derivatives against central differences.
+
+    Returns
+    -------
+    Path
+    """
     T = _positive(duration, "duration", "s")
     for f, label in ((position, "position"), (velocity, "velocity")):
         if not callable(f):

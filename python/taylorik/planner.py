@@ -31,11 +31,21 @@ PoseTask = _core.PoseTask
 
 
 class Formula(_core.Formula):
-    """An s-step formula q_{k+1} = Σ c_j q_{k−j} + J⁺(b σ ṗ_k − h e_k) as data:
-    ``name``, coefficients ``c`` (1 to 16 numbers summing to 1) and weight ``b``.
-    Given as ints and fractions.Fraction, the formula keeps them exactly
-    (``exact``); floats are checked to rounding relative to their size.
-    Its ``order``, ``convergent_h`` interval and ``spectral_radius(h)`` are derived."""
+    """An s-step formula q_{k+1} = Σ c_j q_{k−j} + J⁺(b σ ṗ_k − h e_k) as data.
+
+    Given as ints and fractions.Fraction, the formula keeps its coefficients
+    exactly (``exact``); floats are checked to rounding relative to their size.
+    Its ``order``, ``convergent_h`` interval and ``spectral_radius(h)`` are derived.
+
+    Parameters
+    ----------
+    name : str
+        The formula's name (``Result.scheme``).
+    c : sequence of int, Fraction or float
+        Coefficients c_0 … c_{s−1} of the past values, 1 to 16 numbers summing to 1.
+    b : int, Fraction or float
+        Weight of the velocity term.
+    """
 
     def __init__(self, name: str, c, b):
         if not isinstance(name, str):
@@ -71,8 +81,18 @@ def _pair(v: Fraction, what: str) -> tuple[int, int]:
 
 
 def formula(scheme) -> _core.Formula:
-    """The Formula for ``scheme``: a built-in name (taylorik.formulas.names(): "euler"
-    is Eq. 6, "taylor" Eq. 8) or a Formula."""
+    """The Formula for ``scheme``.
+
+    Parameters
+    ----------
+    scheme : str or Formula
+        A built-in name (taylorik.formulas.names(): "euler" is Eq. 6, "taylor"
+        Eq. 8) or a Formula.
+
+    Returns
+    -------
+    Formula
+    """
     if isinstance(scheme, _core.Formula):
         return scheme
     if not isinstance(scheme, str):
@@ -81,7 +101,17 @@ def formula(scheme) -> _core.Formula:
 
 
 def parse_axes(axes) -> tuple[int, ...]:
-    """Task axes from ``"xy"``, ``("x", "z")`` or ``(0, 1, 2)`` to a tuple of 0/1/2."""
+    """Task axes from ``"xy"``, ``("x", "z")`` or ``(0, 1, 2)`` to a tuple of 0/1/2.
+
+    Parameters
+    ----------
+    axes : str, int or sequence
+        1 to 3 distinct axes out of x, y, z (letters or 0, 1, 2).
+
+    Returns
+    -------
+    tuple of int
+    """
     try:
         items = [axes] if isinstance(axes, (int, np.integer)) else list(axes)
     except TypeError:
@@ -170,8 +200,48 @@ def make_options(
     startup: str = "rk4",
     objectives=(),
 ) -> _core.PlanOptions:
-    """The core's option struct for these settings, validated by the core
-    (ranges: PlanOptions::validate); here only what Python alone sees (types)."""
+    """The core's option struct for these settings, validated by the core.
+
+    The core checks the ranges (PlanOptions::validate); here only what Python
+    alone sees (types).
+
+    Parameters
+    ----------
+    robot : Robot
+        The arm.
+    sigma : float
+        Sampling time σ (s).
+    h : float
+        Step length h (dimensionless).
+    scheme : str or Formula
+        The formula (:func:`formula`).
+    task : PositionTask or PoseTask, optional
+        Default PositionTask("xyz").
+    damping : float
+        λ (m) ≥ 0. With λ > 0, J⁺ = Jᵀ(JJᵀ + λ²I)⁻¹ (damped least squares) and the run
+        carries on through singularities; with λ = 0 it stops at one.
+    singular_threshold : float
+        Smallest singular value of the task Jacobian (m/rad) below which an undamped run
+        stops with SingularityError.
+    check_h : bool
+        False to allow an h outside the formula's convergent interval.
+    max_error_growth : float
+        Divergence guard: the run stops with DivergenceError once ‖e_k‖ exceeds
+        ‖e_0‖ + max_error_growth (m).
+    max_joint_step : float
+        Divergence guard: the run stops once a joint moves more than this in one step
+        (rad or m).
+    backend : {"onepass", "kdl"}
+        Kinematics by taylorik's one-pass solver or by KDL's solvers.
+    startup : {"rk4", "euler"}
+        The first s−1 steps, as in :func:`plan_samples`.
+    objectives : sequence
+        Eq. 3's null-space objectives (taylorik.objectives).
+
+    Returns
+    -------
+    taylorik._core.PlanOptions
+    """
     o = _core.PlanOptions()
     o.sigma = _number(sigma, "sigma", "s")
     o.h = _number(h, "h", "")
@@ -252,22 +322,67 @@ def plan_samples(
     objectives=(),
     start_up=None,
 ) -> Result:
-    """Run the recurrence on a sampled path: ``desired`` p_k (m) and ``velocity``
-    ṗ_k (m/s), both (N+1, p) with row k at time kσ and a column per position
-    row of the task (a PositionTask's axes; x, y, z for a PoseTask).
-    task: PositionTask(axes) (default, ``axes`` default "xyz") or PoseTask();
-    orientation (N+1, 3, 3) desired tool rotations and angular_velocity
-    (N+1, 3) rad/s in the base frame, for pose tasks.
-    ``backend``: kinematics by "onepass" (default) or "kdl" (KDL's solvers).
-    ``startup``: the first s−1 steps by "rk4" (default: Runge-Kutta on Eq. 4,
-    which keeps the formula's order for paths that start with a non-zero
-    acceleration) or "euler" (the paper's Eq. 9, which there leaves an O(σ²)
-    error near t = 0; on the paper's cusped paths the two agree).
-    ``objectives``: Eq. 3's null-space objectives (taylorik.objectives), whose
-    velocities u add up: q_{k+1} = Σ c_j q_{k−j} + J⁺(bσṗ_k − h e_k) + bσ(I − J⁺J)u_k.
-    ``start_up``: (s−1, dof) rows q_1 … q_{s−1} to use instead of the start-up
-    steps (plan()'s "refined" start-up gives them from a finer run).
-    Other arguments as in :func:`plan`."""
+    """Run the recurrence on a sampled path.
+
+    q_{k+1} = Σ c_j q_{k−j} + J⁺(bσṗ_k − h e_k) + bσ(I − J⁺J)u_k, with row k of
+    every sample array at time kσ.
+
+    Parameters
+    ----------
+    robot : Robot
+        The arm.
+    desired : array_like, shape (N+1, p)
+        Desired positions p_k (m), a column per position row of the task (a
+        PositionTask's axes; x, y, z for a PoseTask).
+    velocity : array_like, shape (N+1, p)
+        Desired velocities ṗ_k (m/s).
+    q0 : array_like, shape (dof,)
+        Initial joints (rad or m).
+    sigma : float
+        Sampling time σ (s).
+    h : float
+        Step length h (dimensionless; Euler 0 < h < 2, Taylor 0 < h < 2/3).
+    scheme : str or Formula
+        The formula (:func:`formula`).
+    axes : str or sequence, optional
+        Shorthand for ``PositionTask(axes)``; default "xyz".
+    task : PositionTask or PoseTask, optional
+        Default ``PositionTask(axes)``.
+    orientation : array_like, shape (N+1, 3, 3), optional
+        Desired tool rotations in the base frame, for pose tasks.
+    angular_velocity : array_like, shape (N+1, 3), optional
+        Desired angular velocities (rad/s) in the base frame, for pose tasks.
+    damping : float
+        λ (m) ≥ 0. With λ > 0, J⁺ = Jᵀ(JJᵀ + λ²I)⁻¹ (damped least squares) and the run
+        carries on through singularities; with λ = 0 it stops at one.
+    singular_threshold : float
+        Smallest singular value of the task Jacobian (m/rad) below which an undamped run
+        stops with SingularityError.
+    check_h : bool
+        False to allow an h outside the formula's convergent interval.
+    max_error_growth : float
+        Divergence guard: the run stops with DivergenceError once ‖e_k‖ exceeds
+        ‖e_0‖ + max_error_growth (m).
+    max_joint_step : float
+        Divergence guard: the run stops once a joint moves more than this in one step
+        (rad or m).
+    backend : {"onepass", "kdl"}
+        Kinematics by taylorik's one-pass solver or by KDL's solvers.
+    startup : {"rk4", "euler"}
+        The first s−1 steps by "rk4" (Runge-Kutta on Eq. 4, which keeps the
+        formula's order for paths that start with a non-zero acceleration) or
+        "euler" (the paper's Eq. 9, which there leaves an O(σ²) error near t = 0;
+        on the paper's cusped paths the two agree).
+    objectives : sequence
+        Eq. 3's null-space objectives (taylorik.objectives), whose velocities u add up.
+    start_up : array_like, shape (s−1, dof), optional
+        Rows q_1 … q_{s−1} (rad or m) to use instead of the start-up steps
+        (plan()'s "refined" start-up gives them from a finer run).
+
+    Returns
+    -------
+    Result
+    """
     if not isinstance(robot, Robot):
         raise InvalidInputError(f"robot must be a taylorik.Robot, not {type(robot).__name__}")
     if task is not None and axes is not None:
@@ -443,41 +558,81 @@ def plan(
     """Plan a joint trajectory that makes the tip of ``robot`` follow ``path``.
 
     Runs q_{k+1} = Σ c_j q_{k−j} + J⁺(q_k)(b σ ṗ_k − h e_k) (paper Eq. 8 for
-    ``scheme="taylor"``, Eq. 6 for ``"euler"``, the first steps by Eq. 9).
+    ``scheme="taylor"``, Eq. 6 for ``"euler"``, the first steps by Eq. 9 or a
+    start-up that keeps the formula's order).
 
-    robot: the arm. path: desired tip path (m). q0: initial joints (rad or m).
-    sigma: sampling time σ (s). h: step length (Euler 0 < h < 2, Taylor 0 < h < 2/3).
-    task: what the tip must do: ``PositionTask(axes)`` or ``PoseTask()`` (the
-    full pose: the path's orientation when it has one, else the tool's
-    orientation at q0, held) or ``PoseTask(free_axis="z")`` (position and the
-    tool z axis's direction).
-    axes: shorthand for ``PositionTask(axes)``, e.g. "xy" (default "xy" for a
-    planar arm, else "xyz"). Axes that leave out a coordinate in which the path
-    moves are refused (``path.projected(axes)`` holds it on purpose), and so is
-    a path with a point beyond the arm's reach bound (the sum of its link lengths).
-    duration: time span (s), default the path's period; when it is not a whole
-    number of σ the run goes on to the next sample after it. anchor: shift the path
-    so it starts at the tip's position at q0, and turn a path's orientation so
-    it starts at the tool's (R(t) R(0)ᵀ R_tool; its angular velocity is kept);
-    else the path's own coordinates and orientations.
-    The options (as in :func:`plan_samples`): damping λ (m) > 0 for damped least
-    squares through singularities; singular_threshold (m/rad) at which an
-    undamped run stops; check_h=False to allow a non-convergent h;
-    max_error_growth (m) and max_joint_step (rad or m), the divergence guards;
-    backend="kdl" for KDL's kinematics solvers instead of the one-pass ones;
-    startup: the first s−1 steps by "euler" (the paper's Eq. 9), "rk4" (Runge-Kutta
-    on Eq. 4, see plan_samples) or "refined" (the formula itself on a grid 16 times
-    finer over the start-up interval, then every 16th value); default None: rk4
-    for formulas of order up to 4, refined above, where rk4's O(σ⁴) start-up
-    error would cap the order (docs/formulas.md); objectives: Eq. 3's null-space
-    objectives (taylorik.objectives).
-    Defaults: sigma = 0.01 s, h = 0.2, scheme "taylor" (taylorik.formulas.names()
-    lists the built-in formulas).
+    Parameters
+    ----------
+    robot : Robot
+        The arm.
+    path : taylorik.paths.Path
+        Desired tip path (m).
+    q0 : array_like, shape (dof,)
+        Initial joints (rad or m).
+    sigma : float, optional
+        Sampling time σ (s); default 0.01 s.
+    h : float, optional
+        Step length h (dimensionless; Euler 0 < h < 2, Taylor 0 < h < 2/3); default 0.2.
+    scheme : str or Formula, optional
+        The formula; default "taylor" (taylorik.formulas.names() lists the built-in ones).
+    axes : str or sequence, optional
+        Shorthand for ``PositionTask(axes)``, e.g. "xy"; default "xy" for a planar
+        arm, else "xyz". Axes that leave out a coordinate in which the path moves
+        are refused (``path.projected(axes)`` holds it on purpose), and so is a
+        path with a point beyond the arm's reach bound (the sum of its link lengths).
+    task : PositionTask or PoseTask, optional
+        What the tip must do: ``PositionTask(axes)``, ``PoseTask()`` (the full
+        pose: the path's orientation when it has one, else the tool's orientation
+        at q0, held) or ``PoseTask(free_axis="z")`` (position and the tool z
+        axis's direction).
+    duration : float, optional
+        Time span (s); default the path's duration. When it is not a whole number
+        of σ the run goes on to the next sample after it.
+    anchor : bool
+        Shift the path so it starts at the tip's position at q0, and turn a path's
+        orientation so it starts at the tool's (R(t) R(0)ᵀ R_tool; its angular
+        velocity is kept); else the path's own coordinates and orientations.
+    tol : float, optional
+        Tolerance mode (m): the run's maximum tip error must be at most tol;
+        whatever of scheme, h and sigma is left out is chosen (taylorik.tolerance)
+        at the least cost, and ``res.tolerance_runs`` lists the runs it took. When
+        no built-in formula reaches tol, ToleranceError says the best error reached.
+    damping : float
+        λ (m) ≥ 0. With λ > 0, J⁺ = Jᵀ(JJᵀ + λ²I)⁻¹ (damped least squares) and the run
+        carries on through singularities; with λ = 0 it stops at one.
+    singular_threshold : float
+        Smallest singular value of the task Jacobian (m/rad) below which an undamped run
+        stops with SingularityError.
+    check_h : bool
+        False to allow an h outside the formula's convergent interval.
+    max_error_growth : float
+        Divergence guard: the run stops with DivergenceError once ‖e_k‖ exceeds
+        ‖e_0‖ + max_error_growth (m).
+    max_joint_step : float
+        Divergence guard: the run stops once a joint moves more than this in one step
+        (rad or m).
+    backend : {"onepass", "kdl"}
+        Kinematics by taylorik's one-pass solver or by KDL's solvers.
+    startup : {"euler", "rk4", "refined"}, optional
+        The first s−1 steps by "euler" (the paper's Eq. 9), "rk4" (Runge-Kutta on
+        Eq. 4, see :func:`plan_samples`) or "refined" (the formula itself on a grid
+        16 times finer over the start-up interval, then every 16th value); default
+        rk4 for formulas of order up to 4, refined above, where rk4's O(σ⁴)
+        start-up error would cap the order (docs/formulas.md).
+    objectives : sequence
+        Eq. 3's null-space objectives (taylorik.objectives).
 
-    tol (m): tolerance mode. The run's maximum tip error must be at most tol;
-    whatever of scheme, h and sigma is left out is chosen (taylorik.tolerance)
-    at the least cost, and ``res.tolerance_runs`` lists the runs it took. When
-    no built-in formula reaches tol, ToleranceError says the best error reached.
+    Returns
+    -------
+    Result
+        The run: joints, desired and actual tip positions, errors (m).
+
+    Raises
+    ------
+    InvalidInputError
+        A bad argument; the message names it and what is accepted.
+    SingularityError, DivergenceError, JointLimitError
+        The run stopped; ``exc.partial`` holds its rows so far.
     """
     options = dict(
         damping=damping,
@@ -631,7 +786,8 @@ def _chain_facts(robot: Robot) -> tuple[float, tuple[str, ...]]:
     along the chain (robot.link_positions) at q = 0, plus each prismatic joint's
     largest |limit|: no tip position is farther from the base origin (triangle
     inequality; a revolute joint keeps the distance between its frames). A joint is
-    prismatic when moving it by 1 changes one of those distances."""
+    prismatic when moving it by 1 changes one of those distances.
+    """
     key = (robot._xml, robot.base, robot.tip)
     if key not in _FACTS:
         if len(_FACTS) > 64:
@@ -656,8 +812,10 @@ def _reach(robot: Robot) -> float:
 
 
 def _farthest(position: np.ndarray, cols: list[int]) -> tuple[int, float]:
-    """The row of the path point farthest from the base origin on the task axes, and its
-    distance (m); non-finite points are skipped (the core's check names them)."""
+    """The row of the path point farthest from the base origin on the task axes, and its distance (m).
+
+    Non-finite points are skipped (the core's check names them).
+    """
     sub = position if len(cols) == 3 else position[:, cols]
     with np.errstate(all="ignore"):
         d2 = np.einsum("ij,ij->i", sub, sub)
@@ -713,16 +871,33 @@ def _divergence_hint(
 class Stepper(_core.Stepper):
     """The scheme one control tick at a time: the same step as :func:`plan`.
 
-    ``Stepper(robot, q0, sigma, h, scheme, task=..., **options)`` with the
-    options of :func:`plan_samples`. ``step(p, pdot)`` (pose tasks:
-    ``step(p, pdot, R, omega)``) takes the desired position (m) and velocity
-    (m/s) at t_k on the task's position rows and returns q_{k+1}; keyword
-    ``q_measured`` replaces q_k by measured joints (closed loop), ``next``
-    gives the sample at t_{k+1} (needed while ``in_startup`` with
+    ``step(p, pdot)`` (pose tasks: ``step(p, pdot, R, omega)``) takes the desired
+    position (m) and velocity (m/s) at t_k on the task's position rows and returns
+    q_{k+1}; keyword ``q_measured`` replaces q_k by measured joints (closed loop),
+    ``next`` gives the sample at t_{k+1} (needed while ``in_startup`` with
     ``startup="rk4"``), ``out`` an array to write q_{k+1} into. A failed step
     raises SingularityError or DivergenceError; later steps raise until
     ``reset(q0)``. ``error`` (e_k), ``status``, ``steps``, ``q``,
-    ``min_singular_value`` report the state."""
+    ``min_singular_value`` report the state.
+
+    Parameters
+    ----------
+    robot : Robot
+        The arm.
+    q0 : array_like, shape (dof,)
+        Initial joints (rad or m).
+    sigma : float
+        Sampling time σ (s).
+    h : float
+        Step length h (dimensionless).
+    scheme : str or Formula
+        The formula (:func:`formula`).
+    task : PositionTask or PoseTask, optional
+        Default PositionTask("xyz").
+    **options
+        The options of :func:`plan_samples` (damping, singular_threshold, check_h,
+        max_error_growth, max_joint_step, backend, startup, objectives).
+    """
 
     def __init__(
         self, robot: Robot, q0, sigma: float = 0.01, h: float = 0.2, scheme="taylor", *, task=None, **options

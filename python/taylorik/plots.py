@@ -1,5 +1,7 @@
-"""Figures in the paper's style, built on matplotlib's object API (no pyplot,
-so they render headless with Agg). Every function returns a Figure."""
+"""Figures in the paper's style, built on matplotlib's object API.
+
+No pyplot, so they render headless with Agg. Every function returns a Figure.
+"""
 
 from __future__ import annotations
 
@@ -27,8 +29,11 @@ def _instants(result: Result, count: int) -> np.ndarray:
 
 
 def _draw_motion(ax, result: Result, robot: Robot, count: int, host=None) -> None:
-    """The stick figures and tip paths on ``ax``; the legend on ``host`` (a figure or
-    subfigure), above the axes, so that it covers nothing."""
+    """The stick figures and tip paths on ``ax``.
+
+    The legend goes on ``host`` (a figure or subfigure), above the axes, so that
+    it covers nothing.
+    """
     ax_ids = list(result.axes)
     three_d = len(ax_ids) == 3
     for j, k in enumerate(_instants(result, count)):
@@ -85,7 +90,21 @@ def _draw_error(ax_components, ax_norm, result: Result) -> None:
 
 
 def motion(result: Result, robot: Robot, count: int = 16) -> Figure:
-    """(a) The arm as a stick figure at ``count`` regular instants, with the desired and actual tip paths."""
+    """(a) The arm as a stick figure at regular instants, with the desired and actual tip paths.
+
+    Parameters
+    ----------
+    result : Result
+        The run.
+    robot : Robot
+        The arm it was planned for.
+    count : int
+        Stick figures drawn.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     fig = Figure(figsize=(6, 5), layout="constrained")
     ax = fig.add_subplot(projection="3d" if len(result.axes) == 3 else None)
     _draw_motion(ax, result, robot, count, fig)
@@ -93,7 +112,17 @@ def motion(result: Result, robot: Robot, count: int = 16) -> Figure:
 
 
 def error(result: Result) -> Figure:
-    """(b) The tip error over time: its components, and its norm on a log scale."""
+    """(b) The tip error over time: its components (m), and its norm on a log scale.
+
+    Parameters
+    ----------
+    result : Result
+        The run.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     fig = Figure(figsize=(6, 5), layout="constrained")
     top, bottom = fig.subplots(2, 1, sharex=True)
     _draw_error(top, bottom, result)
@@ -101,7 +130,23 @@ def error(result: Result) -> Figure:
 
 
 def figure(result: Result, robot: Robot, title: str = "", count: int = 16) -> Figure:
-    """Both panels side by side, as the paper shows each simulation."""
+    """Both panels side by side, as the paper shows each simulation.
+
+    Parameters
+    ----------
+    result : Result
+        The run.
+    robot : Robot
+        The arm it was planned for.
+    title : str
+        The figure's title.
+    count : int
+        Stick figures drawn (at most 10 for a 3-D task).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     fig = Figure(figsize=(12, 5), layout="constrained")
     left, right = fig.subfigures(1, 2, width_ratios=[1, 1])
     ax = left.add_subplot(projection="3d" if len(result.axes) == 3 else None)
@@ -116,9 +161,20 @@ def figure(result: Result, robot: Robot, title: str = "", count: int = 16) -> Fi
 
 
 def joints(result: Result) -> Figure:
-    """Joint space: each joint's q (left) and q̇ (right) against time, with the URDF's
-    position and speed limits dashed (the view always takes them in, so the margin
-    shows; it is also written in each panel)."""
+    """Joint space: each joint's q (left) and q̇ (right) against time.
+
+    With the URDF's position and speed limits dashed (the view always takes them
+    in, so the margin shows; it is also written in each panel).
+
+    Parameters
+    ----------
+    result : Result
+        The run.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     dof = result.q.shape[1]
     fig = Figure(figsize=(10, 1.5 * dof + 1.0), layout="constrained")
     axes = fig.subplots(dof, 2, sharex=True, squeeze=False)
@@ -187,9 +243,24 @@ def joints(result: Result) -> Figure:
 
 
 def animate(result: Result, robot: Robot, path: str | os.PathLike, frames: int = 60, fps: int = 15) -> None:
-    """Write the arm's motion as an animated GIF (matplotlib's PillowWriter; needs
-    Pillow): the stick figure at ``frames`` regular instants with the tip path so far.
-    The file appears whole or not at all."""
+    """Write the arm's motion as an animated GIF (matplotlib's PillowWriter; needs Pillow).
+
+    The stick figure at ``frames`` regular instants with the tip path so far. The
+    file appears whole or not at all.
+
+    Parameters
+    ----------
+    result : Result
+        The run.
+    robot : Robot
+        The arm it was planned for.
+    path : str or os.PathLike
+        The GIF file to write.
+    frames : int
+        Instants shown.
+    fps : int
+        Frames per second of the GIF.
+    """
     try:
         import PIL  # noqa: F401
     except ImportError:

@@ -20,12 +20,26 @@ AXIS_NAMES = "xyz"
 
 @contextlib.contextmanager
 def atomic_write(path: str | os.PathLike, mode: str = "wb", **open_args):
-    """Open a temporary file beside ``path`` for writing; when the block ends
-    without error, move it over ``path`` in one step (``os.replace``).
+    """Open a temporary file beside ``path``; when the block ends without error, move it over ``path``.
 
-    A write that fails (full disk, file-size limit, Ctrl-C) leaves the previous
-    file as it was and removes the temporary one. ``mode`` and ``open_args`` as
-    for :func:`open` (e.g. ``"w", newline=""``). An OSError names ``path``."""
+    The move is one step (``os.replace``). A write that fails (full disk,
+    file-size limit, Ctrl-C) leaves the previous file as it was and removes the
+    temporary one. An OSError names ``path``.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file to write.
+    mode : str
+        As for :func:`open`.
+    **open_args
+        As for :func:`open` (e.g. ``newline=""``).
+
+    Yields
+    ------
+    file object
+        The temporary file, open for writing.
+    """
     target = os.path.realpath(os.fsdecode(os.fspath(path)))  # through a symlink, as open() writes
     folder, name = os.path.split(target)
     tmp = os.path.join(folder, f".{name}.{secrets.token_hex(4)}.tmp")
@@ -107,8 +121,10 @@ def _check_rows(out: dict) -> None:
 
 
 def _checked_fields(arrays: dict) -> dict:
-    """The Result arguments from a file's arrays, checked against FILE_FIELDS;
-    InvalidInputError naming the first field that does not fit."""
+    """The Result arguments from a file's arrays, checked against FILE_FIELDS.
+
+    InvalidInputError names the first field that does not fit.
+    """
     defaults = {f.name for f in fields(Result) if f.init and f.default is not MISSING}
     sizes: dict[str, int] = {}
     out = {}
@@ -151,29 +167,64 @@ def _checked_fields(arrays: dict) -> dict:
 class Result:
     """One planned run. Row k of every array is time t_k = kσ.
 
-    - ``t`` (N+1,) s; ``q`` (N+1, dof) rad or m;
-    - ``desired``, ``velocity``, ``actual``, ``error`` (N+1, m) in m, m/s, m, m,
-      on the task ``axes``; ``error = actual − desired``;
-    - ``error_norm`` (N+1,) m and ``max_error`` (its maximum) m: the position rows;
-    - ``task`` the task's name; its last ``orientation_rows`` error columns are
-      orientation (rad: a PoseTask's rotation vector, or for a free-axis task the
-      sines of the tool axis's tilt), and ``max_orientation_error`` (rad) their
-      largest angle (None for position tasks);
-    - ``qdot`` (N+1, dof): the scheme's own joint velocity at each sample,
-      q̇_k = J⁺(v_k − (h/σ) e_k) at q_k (Eq. 4; rad/s or m/s; NaN in a failed row);
-    - ``objectives``: the names of Eq. 3's null-space objectives of the run;
-      ``min_clearance`` (m) to the obstacles of an Obstacles objective, at
-      ``min_clearance_time`` (s) (None without obstacles);
-    - :attr:`qddot` (N+1, dof): joint accelerations, central differences of ``qdot``;
-    - ``min_singular_value`` (m/rad) of the task Jacobian met, at ``min_singular_time`` (s);
-    - ``lower``, ``upper`` (dof,): the robot's joint limits, for :attr:`limit_violations`;
-      ``max_velocity`` (dof,): its speed limits (inf: none), for :attr:`velocity_violations`;
-    - ``joint_units`` (dof,): "rad" or "m" per joint (empty when not known);
-    - ``tolerance_runs``: from ``plan(..., tol=)``, the runs that chose this one
-      (taylorik.tolerance.ToleranceRun: scheme, h, sigma, max_error, cost); not saved.
-
     For a controller: :meth:`to_csv`, :meth:`to_joint_trajectory` (ROS 2
     trajectory_msgs/JointTrajectory as a dict) and :meth:`to_ros_yaml`.
+
+    Attributes
+    ----------
+    t : numpy.ndarray, shape (N+1,)
+        Times t_k (s).
+    q : numpy.ndarray, shape (N+1, dof)
+        Joints q_k (rad or m).
+    desired, velocity, actual : numpy.ndarray, shape (N+1, m)
+        Desired path p_k (m), its velocity ṗ_k (m/s) and the tip's position (m), on
+        the task ``axes``.
+    error : numpy.ndarray, shape (N+1, m + orientation_rows)
+        e_k = actual − desired (m), then the orientation rows (rad: a PoseTask's
+        rotation vector, or for a free-axis task the sines of the tool axis's tilt).
+    axes : tuple of int
+        The task's position axes, 0, 1, 2 for x, y, z.
+    scheme : str
+        The formula's name.
+    sigma : float
+        Sampling time σ (s).
+    h : float
+        Step length h.
+    joint_names : tuple of str
+        The joints' names (empty when not known).
+    min_singular_value : float
+        Smallest singular value of the task Jacobian met (m/rad).
+    min_singular_time : float
+        When it was met (s).
+    lower, upper : numpy.ndarray, shape (dof,), or None
+        The robot's joint limits (rad or m), for :attr:`limit_violations`.
+    task : str
+        The task's name.
+    orientation_rows : int
+        How many of the last error columns are orientation (0, 2 or 3).
+    qdot : numpy.ndarray, shape (N+1, dof), or None
+        The scheme's own joint velocity at each sample, q̇_k = J⁺(v_k − (h/σ) e_k)
+        at q_k (Eq. 4; rad/s or m/s; NaN in a failed row).
+    objectives : tuple of str
+        The names of Eq. 3's null-space objectives of the run.
+    min_clearance : float or None
+        Smallest clearance to the obstacles of an Obstacles objective (m); None
+        without obstacles.
+    min_clearance_time : float or None
+        When it was met (s).
+    max_velocity : numpy.ndarray, shape (dof,), or None
+        The robot's speed limits (rad/s or m/s; inf: none), for :attr:`velocity_violations`.
+    joint_units : tuple of str
+        "rad" or "m" per joint (empty when not known).
+    tolerance_runs : tuple of taylorik.tolerance.ToleranceRun
+        From ``plan(..., tol=)``, the runs that chose this one (scheme, h, sigma,
+        max_error, cost); not saved.
+    error_norm : numpy.ndarray, shape (N+1,)
+        Norm of the position rows of ``error`` (m).
+    max_error : float
+        Its maximum (m).
+    max_orientation_error : float or None
+        The orientation rows' largest angle (rad); None for position tasks.
     """
 
     t: np.ndarray
@@ -227,8 +278,11 @@ class Result:
 
     @property
     def limit_violations(self) -> dict[str, tuple[float, float, float]]:
-        """Joints whose trajectory leaves the URDF limits: name -> (first time (s),
-        last time (s), largest excess (rad or m)). Empty when all stay inside."""
+        """Joints whose trajectory leaves the URDF limits.
+
+        name -> (first time (s), last time (s), largest excess (rad or m)). Empty when
+        all stay inside.
+        """
         if self.lower is None or self.upper is None:
             return {}
         excess = np.maximum(self.lower - self.q, self.q - self.upper)
@@ -236,10 +290,12 @@ class Result:
 
     @property
     def qddot(self) -> np.ndarray | None:
-        """Joint accelerations (N+1, dof), rad/s² or m/s²: ``np.gradient`` of :attr:`qdot`
-        over t, second-order central differences inside and one-sided second-order ones
-        at the two ends (error O(σ²) |q⁽⁴⁾|; the scheme gives q̇ at the samples only).
-        None without qdot; NaN next to a failed row."""
+        """Joint accelerations (N+1, dof), rad/s² or m/s².
+
+        ``np.gradient`` of :attr:`qdot` over t, second-order central differences inside
+        and one-sided second-order ones at the two ends (error O(σ²) |q⁽⁴⁾|; the scheme
+        gives q̇ at the samples only). None without qdot; NaN next to a failed row.
+        """
         if self.qdot is None:
             return None
         if len(self.t) < 3:
@@ -252,9 +308,11 @@ class Result:
 
     @property
     def velocity_violations(self) -> dict[str, tuple[float, float, float]]:
-        """Joints whose speed |q̇| exceeds the URDF's velocity limit: name -> (first time
-        (s), last time (s), largest excess (rad/s or m/s)). Empty when all stay inside,
-        when the URDF gives no limits, or without qdot."""
+        """Joints whose speed |q̇| exceeds the URDF's velocity limit.
+
+        name -> (first time (s), last time (s), largest excess (rad/s or m/s)). Empty
+        when all stay inside, when the URDF gives no limits, or without qdot.
+        """
         if self.qdot is None or self.max_velocity is None:
             return {}
         with np.errstate(invalid="ignore"):
@@ -282,7 +340,13 @@ class Result:
         return "".join(AXIS_NAMES[a] for a in self.axes)
 
     def save(self, path: str | os.PathLike) -> None:
-        """Write every array and setting to a ``.npz`` file (see :meth:`load`)."""
+        """Write every array and setting to a ``.npz`` file (see :meth:`load`).
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            The file to write.
+        """
         data = {f.name: getattr(self, f.name) for f in fields(self) if f.init}
         data["axes"] = np.asarray(self.axes, dtype=np.int64)
         data["joint_names"] = np.asarray(self.joint_names, dtype=str)
@@ -296,10 +360,21 @@ class Result:
 
     @classmethod
     def load(cls, path: str | os.PathLike) -> "Result":
-        """Read a Result written by :meth:`save`. Anything else (a damaged or
-        truncated file, arrays whose shapes or types do not fit together) raises
-        InvalidInputError naming the file and the field. Arrays a newer taylorik
-        may add and this one does not know are ignored."""
+        """Read a Result written by :meth:`save`.
+
+        Anything else (a damaged or truncated file, arrays whose shapes or types do not
+        fit together) raises InvalidInputError naming the file and the field. Arrays a
+        newer taylorik may add and this one does not know are ignored.
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            A ``.npz`` file.
+
+        Returns
+        -------
+        Result
+        """
         if not isinstance(path, (str, bytes, os.PathLike)):  # an int would be taken as a descriptor
             raise InvalidInputError(
                 f"path must be a file path (str or os.PathLike), not {type(path).__name__}"
@@ -349,10 +424,18 @@ class Result:
         )
 
     def to_csv(self, path: str | os.PathLike) -> None:
-        """Write t (s), q (rad or m), q̇ (rad/s or m/s; when the result has it), desired,
-        actual, error (m; orientation error columns in rad) and the error norm (m), a
-        row per step, under one header line of :meth:`csv_header` (names with units,
-        quoted where a joint name needs it). Doubles as %.17g: they read back exactly."""
+        """Write the run as CSV, a row per step.
+
+        Columns t (s), q (rad or m), q̇ (rad/s or m/s; when the result has it), desired,
+        actual, error (m; orientation error columns in rad) and the error norm (m),
+        under one header line of :meth:`csv_header` (names with units, quoted where a
+        joint name needs it). Doubles as %.17g: they read back exactly.
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            The file to write.
+        """
         speeds = [] if self.qdot is None else [self.qdot]
         table = np.column_stack(
             [self.t, self.q, *speeds, self.desired, self.actual, self.error, self.error_norm]
@@ -363,19 +446,40 @@ class Result:
             np.savetxt(fh, table, delimiter=",", fmt="%.17g")
 
     def to_joint_trajectory(self, *, stride: int = 1, accelerations: bool = False) -> dict:
-        """The trajectory as a ROS 2 ``trajectory_msgs/msg/JointTrajectory`` in dict form:
+        """The trajectory as a ROS 2 ``trajectory_msgs/msg/JointTrajectory`` in dict form.
+
         ``header`` (stamp 0: start on receipt; frame_id ""), ``joint_names`` and
-        ``points``, each with ``positions`` (rad or m), ``velocities`` (q̇) and
-        ``time_from_start`` {``sec``, ``nanosec``}; ``accelerations`` (q̈, central
-        differences) too when asked. ``stride``: every stride-th sample (the last one
-        always). A result with non-finite rows (a failed run's) is refused."""
+        ``points``, each with ``positions`` (rad or m), ``velocities`` (q̇, rad/s or
+        m/s) and ``time_from_start`` {``sec``, ``nanosec``}. A result with non-finite
+        rows (a failed run's) is refused.
+
+        Parameters
+        ----------
+        stride : int
+            Every stride-th sample (the last one always).
+        accelerations : bool
+            Also ``accelerations`` (q̈, central differences).
+
+        Returns
+        -------
+        dict
+        """
         from .export import joint_trajectory
 
         return joint_trajectory(self, stride=stride, accelerations=accelerations)
 
     def to_ros_yaml(self, path: str | os.PathLike, *, stride: int = 1, accelerations: bool = False) -> None:
-        """Write :meth:`to_joint_trajectory` as YAML (for ``ros2 topic pub`` or a
-        FollowJointTrajectory goal's ``trajectory``), atomically."""
+        """Write :meth:`to_joint_trajectory` as YAML, atomically.
+
+        For ``ros2 topic pub`` or a FollowJointTrajectory goal's ``trajectory``.
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            The file to write.
+        stride, accelerations
+            As in :meth:`to_joint_trajectory`.
+        """
         from .export import write_yaml
 
         write_yaml(
@@ -394,19 +498,32 @@ class Result:
         failure=None,
         shared_script: bool = False,
     ) -> None:
-        """Write an interactive web page of the run for ``robot`` (the arm it was planned for):
-        the motion in 3-D with play/pause and a time slider, the error norm (log scale) and the
-        joints' q and q̇ against time with their limits, a cursor following the slider, and a
-        header with the robot, task, formula, σ, h and the headline numbers. It opens from disk
-        with no network. Frames and curves are decimated (see :mod:`taylorik.html`).
+        """Write an interactive web page of the run.
 
-        ``obstacles``: spheres (centre (3,) m, radius m) or Obstacles objectives to draw;
-        ``failure``: the exception whose ``partial`` this result is (or a text), marked on
-        the time axes (without it, a first non-finite row is marked); ``shared_script``:
-        write Plotly's script once as ``plotly.min.js`` beside the page instead of inlining
-        it (about 5 MB) in every page.
-        A path whose folder is missing or cannot be written raises InvalidInputError before
-        any work; the page appears whole or not at all."""
+        The motion in 3-D with play/pause and a time slider, the error norm (log scale)
+        and the joints' q and q̇ against time with their limits, a cursor following the
+        slider, and a header with the robot, task, formula, σ, h and the headline
+        numbers. It opens from disk with no network. Frames and curves are decimated
+        (see :mod:`taylorik.html`). A path whose folder is missing or cannot be written
+        raises InvalidInputError before any work; the page appears whole or not at all.
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            The file to write.
+        robot : Robot
+            The arm it was planned for.
+        title : str, optional
+            The page's title.
+        obstacles : sequence
+            Spheres (centre (3,) m, radius m) or Obstacles objectives to draw.
+        failure : Exception or str, optional
+            The exception whose ``partial`` this result is (or a text), marked on the
+            time axes; without it, a first non-finite row is marked.
+        shared_script : bool
+            Write Plotly's script once as ``plotly.min.js`` beside the page instead of
+            inlining it (about 5 MB) in every page.
+        """
         from .html import write_run_page
 
         write_run_page(

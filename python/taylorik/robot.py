@@ -24,7 +24,26 @@ BUNDLED_ROBOTS = {
 
 
 def as_vector(value, size: int, name: str) -> np.ndarray:
-    """``value`` as a finite float64 vector of length ``size``; InvalidInputError naming ``name`` if not."""
+    """``value`` as a finite float64 vector of length ``size``.
+
+    Parameters
+    ----------
+    value : array_like
+        The values (a joint vector: rad or m).
+    size : int
+        The length expected.
+    name : str
+        The argument's name, for the error message.
+
+    Returns
+    -------
+    numpy.ndarray, shape (size,)
+
+    Raises
+    ------
+    InvalidInputError
+        If ``value`` is not ``size`` finite real numbers.
+    """
     if np.iscomplexobj(value):
         raise InvalidInputError(f"{name} must be real numbers (rad or m), not complex")
     try:
@@ -55,6 +74,8 @@ class Robot:
 
     Immutable and safe to share between threads. Joint values are in radians
     (revolute) or metres (prismatic); positions in metres, in the base frame.
+    Made by :meth:`from_urdf`, :meth:`from_urdf_file`, :meth:`from_urdf_string`
+    or :func:`load_robot` (the constructor takes the native core's robot).
     """
 
     __slots__ = ("_core", "_xml", "_source")
@@ -79,7 +100,19 @@ class Robot:
         A ``pathlib.Path`` (any os.PathLike) is a file. A str is XML when it starts,
         after whitespace and an optional byte-order mark, with "<", and a file path
         otherwise. :meth:`from_urdf_file` and :meth:`from_urdf_string` say which
-        without guessing."""
+        without guessing.
+
+        Parameters
+        ----------
+        urdf : str or os.PathLike
+            A URDF file or URDF XML text.
+        base, tip : str
+            Names of the chain's first and last links.
+
+        Returns
+        -------
+        Robot
+        """
         if isinstance(urdf, str) and _without_bom(urdf).startswith("<"):
             return cls.from_urdf_string(urdf, base, tip)
         if not isinstance(urdf, (str, os.PathLike)):
@@ -88,8 +121,22 @@ class Robot:
 
     @classmethod
     def from_urdf_file(cls, path: str | bytes | os.PathLike, base: str, tip: str) -> "Robot":
-        """Load the chain ``base`` → ``tip`` from the URDF file at ``path``. The file is
-        read once: the robot (and its pickles) keep that text, whatever becomes of the file."""
+        """Load the chain ``base`` → ``tip`` from the URDF file at ``path``.
+
+        The file is read once: the robot (and its pickles) keep that text, whatever
+        becomes of the file.
+
+        Parameters
+        ----------
+        path : str, bytes or os.PathLike
+            The URDF file.
+        base, tip : str
+            Names of the chain's first and last links.
+
+        Returns
+        -------
+        Robot
+        """
         _check_links(base, tip)
         if not isinstance(path, (str, bytes, os.PathLike)):
             raise InvalidInputError(
@@ -114,8 +161,21 @@ class Robot:
 
     @classmethod
     def from_urdf_string(cls, xml: str, base: str, tip: str) -> "Robot":
-        """Load the chain ``base`` → ``tip`` from URDF XML text (a leading byte-order
-        mark is dropped)."""
+        """Load the chain ``base`` → ``tip`` from URDF XML text.
+
+        A leading byte-order mark is dropped.
+
+        Parameters
+        ----------
+        xml : str
+            URDF XML text.
+        base, tip : str
+            Names of the chain's first and last links.
+
+        Returns
+        -------
+        Robot
+        """
         _check_links(base, tip)
         if not isinstance(xml, str):
             raise InvalidInputError(
@@ -158,46 +218,111 @@ class Robot:
 
     @property
     def max_velocity(self) -> np.ndarray:
-        """Joint speed limits from the URDF's ``<limit velocity=…>`` (rad/s or m/s),
-        +inf where the URDF gives none."""
+        """Joint speed limits from the URDF's ``<limit velocity=…>`` (rad/s or m/s).
+
+        +inf where the URDF gives none.
+        """
         return self._core.max_velocity
 
     @property
     def base(self) -> str:
+        """Name of the chain's base link (its frame is the base frame)."""
         return self._core.base
 
     @property
     def tip(self) -> str:
+        """Name of the chain's tip link (the end effector's frame)."""
         return self._core.tip
 
     @property
     def source(self) -> str | None:
-        """The URDF file path it was loaded from (information only: the robot never
-        reads it again), or None when loaded from an XML string."""
+        """The URDF file path it was loaded from, or None when loaded from an XML string.
+
+        Information only: the robot never reads it again.
+        """
         return self._source
 
     def pose(self, q, backend: str = "onepass") -> np.ndarray:
-        """Tip frame in the base frame, a (4, 4) homogeneous matrix (m).
-        ``backend``: "onepass" (taylorik's) or "kdl" (KDL's solvers, the reference)."""
+        """Tip frame in the base frame.
+
+        Parameters
+        ----------
+        q : array_like, shape (dof,)
+            Joint values (rad or m).
+        backend : {"onepass", "kdl"}
+            Kinematics by taylorik's one-pass solver or by KDL's solvers (the reference).
+
+        Returns
+        -------
+        numpy.ndarray, shape (4, 4)
+            Homogeneous matrix: rotation and the tip position (m).
+        """
         return self._core.pose(as_vector(q, self.dof, "q"), check_backend(backend))
 
     def position(self, q) -> np.ndarray:
-        """Tip position in the base frame, (3,) (m)."""
+        """Tip position in the base frame.
+
+        Parameters
+        ----------
+        q : array_like, shape (dof,)
+            Joint values (rad or m).
+
+        Returns
+        -------
+        numpy.ndarray, shape (3,)
+            Position (m).
+        """
         return self.pose(q)[:3, 3].copy()
 
     def jacobian(self, q, backend: str = "onepass") -> np.ndarray:
-        """(6, dof) geometric Jacobian: rows vx vy vz wx wy wz in the base frame,
-        reference point at the tip origin (KDL's convention). ``backend`` as in :meth:`pose`."""
+        """Geometric Jacobian at ``q``.
+
+        Rows vx vy vz wx wy wz in the base frame, reference point at the tip origin
+        (KDL's convention).
+
+        Parameters
+        ----------
+        q : array_like, shape (dof,)
+            Joint values (rad or m).
+        backend : {"onepass", "kdl"}
+            Kinematics by taylorik's one-pass solver or by KDL's solvers (the reference).
+
+        Returns
+        -------
+        numpy.ndarray, shape (6, dof)
+            Linear rows in m/rad (m/m for a prismatic joint), angular rows in rad/rad.
+        """
         return self._core.jacobian(as_vector(q, self.dof, "q"), check_backend(backend))
 
     def link_positions(self, q) -> np.ndarray:
-        """Origins of the base and of every link frame along the chain, (segments+1, 3) m:
-        the arm as a stick figure."""
+        """Origins of the base and of every link frame along the chain: the arm as a stick figure.
+
+        Parameters
+        ----------
+        q : array_like, shape (dof,)
+            Joint values (rad or m).
+
+        Returns
+        -------
+        numpy.ndarray, shape (segments + 1, 3)
+            Positions in the base frame (m).
+        """
         return self._core.link_positions(as_vector(q, self.dof, "q"))
 
     def is_planar(self, q) -> bool:
-        """True when the tip can move only in the base x-y plane at q (rows vz,
-        wx, wy of the Jacobian vanish), as for a planar arm."""
+        """Whether the tip can move only in the base x-y plane at ``q``, as for a planar arm.
+
+        True when rows vz, wx, wy of the Jacobian vanish.
+
+        Parameters
+        ----------
+        q : array_like, shape (dof,)
+            Joint values (rad or m).
+
+        Returns
+        -------
+        bool
+        """
         J = self.jacobian(q)
         return bool(np.all(np.abs(J[[2, 3, 4]]) < 1e-12))
 
@@ -225,10 +350,23 @@ def _rebuild(xml: bytes | str, base: str, tip: str, source: str | None) -> Robot
 
 
 def load_robot(name: str) -> Robot:
-    """One of the bundled arms: ``"planar5"``, ``"puma560"``, ``"ur5"`` (6-DOF and fewer), or the
-    7-DOF ``"panda"`` (Franka Emika Panda, base panda_link0, tip the flange panda_link8) and
-    ``"iiwa14"`` (KUKA LBR iiwa 14 R820, base the mounting flange iiwa_link_0, tip the media
-    flange iiwa_link_ee). Each URDF's header gives its parameters, frames and sources."""
+    """One of the bundled arms.
+
+    ``"planar5"``, ``"puma560"``, ``"ur5"`` (6-DOF and fewer), or the 7-DOF
+    ``"panda"`` (Franka Emika Panda, base panda_link0, tip the flange panda_link8)
+    and ``"iiwa14"`` (KUKA LBR iiwa 14 R820, base the mounting flange iiwa_link_0,
+    tip the media flange iiwa_link_ee). Each URDF's header gives its parameters,
+    frames and sources.
+
+    Parameters
+    ----------
+    name : str
+        A key of :data:`BUNDLED_ROBOTS`.
+
+    Returns
+    -------
+    Robot
+    """
     if name not in BUNDLED_ROBOTS:
         raise InvalidInputError(f"robot {name!r} is not bundled; choose one of {', '.join(BUNDLED_ROBOTS)}")
     file, base, tip = BUNDLED_ROBOTS[name]

@@ -1,5 +1,8 @@
-"""Many plans at once, on threads (the default: the C++ loop releases the GIL),
-a process pool, or any concurrent.futures.Executor such as a Dask client's."""
+"""Many plans at once.
+
+On threads (the default: the C++ loop releases the GIL), a process pool, or
+any concurrent.futures.Executor such as a Dask client's.
+"""
 
 from __future__ import annotations
 
@@ -22,7 +25,25 @@ __all__ = ["Case", "Summary", "sweep"]
 
 @dataclass(frozen=True)
 class Case:
-    """One plan of a sweep: the arguments of :func:`taylorik.plan` (σ in s, q0 in rad)."""
+    """One plan of a sweep: the arguments of :func:`taylorik.plan`.
+
+    Attributes
+    ----------
+    robot : Robot
+        The arm.
+    path : taylorik.paths.Path
+        Desired tip path (m).
+    q0 : numpy.ndarray, shape (dof,)
+        Initial joints (rad or m).
+    scheme : str or Formula
+        The formula.
+    sigma : float
+        Sampling time σ (s).
+    h : float
+        Step length h (dimensionless).
+    options : dict
+        Further keyword arguments of :func:`taylorik.plan`.
+    """
 
     robot: Robot
     path: Path
@@ -33,13 +54,30 @@ class Case:
     options: dict = field(default_factory=dict)
 
     def run(self) -> Result:
+        """:func:`taylorik.plan` on this case.
+
+        Returns
+        -------
+        Result
+        """
         return plan(self.robot, self.path, self.q0, self.sigma, self.h, self.scheme, **self.options)
 
 
 @dataclass(frozen=True)
 class Summary:
-    """What a summary-only sweep keeps of a run: its maximum error (m), final
-    joints (rad or m), smallest singular value (m/rad) and step count."""
+    """What a summary-only sweep keeps of a run.
+
+    Attributes
+    ----------
+    max_error : float
+        Maximum tip error (m).
+    final_q : numpy.ndarray, shape (dof,)
+        Final joints (rad or m).
+    min_singular_value : float
+        Smallest singular value of the task Jacobian met (m/rad).
+    steps : int
+        Number of steps.
+    """
 
     max_error: float
     final_q: np.ndarray
@@ -103,27 +141,36 @@ def sweep(
     progress: bool | None = None,
     errors: str = "raise",
 ) -> list:
-    """Run every :class:`Case` and return their Results (or Summaries with
-    ``summary=True``) in the order given.
+    """Run every :class:`Case` and return their Results in the order given.
 
-    executor: any concurrent.futures.Executor (a ProcessPoolExecutor, a Dask
-    ``client.get_executor()``, …); by default a thread pool of ``workers``
-    threads (default: the number of CPUs). The results are the same whichever
-    runs them. progress: show a progress bar on stderr (default: for 20 or
-    more cases).
+    The results are the same whichever executor runs them. A KeyboardInterrupt
+    (Ctrl-C) cancels the cases not started and is raised in either ``errors`` mode.
 
-    errors: what a case that raises does.
+    Parameters
+    ----------
+    cases : iterable of Case
+        The plans.
+    executor : concurrent.futures.Executor, optional
+        Any executor (a ProcessPoolExecutor, a Dask ``client.get_executor()``, …);
+        default a thread pool of ``workers`` threads.
+    workers : int, optional
+        Threads of the default pool; default the number of CPUs.
+    summary : bool
+        Return a :class:`Summary` per case instead of its Result.
+    progress : bool, optional
+        Show a progress bar on stderr; default for 20 or more cases.
+    errors : {"raise", "keep"}
+        What a case that raises does. "raise": the sweep stops at the first
+        failure, as soon as it happens: cases not started are cancelled and the
+        exception is raised, with a note naming the case and ``exc.results``, a
+        list in case order of the results finished so far (None for the others);
+        cases already running cannot be stopped: they finish in the background and
+        are dropped. "keep": every case runs; the list holds the exception object
+        in place of each failed case's result.
 
-    - ``"raise"`` (default): the sweep stops at the first failure, as soon as it
-      happens: cases not started are cancelled and the exception is raised,
-      with a note naming the case and ``exc.results``, a list in case order of
-      the results finished so far (None for the others). Cases already running
-      cannot be stopped: they finish in the background and are dropped.
-    - ``"keep"``: every case runs; the list holds the exception object in place
-      of each failed case's result.
-
-    A KeyboardInterrupt (Ctrl-C) cancels the cases not started and is raised
-    in either mode.
+    Returns
+    -------
+    list of Result or Summary
     """
     cases = list(cases)
     for i, c in enumerate(cases):

@@ -1,12 +1,12 @@
-"""Tolerance mode: plan(..., tol=) chooses the formula, h and σ that reach a
-maximum tip error of tol at the least cost.
+"""Tolerance mode: plan(..., tol=) chooses the cheapest formula, h and σ that reach tol.
 
-Cost is counted in kinematics evaluations (pose and Jacobian at one q): one
-per step, four per rk4 start-up step. The error of a formula of order p at
-step length h behaves as C σ^p above the rounding floor, so two short pilot
-runs per formula measure C (and check the slope), the formula with the least
-predicted cost is run at its predicted σ, and σ is refined until the error
-is within tol (docs/formulas.md, "Tolerance mode", gives the run counts).
+The run's maximum tip error must be at most tol (m). Cost is counted in
+kinematics evaluations (pose and Jacobian at one q): one per step, four per
+rk4 start-up step. The error of a formula of order p at step length h behaves
+as C σ^p above the rounding floor, so two short pilot runs per formula measure
+C (and check the slope), the formula with the least predicted cost is run at
+its predicted σ, and σ is refined until the error is within tol
+(docs/formulas.md, "Tolerance mode", gives the run counts).
 """
 
 from __future__ import annotations
@@ -39,16 +39,41 @@ GROWTH_STEPS = 2
 
 
 def rounding_floor(scale: float) -> float:
-    """Smallest error (m) a double-precision run resolves when positions are ≈ ``scale`` m.
+    """Smallest error a double-precision run resolves when positions are ≈ ``scale``.
 
-    Rounding q_k each step moves the tip by ≈ ε·scale, and the error cannot
-    settle below a few of those: runs at σ → 0 level off at 4-5 ε·scale
-    (planar arm 5e-15 m, PUMA560 6e-16 m), so 10 ε·scale is the floor."""
+    Rounding q_k each step moves the tip by ≈ ε·scale, and the error cannot settle
+    below a few of those: runs at σ → 0 level off at 4-5 ε·scale (planar arm 5e-15
+    m, PUMA560 6e-16 m), so 10 ε·scale is the floor.
+
+    Parameters
+    ----------
+    scale : float
+        Size of the positions (m), e.g. the largest |coordinate| of the path; at least 1 m is used.
+
+    Returns
+    -------
+    float
+        The floor (m).
+    """
     return 10 * np.finfo(float).eps * max(scale, 1.0)
 
 
 class ToleranceRun(NamedTuple):
-    """One run the tolerance mode made: formula, h, σ (s), its max error (m), its cost."""
+    """One run the tolerance mode made.
+
+    Attributes
+    ----------
+    scheme : str
+        The formula's name.
+    h : float
+        Step length h.
+    sigma : float
+        Sampling time σ (s).
+    max_error : float
+        Its maximum tip error (m); inf for a run that failed.
+    cost : int
+        Kinematics evaluations.
+    """
 
     scheme: str
     h: float
@@ -58,8 +83,15 @@ class ToleranceRun(NamedTuple):
 
 
 class ToleranceError(InvalidInputError):
-    """No built-in formula reaches tol. ``best`` is the best Result found and
-    ``runs`` the runs tried (ToleranceRun)."""
+    """No built-in formula reaches tol.
+
+    Attributes
+    ----------
+    best : Result or None
+        The best Result found.
+    runs : tuple of ToleranceRun
+        The runs tried.
+    """
 
 
 def _cost(f, steps: int, startup: str | None = None) -> int:
@@ -78,11 +110,40 @@ def _cost(f, steps: int, startup: str | None = None) -> int:
 def plan_to_tolerance(
     plan, robot, path, q0, tol, *, sigma=None, scheme=None, h=None, duration=None, **options
 ):
-    """The Result of the cheapest (formula, h, σ) found with max_error ≤ tol (m).
+    """The Result of the cheapest (formula, h, σ) found with max_error ≤ tol.
 
-    ``plan`` is taylorik.plan (passed in to keep the import one-way). With
-    ``sigma`` given (a fixed control rate) only the formula and h are chosen;
-    with ``scheme`` or ``h`` given, only those are tried."""
+    With ``sigma`` given (a fixed control rate) only the formula and h are chosen;
+    with ``scheme`` or ``h`` given, only those are tried.
+
+    Parameters
+    ----------
+    plan : callable
+        taylorik.plan (passed in to keep the import one-way).
+    robot, path, q0
+        As for :func:`taylorik.plan`.
+    tol : float
+        Largest maximum tip error accepted (m).
+    sigma : float, optional
+        Sampling time σ (s), fixed.
+    scheme : str or Formula, optional
+        The formula, fixed.
+    h : float, optional
+        Step length h, fixed.
+    duration : float, optional
+        Time span (s); default the path's duration.
+    **options
+        Further keyword arguments of :func:`taylorik.plan`.
+
+    Returns
+    -------
+    Result
+        With ``tolerance_runs`` the runs made.
+
+    Raises
+    ------
+    ToleranceError
+        When no built-in formula reaches tol.
+    """
     if isinstance(tol, bool) or not isinstance(tol, (int, float, np.integer, np.floating)):
         raise InvalidInputError(f"tol must be a real number (m), not {tol!r}")
     tol = float(tol)
@@ -170,9 +231,12 @@ def plan_to_tolerance(
 
 
 def _grown(run, f, h, s, res, err, tol):
-    """A run far below tol came from a pessimistic pilot slope (the pilots are coarse):
-    near the asymptote the error follows σ^order, so grow σ by that order, at most twice,
-    keeping each larger σ that still meets tol."""
+    """Grow σ after a run far below tol, keeping each larger σ that still meets tol.
+
+    Such a run came from a pessimistic pilot slope (the pilots are coarse): near
+    the asymptote the error follows σ^order, so σ grows by that order, at most
+    twice.
+    """
     for _ in range(GROWTH_STEPS):
         if err <= 0 or err > SAFETY * tol:
             break
@@ -236,8 +300,25 @@ GRID_SIGMAS = tuple(0.1 / 2 ** (i / 2) for i in range(18))
 
 
 def grid_costs(plan, robot, path, q0, sigmas=GRID_SIGMAS) -> list[tuple[str, float, int, float]]:
-    """(formula, σ, cost, max error) of every built-in formula at its recommended h and
-    plan()'s default start-up over ``sigmas``: the grid search for the tolerance mode's benchmark."""
+    """(formula, σ, cost, max error) of every built-in formula over a grid of σ.
+
+    Each at its recommended h and plan()'s default start-up: the grid search for
+    the tolerance mode's benchmark.
+
+    Parameters
+    ----------
+    plan : callable
+        taylorik.plan.
+    robot, path, q0
+        As for :func:`taylorik.plan`.
+    sigmas : sequence of float
+        Sampling times σ (s).
+
+    Returns
+    -------
+    list of (str, float, int, float)
+        Formula name, σ (s), cost (kinematics evaluations), maximum error (m).
+    """
     out = []
     for name in formulas.names():
         f = formulas.get(name)

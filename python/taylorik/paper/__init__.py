@@ -1,5 +1,6 @@
-"""The paper's experiments, apart from the library: its set-ups, the convergence
-studies, the Eq. 3 runs and ``taylorik reproduce``.
+"""The paper's experiments, apart from the library.
+
+Its set-ups, the convergence studies, the Eq. 3 runs and ``taylorik reproduce``.
 
 ``import taylorik`` does not import this package; import what you need, e.g.
 ``from taylorik.paper import experiments, studies``:

@@ -1,5 +1,7 @@
-"""The paper's Eq. 3 shown: null-space objectives on closed paths, joint
-limits and an obstacle (the set-ups of ``taylorik reproduce``'s Eq. 3 part)."""
+"""The paper's Eq. 3 shown: null-space objectives on closed paths, joint limits and an obstacle.
+
+The set-ups of ``taylorik reproduce``'s Eq. 3 part.
+"""
 
 from __future__ import annotations
 
@@ -18,9 +20,16 @@ __all__ = ["drift_runs", "tightened_panda", "joint_limit_runs", "obstacle_runs",
 
 
 def drift_runs() -> dict[str, tuple[Result, Result]]:
-    """(u = 0, RepetitiveMotion(gain=5)) on the paper's closed paths: the planar
-    five-link tricuspid (σ = 0.01 s, h = 0.15) and the PUMA560 astroid (h = 0.2),
-    and a 0.1 m circle on the Panda (σ = 0.01 s, h = 0.2, rk4 start-up)."""
+    """(u = 0, RepetitiveMotion(gain=5)) on the paper's closed paths.
+
+    The planar five-link tricuspid (σ = 0.01 s, h = 0.15) and the PUMA560 astroid
+    (h = 0.2), and a 0.1 m circle on the Panda (σ = 0.01 s, h = 0.2, rk4 start-up).
+
+    Returns
+    -------
+    dict of str to (Result, Result)
+        "planar5", "puma560", "panda": the run without and with the objective.
+    """
     out = {}
     for key, setup in (
         ("planar5", experiments.five_link(sigma=0.01, h=0.15)),
@@ -38,8 +47,20 @@ def drift_runs() -> dict[str, tuple[Result, Result]]:
 
 
 def tightened_panda(joint: str = "panda_joint2", lower: float | None = None) -> Robot:
-    """The bundled Panda with one joint's lower limit raised to ``lower`` (rad):
-    by default half way between q0 and where the u = 0 circle run takes it."""
+    """The bundled Panda with one joint's lower limit raised.
+
+    Parameters
+    ----------
+    joint : str
+        The joint's name.
+    lower : float, optional
+        Its new lower limit (rad); by default half way between q0 and where the
+        u = 0 circle run takes it.
+
+    Returns
+    -------
+    Robot
+    """
     panda = load_robot("panda")
     j = panda.joint_names.index(joint)
     if lower is None:
@@ -54,6 +75,18 @@ def tightened_panda(joint: str = "panda_joint2", lower: float | None = None) -> 
 
 @dataclass
 class LimitRuns:
+    """The joint-limit runs of :func:`joint_limit_runs`.
+
+    Attributes
+    ----------
+    robot : Robot
+        The Panda with the tightened limit.
+    joint : int
+        The index of the limited joint.
+    free, limited : Result
+        The runs with u = 0 and with JointLimits().
+    """
+
     robot: Robot
     joint: int
     free: Result
@@ -61,8 +94,17 @@ class LimitRuns:
 
 
 def joint_limit_runs(sigma: float = 0.01) -> LimitRuns:
-    """The Panda circle with panda_joint2's range cut: u = 0 crosses the limit,
-    JointLimits() keeps it."""
+    """The Panda circle with panda_joint2's range cut: u = 0 crosses the limit, JointLimits() keeps it.
+
+    Parameters
+    ----------
+    sigma : float
+        Sampling time σ (s).
+
+    Returns
+    -------
+    LimitRuns
+    """
     robot = tightened_panda()
     run = dict(sigma=sigma, h=0.2, startup="rk4")
     free = plan(robot, paths.circle(0.1), experiments.PANDA_Q0, **run)
@@ -74,6 +116,20 @@ def joint_limit_runs(sigma: float = 0.01) -> LimitRuns:
 
 @dataclass
 class ObstacleRuns:
+    """The obstacle runs of :func:`obstacle_runs`.
+
+    Attributes
+    ----------
+    robot : Robot
+        The Panda.
+    sphere : (numpy.ndarray, float)
+        The sphere's centre (3,) and radius (m).
+    free, avoided : Result
+        The runs with u = 0 and with Obstacles().
+    free_clearance, avoided_clearance : numpy.ndarray
+        The arm's clearance to the sphere at each sample (m).
+    """
+
     robot: Robot
     sphere: tuple[np.ndarray, float]
     free: Result
@@ -83,9 +139,24 @@ class ObstacleRuns:
 
 
 def obstacle_runs(sigma: float = 0.01, margin: float = 0.02, gain: float = 0.05) -> ObstacleRuns:
-    """A sphere where the Panda's u = 0 circle run puts its elbow at mid-run
-    (the point of the arm that moved farthest from its start), hit with u = 0
-    and cleared with Obstacles()."""
+    """A sphere in the elbow's way on the Panda circle, hit with u = 0 and cleared with Obstacles().
+
+    The sphere is where the u = 0 run puts its elbow at mid-run (the point of the
+    arm that moved farthest from its start).
+
+    Parameters
+    ----------
+    sigma : float
+        Sampling time σ (s).
+    margin : float
+        Obstacles' margin (m).
+    gain : float
+        Obstacles' gain (m/s).
+
+    Returns
+    -------
+    ObstacleRuns
+    """
     panda = load_robot("panda")
     run = dict(sigma=sigma, h=0.2, startup="rk4")
     free = plan(panda, paths.circle(0.1), experiments.PANDA_Q0, **run)
@@ -109,9 +180,24 @@ def obstacle_runs(sigma: float = 0.01, margin: float = 0.02, gain: float = 0.05)
 
 
 def plot(drift, limits, obstacle):
-    """The Eq. 3 runs: joint drift ‖q_k − q_0‖ with and without
-    RepetitiveMotion, the limited joint against its limit, and the clearance
-    to the sphere with and without Obstacles."""
+    """The Eq. 3 runs in a figure of three panels.
+
+    Joint drift ‖q_k − q_0‖ with and without RepetitiveMotion, the limited joint
+    against its limit, and the clearance to the sphere with and without Obstacles.
+
+    Parameters
+    ----------
+    drift : dict
+        From :func:`drift_runs`.
+    limits : LimitRuns
+        From :func:`joint_limit_runs`.
+    obstacle : ObstacleRuns
+        From :func:`obstacle_runs`.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     from matplotlib.figure import Figure
 
     fig = Figure(figsize=(13, 4), layout="constrained")

@@ -1,5 +1,4 @@
-"""The paper's set-ups (the defaults of docs/experiments.md) as ready arguments for
-:func:`taylorik.plan`.
+"""The paper's set-ups (the defaults of docs/experiments.md) as ready arguments for :func:`taylorik.plan`.
 
 Each function returns a :class:`Setup`; change one thing with ``setup.replace(sigma=...)``
 and run it with ``setup.run()``.
@@ -32,7 +31,29 @@ __all__ = [
 
 @dataclass(frozen=True)
 class Setup:
-    """One experiment: the arguments of :func:`taylorik.plan` (σ in s, q0 in rad)."""
+    """One experiment: the arguments of :func:`taylorik.plan`.
+
+    Attributes
+    ----------
+    name : str
+        The set-up's name.
+    robot : Robot
+        The arm.
+    path : taylorik.paths.Path
+        Desired tip path (m).
+    q0 : numpy.ndarray, shape (dof,)
+        Initial joints (rad).
+    sigma : float
+        Sampling time σ (s).
+    h : float
+        Step length h.
+    scheme : str
+        The formula.
+    startup : str
+        The start-up: "euler" (Eq. 9), as the paper starts its formulas; plan()'s
+        default rk4 start-up changes its Table 1 by up to 0.6 % at σ = 0.1 s (1e-10
+        relative at σ = 0.01 s).
+    """
 
     name: str
     robot: Robot
@@ -46,16 +67,51 @@ class Setup:
     startup: str = "euler"
 
     def replace(self, **changes) -> "Setup":
+        """A copy with some fields changed, e.g. ``setup.replace(sigma=0.001)``.
+
+        Parameters
+        ----------
+        **changes
+            New values of fields.
+
+        Returns
+        -------
+        Setup
+        """
         return dataclasses.replace(self, **changes)
 
     def run(self, **options) -> Result:
-        """plan() on this set-up; ``options`` go to plan() (axes, duration, damping, …)."""
+        """:func:`taylorik.plan` on this set-up.
+
+        Parameters
+        ----------
+        **options
+            Further keyword arguments of plan() (axes, duration, damping, …).
+
+        Returns
+        -------
+        Result
+        """
         options = {"startup": self.startup, **options}
         return plan(self.robot, self.path, self.q0, sigma=self.sigma, h=self.h, scheme=self.scheme, **options)
 
 
 def five_link(scheme: str = "taylor", sigma: float = 0.01, h: float = 0.15) -> Setup:
-    """Planar five-link arm (links 1 m), q0 = π/18·(1,…,1), tricuspid a = 0.5 m, T = 10 s."""
+    """Planar five-link arm (links 1 m), q0 = π/18·(1,…,1), tricuspid a = 0.5 m, T = 10 s.
+
+    Parameters
+    ----------
+    sigma : float
+        Sampling time σ (s).
+    h : float
+        Step length h.
+    scheme : str
+        The formula.
+
+    Returns
+    -------
+    Setup
+    """
     return Setup(
         "planar five-link arm",
         load_robot("planar5"),
@@ -68,7 +124,21 @@ def five_link(scheme: str = "taylor", sigma: float = 0.01, h: float = 0.15) -> S
 
 
 def puma560(sigma: float = 0.01, h: float = 0.2, scheme: str = "taylor") -> Setup:
-    """PUMA560 (standard DH), q0 = 0, astroid a = 0.15 m, T = 10 s, task x, y, z."""
+    """PUMA560 (standard DH), q0 = 0, astroid a = 0.15 m, T = 10 s, task x, y, z.
+
+    Parameters
+    ----------
+    sigma : float
+        Sampling time σ (s).
+    h : float
+        Step length h.
+    scheme : str
+        The formula.
+
+    Returns
+    -------
+    Setup
+    """
     return Setup("PUMA560", load_robot("puma560"), paths.astroid(a=0.15), np.zeros(6), sigma, h, scheme)
 
 
@@ -84,17 +154,59 @@ IIWA14_Q0 = np.array([0.0, np.pi / 4, 0.0, -np.pi / 3, 0.0, np.pi / 4, 0.0])
 def ur5(sigma: float = 0.01, h: float = 0.2, scheme: str = "taylor") -> Setup:
     """UR5 (published DH), q0 = UR5_Q0, tricuspid a = 0.1 m in the base x-y plane, task x, y, z.
 
-    The paper names the UR5 but gives no set-up; this one is taylorik's choice."""
+    The paper names the UR5 but gives no set-up; this one is taylorik's choice.
+
+    Parameters
+    ----------
+    sigma : float
+        Sampling time σ (s).
+    h : float
+        Step length h.
+    scheme : str
+        The formula.
+
+    Returns
+    -------
+    Setup
+    """
     return Setup("UR5", load_robot("ur5"), paths.tricuspid(a=0.1), UR5_Q0.copy(), sigma, h, scheme)
 
 
 def panda(sigma: float = 0.01, h: float = 0.2, scheme: str = "taylor") -> Setup:
-    """Panda from PANDA_Q0, astroid a = 0.1 m in the base x-y plane, task x, y, z (beyond the paper)."""
+    """Panda from PANDA_Q0, astroid a = 0.1 m in the base x-y plane, task x, y, z (beyond the paper).
+
+    Parameters
+    ----------
+    sigma : float
+        Sampling time σ (s).
+    h : float
+        Step length h.
+    scheme : str
+        The formula.
+
+    Returns
+    -------
+    Setup
+    """
     return Setup("Panda", load_robot("panda"), paths.astroid(a=0.1), PANDA_Q0.copy(), sigma, h, scheme)
 
 
 def iiwa14(sigma: float = 0.01, h: float = 0.2, scheme: str = "taylor") -> Setup:
-    """iiwa14 from IIWA14_Q0, astroid a = 0.1 m in the base x-y plane, task x, y, z (beyond the paper)."""
+    """iiwa14 from IIWA14_Q0, astroid a = 0.1 m in the base x-y plane, task x, y, z (beyond the paper).
+
+    Parameters
+    ----------
+    sigma : float
+        Sampling time σ (s).
+    h : float
+        Step length h.
+    scheme : str
+        The formula.
+
+    Returns
+    -------
+    Setup
+    """
     return Setup("iiwa14", load_robot("iiwa14"), paths.astroid(a=0.1), IIWA14_Q0.copy(), sigma, h, scheme)
 
 
@@ -103,7 +215,13 @@ FAMILY_ARMS = {"planar5": five_link, "puma560": puma560, "ur5": ur5, "panda": pa
 
 
 def figures() -> dict[str, Setup]:
-    """The paper's Fig. 1-5 set-ups."""
+    """The paper's Fig. 1-5 set-ups.
+
+    Returns
+    -------
+    dict of str to Setup
+        "fig1" … "fig5".
+    """
     return {
         "fig1": five_link("euler", 0.01, 0.15),
         "fig2": five_link("taylor", 0.01, 0.15),

@@ -1,5 +1,7 @@
-"""``taylorik reproduce``: the paper's simulations, figures, Table 1, the
-convergence study and a report that sets every number beside the paper's."""
+"""``taylorik reproduce``: the paper's simulations, figures, Table 1 and the convergence study.
+
+And a report that sets every number beside the paper's.
+"""
 
 from __future__ import annotations
 
@@ -38,6 +40,24 @@ OBSTACLE_TITLE = "Eq. 3: the Panda's elbow clears a sphere with Obstacles(margin
 
 @dataclass
 class Row:
+    """One line of the figures' table.
+
+    Attributes
+    ----------
+    case : str
+        The figure, e.g. "Fig. 1".
+    scheme : str
+        The formula.
+    sigma : float
+        Sampling time σ (s).
+    h : float
+        Step length h.
+    max_error : float
+        taylorik's maximum tip error (m).
+    paper : float or None
+        The paper's (m); None where it gives no number.
+    """
+
     case: str
     scheme: str
     sigma: float
@@ -47,6 +67,7 @@ class Row:
 
     @property
     def ratio(self) -> float | None:
+        """The ratio of taylorik's maximum error to the paper's, or None."""
         return None if self.paper is None else self.max_error / self.paper
 
 
@@ -59,9 +80,26 @@ def _save(fig, path: Path) -> None:
 
 
 def reproduce(out: str | Path = "results", quick: bool = False, progress=print) -> dict:
-    """Run everything, write figures, ``table1.csv``, ``convergence.csv``,
-    ``report.md``, a web page per run and ``index.html`` linking them into ``out``;
-    return the numbers as a dict."""
+    """Run everything and write the results into ``out``.
+
+    Figures, ``table1.csv``, ``convergence.csv``, ``report.md``, a web page per run
+    and ``index.html`` linking them.
+
+    Parameters
+    ----------
+    out : str or pathlib.Path
+        The output folder (made if missing).
+    quick : bool
+        Shorter σ grids (for tests).
+    progress : callable or None
+        Called with a line of text per stage (``print`` by default; None: quiet).
+
+    Returns
+    -------
+    dict
+        The numbers: ``figures`` (Row), ``table1`` {(σ, h): max error (m)},
+        ``convergence`` {(arm, scheme): Convergence}, ``formulas``, ``elapsed`` (s).
+    """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     started = time.perf_counter()

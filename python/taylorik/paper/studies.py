@@ -30,9 +30,29 @@ DEFAULT_SIGMAS = (0.02, 0.01, 0.005, 0.0025, 0.00125, 0.000625)
 
 @dataclass(frozen=True)
 class Convergence:
-    """``sigmas`` (s), ``max_errors`` (m), ``used`` (points in the fit), the fitted
-    ``slope`` and ``intercept`` of log10(error) against log10(σ), and the
-    scheme's theoretical ``order``."""
+    """A convergence study: the maximum error at each σ and the fitted log-log slope.
+
+    Attributes
+    ----------
+    label : str
+        The study's name in figures.
+    scheme : str
+        The formula's name.
+    h : float
+        Step length h.
+    sigmas : numpy.ndarray
+        Sampling times σ (s), coarse to fine.
+    max_errors : numpy.ndarray
+        Maximum tip error at each σ (m).
+    used : numpy.ndarray of bool
+        The points in the fit.
+    slope, intercept : float
+        The fitted line log10(error / 1 m) = slope · log10(σ / 1 s) + intercept.
+    order : int
+        The formula's theoretical order.
+    floor : float
+        The rounding floor (m) of the task (taylorik.tolerance.rounding_floor).
+    """
 
     label: str
     scheme: str
@@ -47,16 +67,20 @@ class Convergence:
 
     @property
     def follows_order(self) -> bool:
-        """The fitted slope is within 0.5 of the formula's order. Not so, for
-        instance, when the Euler start-up dominates (a path that starts with a
-        non-zero acceleration: see plan(startup="rk4"))."""
+        """The fitted slope is within 0.5 of the formula's order.
+
+        Not so, for instance, when the Euler start-up dominates (a path that starts
+        with a non-zero acceleration: see plan(startup="rk4")).
+        """
         return bool(abs(self.slope - self.order) <= 0.5)
 
     @property
     def local_slopes(self) -> np.ndarray:
-        """Slopes between neighbouring σ in the fit, coarse to fine: a high-order formula's
-        rise towards its order (its coarse σ are not yet asymptotic) and, near the rounding
-        floor, its fall."""
+        """Slopes between neighbouring σ in the fit, coarse to fine.
+
+        A high-order formula's rise towards its order (its coarse σ are not yet
+        asymptotic) and, near the rounding floor, its fall.
+        """
         k = np.nonzero(self.used)[0]
         e, s = self.max_errors[k], self.sigmas[k]
         return np.log(e[:-1] / e[1:]) / np.log(s[:-1] / s[1:])
@@ -78,11 +102,37 @@ def convergence(
     progress=None,
     **options,
 ) -> Convergence:
-    """Run ``plan`` at every σ in ``sigmas`` (s) and fit the slope of the maximum
-    error against σ on log-log axes. Points below the rounding floor, or no
-    falling by less than the square root of the expected factor (σ_i/σ_{i-1})^order
-    (the error has stopped following σ^order), are left out
-    of the fit. ``options`` go to plan(); ``progress(text)`` is called per run."""
+    """Run ``plan`` at every σ in ``sigmas`` and fit the slope of the maximum error against σ on log-log axes.
+
+    Points below the rounding floor, or falling by less than the square root of
+    the expected factor (σ_i/σ_{i-1})^order (the error has stopped following
+    σ^order), are left out of the fit.
+
+    Parameters
+    ----------
+    robot : Robot
+        The arm.
+    path : taylorik.paths.Path
+        Desired tip path (m).
+    q0 : array_like, shape (dof,)
+        Initial joints (rad or m).
+    sigmas : sequence of float
+        Sampling times σ (s), at least two.
+    h : float
+        Step length h.
+    scheme : str or Formula
+        The formula.
+    label : str
+        The study's name; default the formula's.
+    progress : callable, optional
+        Called with a line of text per run.
+    **options
+        Further keyword arguments of :func:`taylorik.plan`.
+
+    Returns
+    -------
+    Convergence
+    """
     sigmas = np.array(sorted((float(s) for s in sigmas), reverse=True))
     if sigmas.size < 2 or not np.all(np.isfinite(sigmas)) or np.any(sigmas <= 0):
         raise InvalidInputError(f"sigmas = {sigmas!r}: give at least two finite values > 0 (s)")
@@ -128,9 +178,25 @@ FAMILY_SIGMAS = tuple(0.04 / 2**i for i in range(7))
 
 
 def family_convergence(setup, sigmas=FAMILY_SIGMAS, names=None, progress=None) -> list[Convergence]:
-    """A convergence study of every built-in formula (``names``: some of them) on
-    ``setup`` (taylorik.paper.experiments.Setup), each at its recommended h
-    (taylorik.formulas.optimal_h) and plan()'s default start-up."""
+    """A convergence study of every built-in formula on a set-up.
+
+    Each at its recommended h (taylorik.formulas.optimal_h) and plan()'s default start-up.
+
+    Parameters
+    ----------
+    setup : taylorik.paper.experiments.Setup
+        The arm, path and q0.
+    sigmas : sequence of float
+        Sampling times σ (s).
+    names : sequence of str, optional
+        Some of the built-in formulas; default all.
+    progress : callable, optional
+        Called with a line of text per formula.
+
+    Returns
+    -------
+    list of Convergence
+    """
     from .. import formulas
 
     out = []
@@ -151,8 +217,21 @@ POSE_SIGMAS = (0.02, 0.01, 0.005)
 
 @dataclass(frozen=True)
 class PoseConvergence:
-    """Position (m) and orientation (rad) maximum errors of a pose task over
-    ``sigmas`` (s), with their fitted log-log slopes."""
+    """Position and orientation maximum errors of a pose task over σ, with their fitted log-log slopes.
+
+    Attributes
+    ----------
+    label : str
+        The study's name in figures.
+    sigmas : numpy.ndarray
+        Sampling times σ (s), coarse to fine.
+    position_errors : numpy.ndarray
+        Maximum position error at each σ (m).
+    orientation_errors : numpy.ndarray
+        Maximum orientation error at each σ (rad).
+    position_slope, orientation_slope : float
+        The fitted log-log slopes.
+    """
 
     label: str
     sigmas: np.ndarray
@@ -165,8 +244,35 @@ class PoseConvergence:
 def pose_convergence(
     robot, path, q0, task, sigmas=POSE_SIGMAS, h: float = 0.3, scheme="taylor", label: str = "", **options
 ) -> PoseConvergence:
-    """Run ``plan(task=task)`` at every σ and fit both errors' slopes (all
-    points: the grid is meant to stay above the rounding floor)."""
+    """Run ``plan(task=task)`` at every σ and fit both errors' slopes.
+
+    All points are fitted: the grid is meant to stay above the rounding floor.
+
+    Parameters
+    ----------
+    robot : Robot
+        The arm.
+    path : taylorik.paths.Path
+        Desired tip path (m).
+    q0 : array_like, shape (dof,)
+        Initial joints (rad or m).
+    task : PoseTask
+        The pose task.
+    sigmas : sequence of float
+        Sampling times σ (s).
+    h : float
+        Step length h.
+    scheme : str or Formula
+        The formula.
+    label : str
+        The study's name; default the task's.
+    **options
+        Further keyword arguments of :func:`taylorik.plan`.
+
+    Returns
+    -------
+    PoseConvergence
+    """
     sigmas = np.array(sorted((float(s) for s in sigmas), reverse=True))
     pos, rot = [], []
     for s in sigmas:
@@ -179,8 +285,19 @@ def pose_convergence(
 
 
 def plot_convergence(studies, title: str = ""):
-    """Maximum error against σ on log-log axes, with σ² and σ⁴ reference lines.
-    ``studies``: one :class:`taylorik.paper.studies.Convergence` or a list of them."""
+    """Maximum error against σ on log-log axes, with reference lines ∝ σ², σ⁴ and σ^order.
+
+    Parameters
+    ----------
+    studies : Convergence or sequence of Convergence
+        The studies.
+    title : str
+        The figure's title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     from matplotlib.figure import Figure
 
     studies = [studies] if hasattr(studies, "sigmas") else list(studies)
@@ -233,8 +350,21 @@ def plot_convergence(studies, title: str = ""):
 
 
 def plot_pose_convergence(studies, title: str = ""):
-    """Position (m) and orientation (rad) maximum errors of pose tasks against
-    σ, log-log, with a σ⁴ reference line. ``studies``: PoseConvergence objects."""
+    """Position (m) and orientation (rad) maximum errors of pose tasks against σ.
+
+    Log-log, with a σ⁴ reference line.
+
+    Parameters
+    ----------
+    studies : sequence of PoseConvergence
+        The studies.
+    title : str
+        The figure's title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     from matplotlib.figure import Figure
 
     fig = Figure(figsize=(6.5, 5), layout="constrained")
