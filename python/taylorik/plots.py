@@ -1,5 +1,7 @@
-"""Figures in the paper's style, built on matplotlib's object API (no pyplot,
-so they render headless with Agg). Every function returns a Figure."""
+"""Figures in the paper's style, built on matplotlib's object API.
+
+No pyplot, so they render headless with Agg. Every function returns a Figure.
+"""
 
 from __future__ import annotations
 
@@ -16,7 +18,7 @@ from .errors import TaylorIKError
 from .result import Result
 from .robot import Robot
 
-__all__ = ["motion", "error", "figure", "joints", "animate", "convergence", "pose_convergence", "eq3"]
+__all__ = ["motion", "error", "figure", "joints", "animate"]
 
 DESIRED = dict(color="tab:red", lw=1.6, ls="--", label="desired path")
 ACTUAL = dict(color="tab:blue", lw=1.0, label="actual path")
@@ -27,8 +29,11 @@ def _instants(result: Result, count: int) -> np.ndarray:
 
 
 def _draw_motion(ax, result: Result, robot: Robot, count: int, host=None) -> None:
-    """The stick figures and tip paths on ``ax``; the legend on ``host`` (a figure or
-    subfigure), above the axes, so that it covers nothing."""
+    """The stick figures and tip paths on ``ax``.
+
+    The legend goes on ``host`` (a figure or subfigure), above the axes, so that
+    it covers nothing.
+    """
     ax_ids = list(result.axes)
     three_d = len(ax_ids) == 3
     for j, k in enumerate(_instants(result, count)):
@@ -85,7 +90,21 @@ def _draw_error(ax_components, ax_norm, result: Result) -> None:
 
 
 def motion(result: Result, robot: Robot, count: int = 16) -> Figure:
-    """(a) The arm as a stick figure at ``count`` regular instants, with the desired and actual tip paths."""
+    """(a) The arm as a stick figure at regular instants, with the desired and actual tip paths.
+
+    Parameters
+    ----------
+    result : Result
+        The run.
+    robot : Robot
+        The arm it was planned for.
+    count : int
+        Stick figures drawn.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     fig = Figure(figsize=(6, 5), layout="constrained")
     ax = fig.add_subplot(projection="3d" if len(result.axes) == 3 else None)
     _draw_motion(ax, result, robot, count, fig)
@@ -93,7 +112,17 @@ def motion(result: Result, robot: Robot, count: int = 16) -> Figure:
 
 
 def error(result: Result) -> Figure:
-    """(b) The tip error over time: its components, and its norm on a log scale."""
+    """(b) The tip error over time: its components (m), and its norm on a log scale.
+
+    Parameters
+    ----------
+    result : Result
+        The run.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     fig = Figure(figsize=(6, 5), layout="constrained")
     top, bottom = fig.subplots(2, 1, sharex=True)
     _draw_error(top, bottom, result)
@@ -101,7 +130,23 @@ def error(result: Result) -> Figure:
 
 
 def figure(result: Result, robot: Robot, title: str = "", count: int = 16) -> Figure:
-    """Both panels side by side, as the paper shows each simulation."""
+    """Both panels side by side, as the paper shows each simulation.
+
+    Parameters
+    ----------
+    result : Result
+        The run.
+    robot : Robot
+        The arm it was planned for.
+    title : str
+        The figure's title.
+    count : int
+        Stick figures drawn (at most 10 for a 3-D task).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     fig = Figure(figsize=(12, 5), layout="constrained")
     left, right = fig.subfigures(1, 2, width_ratios=[1, 1])
     ax = left.add_subplot(projection="3d" if len(result.axes) == 3 else None)
@@ -116,9 +161,20 @@ def figure(result: Result, robot: Robot, title: str = "", count: int = 16) -> Fi
 
 
 def joints(result: Result) -> Figure:
-    """Joint space: each joint's q (left) and q̇ (right) against time, with the URDF's
-    position and speed limits dashed (the view always takes them in, so the margin
-    shows; it is also written in each panel)."""
+    """Joint space: each joint's q (left) and q̇ (right) against time.
+
+    With the URDF's position and speed limits dashed (the view always takes them
+    in, so the margin shows; it is also written in each panel).
+
+    Parameters
+    ----------
+    result : Result
+        The run.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     dof = result.q.shape[1]
     fig = Figure(figsize=(10, 1.5 * dof + 1.0), layout="constrained")
     axes = fig.subplots(dof, 2, sharex=True, squeeze=False)
@@ -187,9 +243,24 @@ def joints(result: Result) -> Figure:
 
 
 def animate(result: Result, robot: Robot, path: str | os.PathLike, frames: int = 60, fps: int = 15) -> None:
-    """Write the arm's motion as an animated GIF (matplotlib's PillowWriter; needs
-    Pillow): the stick figure at ``frames`` regular instants with the tip path so far.
-    The file appears whole or not at all."""
+    """Write the arm's motion as an animated GIF (matplotlib's PillowWriter; needs Pillow).
+
+    The stick figure at ``frames`` regular instants with the tip path so far. The
+    file appears whole or not at all.
+
+    Parameters
+    ----------
+    result : Result
+        The run.
+    robot : Robot
+        The arm it was planned for.
+    path : str or os.PathLike
+        The GIF file to write.
+    frames : int
+        Instants shown.
+    fps : int
+        Frames per second of the GIF.
+    """
     try:
         import PIL  # noqa: F401
     except ImportError:
@@ -259,132 +330,3 @@ def animate(result: Result, robot: Robot, path: str | os.PathLike, frames: int =
         with contextlib.suppress(OSError):
             os.unlink(tmp)
         raise
-
-
-def convergence(studies, title: str = "") -> Figure:
-    """Maximum error against σ on log-log axes, with σ² and σ⁴ reference lines.
-    ``studies``: one :class:`taylorik.studies.Convergence` or a list of them."""
-    studies = [studies] if hasattr(studies, "sigmas") else list(studies)
-    fig = Figure(figsize=(6.5, 5), layout="constrained")
-    ax = fig.add_subplot()
-    markers = "osD^v<>"
-    for i, st in enumerate(studies):
-        (line,) = ax.loglog(
-            st.sigmas,
-            st.max_errors,
-            marker=markers[i % 7],
-            lw=1.2,
-            label=f"{st.label} (slope {st.slope:.2f})",
-        )
-        if (~st.used).any():
-            ax.loglog(
-                st.sigmas[~st.used],
-                st.max_errors[~st.used],
-                marker=markers[i % 7],
-                ls="none",
-                mfc="white",
-                color=line.get_color(),
-            )
-    s = np.array([min(st.sigmas.min() for st in studies), max(st.sigmas.max() for st in studies)])
-    styles = (":", "--", "-.", (0, (1, 3)), (0, (5, 3, 1, 3)), (0, (3, 1)))
-    for order, ls in zip(sorted({2, 4} | {st.order for st in studies}), styles):
-        # through a point 4x above the largest-σ point of a study of that order
-        match = [st for st in studies if st.order == order] or studies
-        anchor = 4 * max(st.max_errors[np.argmax(st.sigmas)] for st in match)
-        ax.loglog(
-            s, anchor * (s / s[-1]) ** order, color="grey", ls=ls, lw=1, label=rf"$\propto\sigma^{order}$"
-        )
-    if any((~st.used).any() for st in studies):
-        ax.plot(
-            [],
-            [],
-            marker="o",
-            ls="none",
-            mfc="white",
-            color="grey",
-            label="open: left out of the fit (rounding floor)",
-        )
-    ax.set_xlabel(r"$\sigma$ (s)")
-    ax.set_ylabel("maximum error (m)")
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(loc="best", fontsize="small")
-    if title:
-        ax.set_title(title)
-    return fig
-
-
-def pose_convergence(studies, title: str = "") -> Figure:
-    """Position (m) and orientation (rad) maximum errors of pose tasks against
-    σ, log-log, with a σ⁴ reference line. ``studies``: PoseConvergence objects."""
-    fig = Figure(figsize=(6.5, 5), layout="constrained")
-    ax = fig.add_subplot()
-    for st, marker in zip(studies, "osD^"):
-        ax.loglog(
-            st.sigmas,
-            st.position_errors,
-            marker=marker,
-            lw=1.2,
-            label=f"{st.label}: position, m (slope {st.position_slope:.2f})",
-        )
-        ax.loglog(
-            st.sigmas,
-            st.orientation_errors,
-            marker=marker,
-            lw=1.2,
-            ls="-.",
-            label=f"{st.label}: orientation, rad (slope {st.orientation_slope:.2f})",
-        )
-    s = np.array([min(st.sigmas.min() for st in studies), max(st.sigmas.max() for st in studies)])
-    anchor = 4 * max(st.position_errors.max() for st in studies)
-    ax.loglog(s, anchor * (s / s[-1]) ** 4, color="grey", ls="--", lw=1, label=r"$\propto\sigma^4$")
-    ax.set_xlabel(r"$\sigma$ (s)")
-    ax.set_ylabel("maximum error (m or rad)")
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(loc="lower right", fontsize="small")
-    if title:
-        ax.set_title(title)
-    return fig
-
-
-def eq3(drift, limits, obstacle) -> Figure:
-    """The Eq. 3 runs: joint drift ‖q_k − q_0‖ with and without
-    RepetitiveMotion, the limited joint against its limit, and the clearance
-    to the sphere with and without Obstacles."""
-    fig = Figure(figsize=(13, 4), layout="constrained")
-    a, b, c = fig.subplots(1, 3)
-    for (key, (free, rep)), color in zip(drift.items(), ("tab:blue", "tab:orange", "tab:red", "tab:green")):
-        a.semilogy(
-            free.t,
-            np.linalg.norm(free.q - free.q[0], axis=1) + 1e-16,
-            color=color,
-            lw=1,
-            label=f"{key}, u = 0",
-        )
-        a.semilogy(
-            rep.t,
-            np.linalg.norm(rep.q - rep.q[0], axis=1) + 1e-16,
-            color=color,
-            lw=1,
-            ls="--",
-            label=f"{key}, RepetitiveMotion",
-        )
-    a.set_xlabel("t (s)")
-    a.set_ylabel(r"$\|q_k - q_0\|$ (rad)")
-    a.set_title("joint drift")
-    a.legend(fontsize="x-small")
-    j = limits.joint
-    b.plot(limits.free.t, limits.free.q[:, j], lw=1, label="u = 0")
-    b.plot(limits.limited.t, limits.limited.q[:, j], lw=1, label="JointLimits()")
-    b.axhline(limits.robot.lower[j], color="k", ls=":", lw=1, label="limit")
-    b.set_xlabel("t (s)")
-    b.set_ylabel(f"{limits.robot.joint_names[j]} (rad)")
-    b.set_title("a tightened joint limit")
-    b.legend(fontsize="x-small")
-    c.plot(obstacle.free.t, obstacle.free_clearance, lw=1, label="u = 0")
-    c.plot(obstacle.avoided.t, obstacle.avoided_clearance, lw=1, label="Obstacles()")
-    c.axhline(0.0, color="k", ls=":", lw=1, label="contact")
-    c.set_xlabel("t (s)")
-    c.set_ylabel("clearance to the sphere (m)")
-    c.set_title("an obstacle in the elbow's path")
-    c.legend(fontsize="x-small")
-    return fig

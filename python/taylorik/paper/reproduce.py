@@ -1,5 +1,7 @@
-"""``taylorik reproduce``: the paper's simulations, figures, Table 1, the
-convergence study and a report that sets every number beside the paper's."""
+"""``taylorik reproduce``: the paper's simulations, figures, Table 1 and the convergence study.
+
+And a report that sets every number beside the paper's.
+"""
 
 from __future__ import annotations
 
@@ -11,10 +13,10 @@ from pathlib import Path
 
 import numpy as np
 
-from . import __version__, experiments, html, plots, studies
-from . import paths
-from .planner import PoseTask
-from .robot import load_robot
+from .. import __version__, html, paths, plots
+from ..planner import PoseTask
+from ..robot import load_robot
+from . import experiments, studies
 
 __all__ = ["reproduce", "FULL_SIGMAS", "QUICK_SIGMAS"]
 
@@ -38,6 +40,24 @@ OBSTACLE_TITLE = "Eq. 3: the Panda's elbow clears a sphere with Obstacles(margin
 
 @dataclass
 class Row:
+    """One line of the figures' table.
+
+    Attributes
+    ----------
+    case : str
+        The figure, e.g. "Fig. 1".
+    scheme : str
+        The formula.
+    sigma : float
+        Sampling time σ (s).
+    h : float
+        Step length h.
+    max_error : float
+        taylorik's maximum tip error (m).
+    paper : float or None
+        The paper's (m); None where it gives no number.
+    """
+
     case: str
     scheme: str
     sigma: float
@@ -47,6 +67,7 @@ class Row:
 
     @property
     def ratio(self) -> float | None:
+        """The ratio of taylorik's maximum error to the paper's, or None."""
         return None if self.paper is None else self.max_error / self.paper
 
 
@@ -59,9 +80,26 @@ def _save(fig, path: Path) -> None:
 
 
 def reproduce(out: str | Path = "results", quick: bool = False, progress=print) -> dict:
-    """Run everything, write figures, ``table1.csv``, ``convergence.csv``,
-    ``report.md``, a web page per run and ``index.html`` linking them into ``out``;
-    return the numbers as a dict."""
+    """Run everything and write the results into ``out``.
+
+    Figures, ``table1.csv``, ``convergence.csv``, ``report.md``, a web page per run
+    and ``index.html`` linking them.
+
+    Parameters
+    ----------
+    out : str or pathlib.Path
+        The output folder (made if missing).
+    quick : bool
+        Shorter σ grids (for tests).
+    progress : callable or None
+        Called with a line of text per stage (``print`` by default; None: quiet).
+
+    Returns
+    -------
+    dict
+        The numbers: ``figures`` (Row), ``table1`` {(σ, h): max error (m)},
+        ``convergence`` {(arm, scheme): Convergence}, ``formulas``, ``elapsed`` (s).
+    """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     started = time.perf_counter()
@@ -129,7 +167,7 @@ def reproduce(out: str | Path = "results", quick: bool = False, progress=print) 
             )
         pair = [conv[(arm, "euler")], conv[(arm, "taylor")]]
         _save(
-            plots.convergence(pair, f"Convergence, {make().name}, h = {make().h:g}"),
+            studies.plot_convergence(pair, f"Convergence, {make().name}, h = {make().h:g}"),
             out / f"convergence_{arm}.png",
         )
     with open(out / "convergence.csv", "w", newline="") as fh:
@@ -145,7 +183,9 @@ def reproduce(out: str | Path = "results", quick: bool = False, progress=print) 
         grid = studies.FAMILY_SIGMAS[:5] if quick else studies.FAMILY_SIGMAS
         family[arm] = studies.family_convergence(make(), grid, progress=say)
     _save(
-        plots.convergence(family["puma560"], "Formula family, PUMA560, Table-1 astroid, recommended h"),
+        studies.plot_convergence(
+            family["puma560"], "Formula family, PUMA560, Table-1 astroid, recommended h"
+        ),
         out / "formulas_puma560.png",
     )
     with open(out / "formulas.csv", "w", newline="") as fh:
@@ -169,7 +209,9 @@ def reproduce(out: str | Path = "results", quick: bool = False, progress=print) 
             f"{c.orientation_slope:.3f}"
         )
     _save(
-        plots.pose_convergence(list(pose.values()), "Pose tasks, Panda, astroid a = 0.1 m, Taylor, h = 0.3"),
+        studies.plot_pose_convergence(
+            list(pose.values()), "Pose tasks, Panda, astroid a = 0.1 m, Taylor, h = 0.3"
+        ),
         out / "pose_panda.png",
     )
 
@@ -179,7 +221,7 @@ def reproduce(out: str | Path = "results", quick: bool = False, progress=print) 
     drift = eq3.drift_runs()
     limits = eq3.joint_limit_runs()
     obstacle = eq3.obstacle_runs()
-    _save(plots.eq3(drift, limits, obstacle), out / "eq3.png")
+    _save(eq3.plot(drift, limits, obstacle), out / "eq3.png")
     obstacle.avoided.to_html(
         out / "eq3_obstacle.html",
         obstacle.robot,
