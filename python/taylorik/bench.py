@@ -274,6 +274,47 @@ def against_legacy(sigmas=(0.01, 0.001, 1e-4), repeats: int = 5) -> dict[float, 
     return out
 
 
+def objective_cost(repeats: int = 3, sigma: float = 0.005) -> dict[str, float]:
+    """Time Eq. 3's objectives per step: none, RepetitiveMotion in C++, the same u from Python.
+
+    The Panda on a 0.1 m circle (rk4 start-up), best of ``repeats``. A Custom objective
+    calls its Python function every step with the GIL held (a numpy array in and out).
+
+    Parameters
+    ----------
+    repeats : int
+        Rounds of timing.
+    sigma : float
+        Sampling time σ (s).
+
+    Returns
+    -------
+    dict of str to float
+        µs per step of plan() end to end, by objective.
+    """
+    from . import paths
+    from .objectives import Custom, RepetitiveMotion
+    from .planner import plan
+    from .robot import load_robot
+
+    panda = load_robot("panda")
+    q0 = experiments.PANDA_Q0.copy()
+    circle = paths.circle(0.1)
+    steps = int(round(circle.duration / sigma))
+    cases = {
+        "u = 0": (),
+        "RepetitiveMotion (C++)": (RepetitiveMotion(gain=5.0),),
+        "Custom (Python), the same u": (Custom(lambda q, t: -5.0 * (q - q0)),),
+    }
+    out = {}
+    for name, objs in cases.items():
+        t, _ = _best(
+            lambda: plan(panda, circle, q0, sigma=sigma, h=0.2, startup="rk4", objectives=objs), repeats
+        )
+        out[name] = 1e6 * t / steps
+    return out
+
+
 def python_step(setup, P, V, repeats: int = 5, steps: int = 20_000) -> dict:
     """Microseconds per ``Stepper.step`` call from Python on the PUMA560 task.
 
@@ -576,6 +617,10 @@ def main(out: str | Path = "bench", quick: bool = False, progress=print) -> dict
             f"plan() / taylorik 0.1's loop, Table-1 task at sigma = {sigma:g} s ({round(10 / sigma)} steps): "
             f"{a / b:.3f} ({a:.1f} vs {b:.1f} ns/step)"
         )
+    lines.append(
+        "Eq. 3 objectives, Panda circle, plan() per step: "
+        + ", ".join(f"{k} {v:.2f} us" for k, v in objective_cost(repeats=2 if quick else 3).items())
+    )
     for k, v in sp["agreement"].items():
         lines.append(f"{k}: {v:.2e}")
     sc = sweep_scaling(repeats=2 if quick else 3)

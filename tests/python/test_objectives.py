@@ -12,7 +12,6 @@ Orders are the least-squares slope of log(max error) against log σ over σ = 0.
 
 import math
 import re
-import time
 
 import numpy as np
 import pytest
@@ -386,10 +385,11 @@ def test_custom_gone_wrong_is_a_divergence_naming_it(panda, fn, problem):
 
 
 def test_custom_problem_is_not_carried_into_a_later_run(caged_planar5):
-    """LIBRARY BUG (fails): Custom.problem is set when fn misbehaves and never cleared
-    (python/taylorik/objectives.py, Custom.__init__ sets it, _bind does not reset it), so a
-    later run with the same Custom that fails for another reason gets the old note
-    "objective probe: it raised RuntimeError: boom" added by plan_samples (planner.py)."""
+    """A Custom that misbehaved in one run leaves no note on the next run's failure.
+
+    Custom.problem records what fn did wrong; each run starts it afresh, so a later run
+    with the same Custom that fails for another reason does not get the old note
+    "objective probe: it raised RuntimeError: boom" (planner.plan_samples adds it)."""
     bad = {"now": True}
 
     def fn(q, t):
@@ -404,25 +404,6 @@ def test_custom_problem_is_not_carried_into_a_later_run(caged_planar5):
     with pytest.raises(tk.JointLimitError) as info:
         caged_planar5.run(objectives=[probe, JointLimits()])
     assert not any("probe" in note for note in getattr(info.value, "__notes__", [])), info.value.__notes__
-
-
-def test_custom_cost_per_step(panda):
-    """Printed, not asserted (shared machine). Measured 0.6-0.85 µs/step for RepetitiveMotion
-    and 4.4-11.7 µs/step for the same u from Python (the GIL, a numpy array in and out), about
-    7-14x."""
-    q0 = PANDA_Q0.copy()
-    cost = {}
-    for label, obj in (
-        ("RepetitiveMotion", RepetitiveMotion(gain=5.0)),
-        ("Custom", Custom(lambda q, t: -5 * (q - q0))),
-    ):
-        start = time.perf_counter()
-        res = circle(panda, 0.005, objectives=[obj])
-        cost[label] = (time.perf_counter() - start) / (len(res.t) - 1) * 1e6
-    print(
-        f"\nµs per step: RepetitiveMotion {cost['RepetitiveMotion']:.2f}, "
-        f"Custom {cost['Custom']:.2f} (x{cost['Custom'] / cost['RepetitiveMotion']:.1f})"
-    )
 
 
 # ---- 6. Bad input ----------------------------------------------------------------------------
