@@ -149,17 +149,21 @@ def test_cli_prints_the_table_and_a_design(capsys):
     assert "designed_s5_p4" in out and "c = (" in out
 
 
-@pytest.mark.parametrize("arm", ["puma560", "panda"])
+@pytest.mark.parametrize("arm", ["planar5", "puma560", "ur5", "panda", "iiwa14"])
 def test_every_formula_reaches_its_order_before_the_rounding_floor(arm):
     from taylorik.paper import experiments, studies
 
     for c in studies.family_convergence(experiments.FAMILY_ARMS[arm]()):
-        # The local slopes rise towards the order as σ halves (coarse σ are pre-asymptotic)
-        # and fall at the floor; the steepest comes within 0.25 of the order (measured: 6.8
-        # for taylor7, 5.9-6.0 for taylor6). With the rk4 start-up instead of the refined
-        # one, taylor7's stops near 6.3 and this fails.
-        assert c.local_slopes.max() >= c.order - 0.25, (c.scheme, c.local_slopes)
-        assert c.local_slopes.max() <= c.order + 0.5, (c.scheme, c.local_slopes)
+        # The slopes rise towards the order as σ shrinks (coarse σ are pre-asymptotic) and
+        # fall at the floor; the fit over the finest three σ above 10x the floor is within
+        # 0.2 of the order up to order 6 (measured 4.00, 4.95-4.99, 5.92-5.96 on these five
+        # arms). taylor7's measured 6.75-6.85 (planar5 6.81, puma560 6.82, ur5 6.75, panda
+        # 6.85, iiwa14 6.78): its slope reaches 6.8-6.9 only in the last step of √2 before the
+        # floor, so ±0.2 is not met on every arm; asserted ±0.3 for it. With the rk4 start-up
+        # instead of the refined one, taylor7's stops near 6.3 and this fails.
+        tol = 0.3 if c.order == 7 else 0.2
+        assert abs(c.slope - c.order) <= tol, (c.scheme, c.slope, c.approach)
+        assert c.approach.max() <= c.order + 0.5, (c.scheme, c.approach)
 
 
 def test_user_formulas_check_their_coefficients_and_report_order_and_interval():

@@ -330,24 +330,29 @@ def _write_report(
         L.append("\n## The formula family (beyond the paper)\n")
         L.append(
             "Every built-in formula (`taylorik formulas`) on each arm's task, at its recommended h, "
-            "with plan()'s default start-up (rk4 up to order 4, refined above). Each cell: the slope "
-            "fitted over the σ range named (points at the rounding floor left out), and the local "
-            "slopes between neighbouring σ of that range, coarse to fine. Figure for PUMA560: "
+            "with plan()'s default start-up (rk4 up to order 4, refined above), σ in steps of √2. "
+            "Each cell: the slope fitted over the σ range named, the finest three σ whose errors "
+            "stay above 10 times the arm's measured floor (the smallest error any formula reaches "
+            "there, named in the last column), and the local slopes from the coarsest σ to the end "
+            "of that range, coarse to fine: a high-order formula's coarse σ are not yet asymptotic, "
+            "and its slope rises to its order only a factor 2-3 in σ above the floor. Figure for PUMA560: "
             "[formulas_puma560.png](formulas_puma560.png); numbers in `formulas.csv`.\n"
         )
         first = next(iter(family.values()))
-        L.append("| arm | " + " | ".join(f"{c.scheme} (order {c.order})" for c in first) + " |")
-        L.append("|---|" + "---|" * len(first))
+        L.append(
+            "| arm | " + " | ".join(f"{c.scheme} (order {c.order})" for c in first) + " | floor (m) |"
+        )
+        L.append("|---|" + "---|" * (len(first) + 1))
         for arm, studies_ in family.items():
             cells = [
                 f"{c.slope:.2f} (σ {c.sigmas[c.used].max():.3g} … {c.sigmas[c.used].min():.3g}; local "
-                + " ".join(f"{v:.1f}" for v in c.local_slopes)
+                + " ".join(f"{v:.2f}" for v in c.approach)
                 + ")"
                 if c.used.sum() >= 2
                 else "—"
                 for c in studies_
             ]
-            L.append(f"| {arm} | " + " | ".join(cells) + " |")
+            L.append(f"| {arm} | " + " | ".join(cells) + f" | {studies_[0].floor:.1e} |")
         best = min(family["puma560"], key=lambda c: c.max_errors.min())
         L.append(
             f"\nSmallest PUMA560 error: {best.max_errors.min():.2e} m ({best.scheme}, σ = "

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -51,7 +51,8 @@ class Convergence:
     order : int
         The formula's theoretical order.
     floor : float
-        The rounding floor (m) of the task (taylorik.tolerance.rounding_floor).
+        The rounding floor (m) of the task (taylorik.tolerance.rounding_floor; in a
+        :func:`family_convergence`, the floor measured on the arm's grid).
     """
 
     label: str
@@ -83,6 +84,17 @@ class Convergence:
         """
         k = np.nonzero(self.used)[0]
         e, s = self.max_errors[k], self.sigmas[k]
+        return np.log(e[:-1] / e[1:]) / np.log(s[:-1] / s[1:])
+
+    @property
+    def approach(self) -> np.ndarray:
+        """Slopes between neighbouring σ from the coarsest to the end of the fit, coarse to fine.
+
+        How the slope rises to the order over the pre-asymptotic σ that a fit over the
+        finest points (:func:`family_convergence`) leaves out.
+        """
+        end = int(np.nonzero(self.used)[0].max()) + 1 if self.used.any() else 0
+        e, s = self.max_errors[:end], self.sigmas[:end]
         return np.log(e[:-1] / e[1:]) / np.log(s[:-1] / s[1:])
 
     @property
@@ -171,16 +183,30 @@ def convergence(
     )
 
 
-#: σ grid (s) of the formula-family study: halvings from 0.04 s. The higher
-#: orders reach the rounding floor near σ = 1 ms, so the grid starts coarser
-#: than DEFAULT_SIGMAS to leave each formula four or more points above it.
-FAMILY_SIGMAS = tuple(0.04 / 2**i for i in range(7))
+#: σ grid (s) of the formula-family study: steps of √2 from 0.02 s to 0.625 ms.
+#: The higher orders reach their asymptotic slope only a factor 2-3 in σ above
+#: the rounding floor (near σ = 1-3 ms), so the grid is twice as fine as
+#: DEFAULT_SIGMAS there.
+FAMILY_SIGMAS = tuple(0.02 / 2 ** (i / 2) for i in range(11))
+
+#: The family fit: the finest FAMILY_FIT_POINTS σ whose errors stay above
+#: FAMILY_FLOOR_MARGIN times the arm's measured floor.
+FAMILY_FIT_POINTS = 3
+FAMILY_FLOOR_MARGIN = 10.0
 
 
 def family_convergence(setup, sigmas=FAMILY_SIGMAS, names=None, progress=None) -> list[Convergence]:
-    """A convergence study of every built-in formula on a set-up.
+    """A convergence study of every built-in formula on a set-up, fitted in its asymptotic range.
 
-    Each at its recommended h (taylorik.formulas.optimal_h) and plan()'s default start-up.
+    Each formula runs at its recommended h (taylorik.formulas.optimal_h) with plan()'s
+    default start-up. Its slope is fitted over the finest :data:`FAMILY_FIT_POINTS` σ
+    whose errors exceed :data:`FAMILY_FLOOR_MARGIN` times the measured floor, the
+    smallest error any formula reaches on the grid (where the errors stop falling):
+    the observed order of a convergence study is read from its finest points above
+    the rounding noise, since the coarse σ of a high-order formula are not yet
+    asymptotic (its local slopes, kept in the result, rise towards the order). At 10
+    times the floor, rounding moves an error by at most 10%, a slope by at most 0.3
+    over a step of √2 and much less over the fit.
 
     Parameters
     ----------
@@ -196,19 +222,36 @@ def family_convergence(setup, sigmas=FAMILY_SIGMAS, names=None, progress=None) -
     Returns
     -------
     list of Convergence
+        One per formula; ``floor`` is the measured floor (m), ``used`` the fitted σ.
     """
     from .. import formulas
 
-    out = []
+    runs = []
     for name in names or formulas.names():
         f = formulas.get(name)
         h = formulas.optimal_h(f)[0]
         label = f"{setup.name}, {name}"
-        out.append(convergence(setup.robot, setup.path, setup.q0, sigmas, h=h, scheme=f, label=label))
-        if progress:
-            c = out[-1]
-            progress(f"[formulas] {setup.name}, {name}: slope {c.slope:.3f} over {c.used.sum()} points")
+        runs.append(convergence(setup.robot, setup.path, setup.q0, sigmas, h=h, scheme=f, label=label))
+    floor = float(min(c.max_errors.min() for c in runs))
+    out = [_fit_asymptotic(c, FAMILY_FLOOR_MARGIN * floor, floor) for c in runs]
+    if progress:
+        for c in out:
+            progress(f"[formulas] {c.label}: slope {c.slope:.3f} over {c.used.sum()} points")
     return out
+
+
+def _fit_asymptotic(c: Convergence, threshold: float, floor: float) -> Convergence:
+    """``c`` refitted over its finest FAMILY_FIT_POINTS σ with errors above ``threshold`` (m)."""
+    above = c.max_errors > threshold
+    # the range ends at the first σ whose error is not above the threshold
+    end = int(np.argmin(above)) if not above.all() else len(above)
+    used = np.zeros_like(above)
+    used[max(0, end - FAMILY_FIT_POINTS) : end] = True
+    if used.sum() >= 2:
+        slope, intercept = np.polyfit(np.log10(c.sigmas[used]), np.log10(c.max_errors[used]), 1)
+    else:
+        slope = intercept = float("nan")
+    return replace(c, used=used, slope=float(slope), intercept=float(intercept), floor=floor)
 
 
 #: σ grid (s) of the pose-task study: the range over which the issue asks for slope 4.
@@ -338,7 +381,7 @@ def plot_convergence(studies, title: str = ""):
             ls="none",
             mfc="white",
             color="grey",
-            label="open: left out of the fit (rounding floor)",
+            label="open: left out of the fit (pre-asymptotic, or at the rounding floor)",
         )
     ax.set_xlabel(r"$\sigma$ (s)")
     ax.set_ylabel("maximum error (m)")

@@ -1,0 +1,65 @@
+"""What the result's memory costs plan(): page faults against taylorik 0.1's loop.
+
+    python benchmarks/page_faults.py          # glibc's default allocator settings
+    python benchmarks/page_faults.py keep     # freed memory kept in the heap (no faults)
+
+glibc hands a run's result arrays back to the kernel when Python frees them,
+so the next run's first writes fault every page again. plan()'s result has
+q̇ besides q, the tip and the error (144 B a step against 0.1's 96 B), so it
+faults half as many pages more. ``keep`` raises glibc's mmap and trim
+thresholds (mallopt) for this process only, which shows the two loops side by
+side without the faults. Needs the benchmark module (scripts/setup.sh builds it).
+"""
+
+import ctypes
+import resource
+import sys
+import time
+
+M_TRIM_THRESHOLD, M_MMAP_THRESHOLD = -1, -3  # glibc's mallopt parameters
+
+if len(sys.argv) > 1 and sys.argv[1] == "keep":
+    libc = ctypes.CDLL("libc.so.6")
+    libc.mallopt(M_MMAP_THRESHOLD, 512 << 20)
+    libc.mallopt(M_TRIM_THRESHOLD, 1 << 30)
+
+from taylorik import _bench, _core  # noqa: E402  (after mallopt: no array allocated before)
+from taylorik.paper import experiments  # noqa: E402
+from taylorik.planner import make_options  # noqa: E402
+
+
+def best(fn, rounds: int) -> float:
+    """Shortest wall time of ``rounds`` calls (s)."""
+    out = float("inf")
+    for _ in range(rounds):
+        start = time.perf_counter()
+        fn()
+        out = min(out, time.perf_counter() - start)
+    return out
+
+
+def faults() -> int:
+    return resource.getrusage(resource.RUSAGE_SELF).ru_minflt
+
+
+mode = sys.argv[1] if len(sys.argv) > 1 else "default"
+for sigma, rounds in ((1e-3, 40), (1e-4, 10)):
+    setup = experiments.puma560(sigma=sigma, h=0.2)
+    ref = setup.run()
+    options = make_options(setup.robot, sigma, 0.2, startup="euler")
+    steps = len(ref.desired) - 1
+    f0 = faults()
+    t_plan = best(
+        lambda: _core.plan(setup.robot._core, ref.desired, ref.velocity, None, None, setup.q0, options),
+        rounds,
+    )
+    f1 = faults()
+    t_legacy = best(
+        lambda: _bench.legacy_plan(setup.robot, ref.desired, ref.velocity, setup.q0, sigma, 0.2), rounds
+    )
+    f2 = faults()
+    print(
+        f"{mode}, sigma = {sigma:g} s: plan() {1e9 * t_plan / steps:.1f} ns/step "
+        f"({(f1 - f0) / rounds:.0f} page faults a run), taylorik 0.1's loop {1e9 * t_legacy / steps:.1f} "
+        f"({(f2 - f1) / rounds:.0f}), ratio {t_plan / t_legacy:.3f}"
+    )
