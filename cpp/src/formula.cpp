@@ -91,10 +91,14 @@ namespace {
 // Formulas beyond the paper's, exact. taylor5: 7 instants, order 5, h in
 // (0, 1/3), found by hand from the conditions (its two free coefficients
 // rounded to 1/96). taylor6 and taylor7: from
-// taylorik.formulas.design(9, 6, "radius") and design(11, 7, "radius")
+// taylorik.formulas.design(9, 6, "radius") and design(12, 7, "radius")
 // (seed 0), which solve the conditions exactly and round the free
-// coefficients to multiples of 1/1024 and 1/24576;
-// `taylorik formulas --design 9 6 --objective radius` reruns it.
+// coefficients to a common denominator;
+// `taylorik formulas --design 12 7 --objective radius` reruns it. taylor7
+// takes 12 past values, not the 11 that suffice (design(11, 7)): at its
+// recommended h = 0.45 its error enters the asymptotic range at a σ about
+// √2 larger, so its order shows above the rounding floor (fitted slopes
+// 6.88-6.93 on the five arms against 6.76-6.85, docs/formulas.md).
 const Formula& taylor5() {
   static const Formula f("taylor5",
                          std::vector<Rational>{{-7, 12}, {103, 96}, {47, 48}, {-17, 48}, {-11, 48}, {11, 96}},
@@ -119,18 +123,19 @@ const Formula& taylor6() {
 
 const Formula& taylor7() {
   static const Formula f("taylor7",
-                         std::vector<Rational>{{-46981, 61440},
-                                               {20125, 24576},
-                                               {6545, 4096},
-                                               {3967, 73728},
-                                               {-2009, 2048},
-                                               {-6251, 40960},
-                                               {34745, 73728},
-                                               {925, 8192},
-                                               {-539, 4096},
-                                               {-133, 2048},
-                                               {983, 24576}},
-                         Rational{17633, 6144});
+                         std::vector<Rational>{{-235911399, 335544320},
+                                               {12515955, 16777216},
+                                               {51404725, 33554432},
+                                               {134273, 786432},
+                                               {-60404073, 67108864},
+                                               {-32264669, 83886080},
+                                               {51865355, 100663296},
+                                               {4861455, 16777216},
+                                               {-1063881, 4194304},
+                                               {-674381, 8388608},
+                                               {653235, 8388608},
+                                               {-163935, 16777216}},
+                         Rational{47596531, 16777216});
   return f;
 }
 }  // namespace

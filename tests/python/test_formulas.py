@@ -156,13 +156,10 @@ def test_every_formula_reaches_its_order_before_the_rounding_floor(arm):
     for c in studies.family_convergence(experiments.FAMILY_ARMS[arm]()):
         # The slopes rise towards the order as σ shrinks (coarse σ are pre-asymptotic) and
         # fall at the floor; the fit over the finest three σ above 10x the floor is within
-        # 0.2 of the order up to order 6 (measured 4.00, 4.95-4.99, 5.92-5.96 on these five
-        # arms). taylor7's measured 6.75-6.85 (planar5 6.81, puma560 6.82, ur5 6.75, panda
-        # 6.85, iiwa14 6.78): its slope reaches 6.8-6.9 only in the last step of √2 before the
-        # floor, so ±0.2 is not met on every arm; asserted ±0.3 for it. With the rk4 start-up
-        # instead of the refined one, taylor7's stops near 6.3 and this fails.
-        tol = 0.3 if c.order == 7 else 0.2
-        assert abs(c.slope - c.order) <= tol, (c.scheme, c.slope, c.approach)
+        # 0.2 of the order (measured on these five arms: 2.000, 3.999, 4.979-4.993,
+        # 5.916-5.961, 6.877-6.926). The 11-value order-7 design gave 6.755 on UR5, and with
+        # the rk4 start-up instead of the refined one taylor7 falls to slope 4.
+        assert abs(c.slope - c.order) <= 0.2, (c.scheme, c.slope, c.approach)
         assert c.approach.max() <= c.order + 0.5, (c.scheme, c.approach)
 
 

@@ -90,7 +90,7 @@ def test_a_path_at_rest_is_met_by_the_first_pilot(puma560):
 
 def test_a_given_h_rules_out_the_formulas_it_does_not_fit():
     s = experiments.puma560()
-    res = tk.plan(s.robot, s.path, s.q0, tol=1e-8, h=0.5)  # taylor5/6/7 converge only below 0.46
+    res = tk.plan(s.robot, s.path, s.q0, tol=1e-8, h=0.6)  # taylor5/6/7 converge only below 0.54
     assert res.scheme in ("euler", "taylor") and res.max_error <= 1e-8
     with pytest.raises(tk.InvalidInputError, match="h = 2.5: outside the convergent interval"):
         tk.plan(s.robot, s.path, s.q0, tol=1e-8, h=2.5)
@@ -98,7 +98,7 @@ def test_a_given_h_rules_out_the_formulas_it_does_not_fit():
 
 def test_a_sigma_too_coarse_for_the_longer_formulas_skips_them():
     s = experiments.puma560()
-    # 10 steps: taylor7 needs 11 and is skipped, the others run; none reaches 1e-3 m there
+    # 10 steps: taylor7 needs 12 and is skipped, the others run; none reaches 1e-3 m there
     with pytest.raises(ToleranceError, match="not reachable at sigma = 1 s") as info:
         tk.plan(s.robot, s.path, s.q0, tol=1e-3, sigma=1.0)
     assert [r.max_error for r in info.value.runs if r.scheme == "taylor7"][0] == float("inf")

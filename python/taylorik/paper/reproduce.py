@@ -339,9 +339,7 @@ def _write_report(
             "[formulas_puma560.png](formulas_puma560.png); numbers in `formulas.csv`.\n"
         )
         first = next(iter(family.values()))
-        L.append(
-            "| arm | " + " | ".join(f"{c.scheme} (order {c.order})" for c in first) + " | floor (m) |"
-        )
+        L.append("| arm | " + " | ".join(f"{c.scheme} (order {c.order})" for c in first) + " | floor (m) |")
         L.append("|---|" + "---|" * (len(first) + 1))
         for arm, studies_ in family.items():
             cells = [
