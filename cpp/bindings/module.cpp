@@ -275,19 +275,34 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("convergent_h", &Formula::convergent_h)
       .def("spectral_radius", &Formula::spectral_radius, py::arg("h"));
 
-  py::class_<Task, std::shared_ptr<Task>>(m, "Task")
-      .def_property_readonly("rows", &Task::rows)
-      .def_property_readonly("position_rows", &Task::position_rows)
-      .def_property_readonly("position_axes", &Task::position_axes)
-      .def_property_readonly("needs_rotation", &Task::needs_rotation)
-      .def_property_readonly("name", &Task::name)
+  py::class_<Task, std::shared_ptr<Task>>(m, "Task",
+                                          "What the tip must do: its error e_k and Jacobian rows at q_k.\n\n"
+                                          "The base of PositionTask and PoseTask.")
+      .def_property_readonly("rows", &Task::rows, "Rows m of e_k and of the task Jacobian.")
+      .def_property_readonly("position_rows", &Task::position_rows,
+                             "Rows of e_k that are tip position (m); the rest are orientation (rad).")
+      .def_property_readonly("position_axes", &Task::position_axes,
+                             "Base axes (0 = x, 1 = y, 2 = z) of the position rows, in order.")
+      .def_property_readonly("needs_rotation", &Task::needs_rotation,
+                             "True when the task needs desired orientations (a PoseTask).")
+      .def_property_readonly("name", &Task::name, "The task's name in results and messages.")
       .def("__repr__", &Task::name);
-  py::class_<PositionTask, Task, std::shared_ptr<PositionTask>>(m, "PositionTask")
+  py::class_<PositionTask, Task, std::shared_ptr<PositionTask>>(
+      m, "PositionTask",
+      "Track the tip position on some base axes: e_k = f(q_k) − p_k (m).\n\n"
+      "Parameters\n----------\naxes : str\n    1 to 3 of \"x\", \"y\", \"z\", each once (default \"xyz\").")
       .def(py::init<const std::string&>(), py::arg("axes") = "xyz")
-      .def_property_readonly("axes", &PositionTask::axes)
+      .def_property_readonly("axes", &PositionTask::axes, "The tracked base axes (0 = x, 1 = y, 2 = z).")
       .def(py::pickle([](const PositionTask& t) { return py::make_tuple(t.name().substr(14, t.rows())); },
                       [](const py::tuple& s) { return PositionTask(s[0].cast<std::string>()); }));
-  py::class_<PoseTask, Task, std::shared_ptr<PoseTask>>(m, "PoseTask")
+  py::class_<PoseTask, Task, std::shared_ptr<PoseTask>>(
+      m, "PoseTask",
+      "Track the tip pose: position (m) and orientation (rad).\n\n"
+      "Six rows: e = (f(q) − p, log(R(q) R_dᵀ)), the orientation error a rotation vector in the\n"
+      "base frame, exact up to angles near π. With free_axis, five rows: position and the\n"
+      "direction of that tool axis; the rotation about it is left free.\n\n"
+      "Parameters\n----------\nfree_axis : {\"x\", \"y\", \"z\"} or None\n"
+      "    The tool axis whose direction is held and about which the tool may turn.")
       .def(py::init([](const py::object& free_axis) {
              if (!free_axis.is_none() && !py::isinstance<py::str>(free_axis)) {
                throw InvalidArgument("free_axis = " + py::repr(free_axis).cast<std::string>() +
@@ -296,11 +311,13 @@ PYBIND11_MODULE(_core, m) {
              return PoseTask(free_axis.is_none() ? std::string() : free_axis.cast<std::string>());
            }),
            py::arg("free_axis") = py::none())
-      .def_property_readonly("free_axis",
-                             [](const PoseTask& t) -> py::object {
-                               if (t.free_axis() < 0) return py::object(py::none());
-                               return py::object(py::str(std::string(1, "xyz"[t.free_axis()])));
-                             })
+      .def_property_readonly(
+          "free_axis",
+          [](const PoseTask& t) -> py::object {
+            if (t.free_axis() < 0) return py::object(py::none());
+            return py::object(py::str(std::string(1, "xyz"[t.free_axis()])));
+          },
+          "The tool axis left free (\"x\", \"y\" or \"z\"), or None for the full pose.")
       .def(py::pickle(
           [](const PoseTask& t) {
             return py::make_tuple(t.free_axis() < 0 ? std::string() : std::string(1, "xyz"[t.free_axis()]));
