@@ -293,14 +293,16 @@ def _motion(result, robot, frames, curve, spheres):
     return fig
 
 
-def _cursor(xref: str, yref: str) -> dict:
+def _cursor(xref: str, yref: str, t0: float) -> dict:
+    """A time plot's cursor, drawn at ``t0``, the first frame's time: the page moves it only
+    when the frame changes (a relayout at load would draw the time plots twice)."""
     return dict(
         type="line",
         name="cursor",
         xref=xref,
         yref=f"{yref} domain",
-        x0=0.0,
-        x1=0.0,
+        x0=t0,
+        x1=t0,
         y0=0,
         y1=1,
         line=dict(color="#555555", width=1.5),
@@ -377,7 +379,7 @@ def _error(result, curve, stop):
             title="t (s)", range=[float(result.t[0]), float(result.t[-1])] if len(result.t) > 1 else None
         ),
         yaxis=dict(title="‖e‖ (m)", type="log", exponentformat="power"),
-        shapes=[_cursor("x", "y"), *_stop_mark(stop, "x", "y", True)],
+        shapes=[_cursor("x", "y", float(result.t[0])), *_stop_mark(stop, "x", "y", True)],
         legend=dict(orientation="h", y=1.0, yanchor="bottom", x=1, xanchor="right"),
     )
     return go.Figure(traces, layout)
@@ -447,7 +449,7 @@ def _joints(result, curve, stop):
                 axis.xaxis.plotly_name.replace("axis", ""),
                 axis.yaxis.plotly_name.replace("axis", ""),
             )
-            fig.add_shape(_cursor(xref, yref))
+            fig.add_shape(_cursor(xref, yref, span[0]))
             for shape in _stop_mark(stop, xref, yref, j == 0):
                 fig.add_shape(shape)
             fig.update_yaxes(title_text=f"{names[j]}<br>({unit})", row=j + 1, col=col, title_font_size=11)
@@ -567,7 +569,7 @@ function hookCursors() {
   const motion = document.getElementById("motion");
   motion.on("plotly_animatingframe", (e) => moveCursors(Number(e.name)));
   motion.on("plotly_afterplot", () => { document.body.dataset.frame = String(pending); });
-  moveCursors(0);
+  document.body.dataset.cursor = String(DATA.frame_times[0]);  // drawn there (see _cursor)
   document.body.dataset.frame = "0";
 }
 """
