@@ -17,6 +17,7 @@ its peak is never decimated away.
 
 from __future__ import annotations
 
+import base64
 import json
 import math
 import os
@@ -178,9 +179,6 @@ def _motion(result, robot, frames, curve, spheres):
     desired = tips.copy()  # the task's axes from the path; free axes (none in the task) the tip's
     desired[:, list(result.axes)] = result.desired[curve]
 
-    def arm_trace(pts):
-        return go.Scatter3d(x=pts[:, 0], y=pts[:, 1], z=pts[:, 2])
-
     traces = [
         go.Scatter3d(
             x=arms[0][:, 0],
@@ -285,12 +283,22 @@ def _motion(result, robot, frames, curve, spheres):
             )
         ],
     )
-    fig = go.Figure(
-        traces,
-        layout,
-        frames=[go.Frame(name=str(i), data=[arm_trace(p)], traces=[0]) for i, p in enumerate(arms)],
-    )
-    return fig
+    # the frames as Plotly's JSON, not graph objects: validating a trace per frame was most of
+    # the page's Python time (benchmarks/README.md)
+    spec = go.Figure(traces, layout).to_dict()
+    spec["frames"] = [
+        {"name": str(i), "data": [{"type": "scatter3d", **_xyz(arm)}], "traces": [0]}
+        for i, arm in enumerate(arms)
+    ]
+    return spec
+
+
+def _xyz(points: np.ndarray) -> dict:
+    """x, y and z of (n, 3) points as Plotly's typed arrays (float64, base64): the same bits."""
+    return {
+        axis: {"dtype": "f8", "bdata": base64.b64encode(np.ascontiguousarray(points[:, k], "<f8")).decode()}
+        for k, axis in enumerate("xyz")
+    }
 
 
 def _cursor(xref: str, yref: str, t0: float) -> dict:
