@@ -33,15 +33,22 @@ def rng():
 #: Software WebGL (SwiftShader) for the 3-D plots: a CI machine has no GPU, and recent
 #: Chromium no longer falls back to it on its own. The page itself is composited in software:
 #: through SwiftShader it cost the GPU process twice the CPU (4.5 s against 2.2 s for a run's
-#: page and a failed run's, measured with psutil on a 2-core machine).
-CHROMIUM_ARGS = ["--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--disable-gpu-compositing"]
+#: page and a failed run's, measured with psutil on a 2-core machine). One renderer for every
+#: file:// tab (--process-per-site): a page whose plotly.min.js an open tab has loaded from the
+#: same file does not compile it again, most of a page's load otherwise (benchmarks/README.md).
+CHROMIUM_ARGS = [
+    "--use-angle=swiftshader",
+    "--enable-unsafe-swiftshader",
+    "--disable-gpu-compositing",
+    "--process-per-site",
+]
 
 
 @pytest.fixture(scope="session")
 def browser():
-    """Headless Chromium from the system (``chromium``), never a downloaded one. Missing, the
-    browser tests skip, unless TAYLORIK_REQUIRE_BROWSER=1 (scripts/test.sh sets it, as its
-    set-up installs both): then they fail."""
+    """Headless Chromium from the system (``chromium``), never a downloaded one, launched once
+    for the session. Missing, the browser tests skip, unless TAYLORIK_REQUIRE_BROWSER=1
+    (scripts/test.sh sets it, as its set-up installs both): then they fail."""
     import os
     import shutil
 
@@ -75,15 +82,18 @@ class OpenedPage:
             f"(() => {{ const gd = document.getElementById({div_id!r}); return {expression}; }})()"
         )
 
+    def close(self):
+        self.page.close()
+
 
 @pytest.fixture(scope="session")
 def open_page(browser):
-    """``open_page(path)``: an OpenedPage once every plot of the page is drawn."""
-    contexts = []
+    """``open_page(path)``: an OpenedPage, in a tab of its own, once every plot of the page is
+    drawn. The tabs share one offline browser context; ``close()`` one when done with it."""
+    context = browser.new_context(offline=True, viewport={"width": 1250, "height": 900})
 
-    def opener(path, width=1250, height=900):
-        context = browser.new_context(offline=True, viewport={"width": width, "height": height})
-        contexts.append(context)
+    def opener(path):
+        page = context.new_page()
         problems = []
 
         def route(r):
@@ -93,8 +103,7 @@ def open_page(browser):
                 problems.append(f"network request: {r.request.url}")
                 r.abort()
 
-        context.route("**/*", route)
-        page = context.new_page()
+        page.route("**/*", route)
         page.on(
             "console", lambda m: problems.append(f"console {m.type}: {m.text}") if m.type == "error" else None
         )
@@ -104,5 +113,4 @@ def open_page(browser):
         return OpenedPage(page, problems)
 
     yield opener
-    for context in contexts:
-        context.close()
+    context.close()

@@ -29,10 +29,18 @@ def run(planar5):
 
 
 @pytest.fixture(scope="module")
-def page(run, planar5, open_page, tmp_path_factory):
-    path = tmp_path_factory.mktemp("html") / "run.html"
-    run.to_html(path, planar5)
-    return open_page(path)
+def pages(tmp_path_factory):
+    """The folder of the pages opened in the browser: they share its plotly.min.js, compiled
+    once (see conftest.CHROMIUM_ARGS)."""
+    return tmp_path_factory.mktemp("html")
+
+
+@pytest.fixture(scope="module")
+def page(run, planar5, open_page, pages):
+    run.to_html(pages / "run.html", planar5, shared_script=True)
+    opened = open_page(pages / "run.html")
+    yield opened
+    opened.close()
 
 
 def figures_in(path) -> dict:
@@ -67,7 +75,7 @@ def cursors_at(page, dof: int) -> float:
 
 def test_page_loads_from_disk_with_the_network_blocked_and_no_console_errors(page):
     assert page.problems == []
-    assert page.page.evaluate("typeof Plotly") == "object"  # the inlined script, not a CDN's
+    assert page.page.evaluate("typeof Plotly") == "object"  # plotly.min.js beside it, not a CDN's
 
 
 def test_header_names_robot_task_formula_sigma_h_and_the_maximum_error(page, run):
@@ -77,9 +85,19 @@ def test_header_names_robot_task_formula_sigma_h_and_the_maximum_error(page, run
 
 
 def test_a_self_contained_page_stays_under_10_mb(run, planar5, tmp_path):
+    from plotly.offline import get_plotlyjs
+
     run.to_html(tmp_path / "run.html", planar5)
     assert (tmp_path / "run.html").stat().st_size < 10e6
     assert list(tmp_path.iterdir()) == [tmp_path / "run.html"]  # nothing beside it
+    # the page the browser tests open (shared_script=True), but for the script: Plotly's, whole,
+    # in one element that nothing inside it can end early (an HTML parser ends a script at the
+    # first "</script", or at a later one after "<!--<script")
+    text, script = (tmp_path / "run.html").read_text(encoding="utf-8"), get_plotlyjs()
+    assert not any(s in script.lower() for s in ("</script", "<script", "<!--"))
+    run.to_html(tmp_path / "shared.html", planar5, shared_script=True)
+    shared = (tmp_path / "shared.html").read_text(encoding="utf-8")
+    assert text == shared.replace('<script src="plotly.min.js"></script>', f"<script>{script}</script>")
 
 
 def test_shared_script_is_written_once_beside_the_pages(run, planar5, tmp_path):
@@ -184,12 +202,12 @@ def test_an_obstacle_that_is_not_a_sphere_is_refused(run, planar5, tmp_path):
         run.to_html(tmp_path / "run.html", planar5, obstacles=[((0.0, 0.0, 0.0), -1.0)])
 
 
-def test_a_partial_result_renders_with_the_failure_marked_on_the_time_axes(planar5, open_page, tmp_path):
+def test_a_partial_result_renders_with_the_failure_marked_on_the_time_axes(planar5, open_page, pages):
     with pytest.raises(tk.DivergenceError) as info:
         tk.plan(planar5, tk.paths.tricuspid(0.5), Q0, sigma=0.01, h=1.2, check_h=False, startup="euler")
     partial = info.value.partial
-    partial.to_html(tmp_path / "failed.html", planar5, failure=info.value, shared_script=True)
-    opened = open_page(tmp_path / "failed.html")
+    partial.to_html(pages / "failed.html", planar5, failure=info.value, shared_script=True)
+    opened = open_page(pages / "failed.html")
     assert opened.problems == []
     for div in ("error", "joints"):
         marks = opened.figure(div, "gd.layout.shapes.filter((s) => s.name === 'failure').map((s) => s.x0)")
@@ -197,6 +215,7 @@ def test_a_partial_result_renders_with_the_failure_marked_on_the_time_axes(plana
     assert re.search(
         r"run stopped\s+at t = 0\.69 s: the run diverged at step 69", opened.page.inner_text("body")
     )
+    opened.close()
 
 
 @pytest.mark.parametrize(

@@ -150,7 +150,9 @@ def test_experiments_are_ready_arguments():
 
 @pytest.fixture(scope="module")
 def index(quick_run, open_page):
-    return open_page(quick_run[0] / "index.html")
+    opened = open_page(quick_run[0] / "index.html")
+    yield opened
+    opened.close()
 
 
 def test_index_loads_from_disk_with_the_network_blocked_and_no_console_errors(index):
