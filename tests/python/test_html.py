@@ -143,18 +143,14 @@ def test_play_runs_the_arm_through_the_samples_and_pause_stops_it(page, run, pla
     page.page.mouse.click(play["x"] + play["width"] / 2, play["y"] + play["height"] / 2)
     page.page.wait_for_function(f"Number(document.body.dataset.frame) > {start}")
     page.page.mouse.click(pause["x"] + pause["width"] / 2, pause["y"] + pause["height"] / 2)
-    # the frame under way when Pause was pressed is drawn to the end: wait until the drawn
-    # frame has not changed for 0.6 s (a frame lasts 40 ms), then until the throttled
-    # cursors (every 250 ms) have caught up with it
-    frame = page.page.evaluate("document.body.dataset.frame")
-    for _ in range(50):
-        page.page.wait_for_timeout(600)
-        now = page.page.evaluate("document.body.dataset.frame")
-        if now == frame:
-            break
-        frame = now
-    i = int(frame)
-    page.page.wait_for_function(f"Number(document.body.dataset.cursor) === DATA.frame_times[{i}]")
+    # the frame under way when Pause was pressed is drawn to the end, then Plotly's animation
+    # loop stops (its requestAnimationFrame handle cleared): wait for both, the frame drawn
+    # being the last one the animation started (the page's `pending`)
+    page.page.wait_for_function(
+        "!document.getElementById('motion')._transitionData._animationRaf"
+        " && document.body.dataset.frame === String(pending)"
+    )
+    i = int(page.page.evaluate("document.body.dataset.frame"))
     assert i > start
     np.testing.assert_array_equal(arm_drawn(page), planar5.link_positions(run.q[frames[i]]))
     assert cursors_at(page, planar5.dof) == run.t[frames[i]]
