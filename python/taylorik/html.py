@@ -17,6 +17,7 @@ its peak is never decimated away.
 
 from __future__ import annotations
 
+import base64
 import json
 import math
 import os
@@ -213,9 +214,6 @@ def _motion(result, robot, frames, curve, spheres):
     desired = tips.copy()  # the task's axes from the path; free axes (none in the task) the tip's
     desired[:, list(result.axes)] = result.desired[curve]
 
-    def arm_trace(pts):
-        return go.Scatter3d(x=pts[:, 0], y=pts[:, 1], z=pts[:, 2])
-
     traces = [
         go.Scatter3d(
             x=arms[0][:, 0],
@@ -320,22 +318,34 @@ def _motion(result, robot, frames, curve, spheres):
             )
         ],
     )
-    fig = go.Figure(
-        traces,
-        layout,
-        frames=[go.Frame(name=str(i), data=[arm_trace(p)], traces=[0]) for i, p in enumerate(arms)],
-    )
-    return fig
+    # the frames as Plotly's JSON, not graph objects: validating a trace per frame was most of
+    # the page's Python time (benchmarks/README.md)
+    spec = go.Figure(traces, layout).to_dict()
+    spec["frames"] = [
+        {"name": str(i), "data": [{"type": "scatter3d", **_xyz(arm)}], "traces": [0]}
+        for i, arm in enumerate(arms)
+    ]
+    return spec
 
 
-def _cursor(xref: str, yref: str) -> dict:
+def _xyz(points: np.ndarray) -> dict:
+    """x, y and z of (n, 3) points as Plotly's typed arrays (float64, base64): the same bits."""
+    return {
+        axis: {"dtype": "f8", "bdata": base64.b64encode(np.ascontiguousarray(points[:, k], "<f8")).decode()}
+        for k, axis in enumerate("xyz")
+    }
+
+
+def _cursor(xref: str, yref: str, t0: float) -> dict:
+    """A time plot's cursor, drawn at ``t0``, the first frame's time: the page moves it only
+    when the frame changes (a relayout at load would draw the time plots twice)."""
     return dict(
         type="line",
         name="cursor",
         xref=xref,
         yref=f"{yref} domain",
-        x0=0.0,
-        x1=0.0,
+        x0=t0,
+        x1=t0,
         y0=0,
         y1=1,
         line=dict(color="#555555", width=1.5),
@@ -412,7 +422,7 @@ def _error(result, curve, stop):
             title="t (s)", range=[float(result.t[0]), float(result.t[-1])] if len(result.t) > 1 else None
         ),
         yaxis=dict(title="‖e‖ (m)", type="log", exponentformat="power"),
-        shapes=[_cursor("x", "y"), *_stop_mark(stop, "x", "y", True)],
+        shapes=[_cursor("x", "y", float(result.t[0])), *_stop_mark(stop, "x", "y", True)],
         legend=dict(orientation="h", y=1.0, yanchor="bottom", x=1, xanchor="right"),
     )
     return go.Figure(traces, layout)
@@ -482,7 +492,7 @@ def _joints(result, curve, stop):
                 axis.xaxis.plotly_name.replace("axis", ""),
                 axis.yaxis.plotly_name.replace("axis", ""),
             )
-            fig.add_shape(_cursor(xref, yref))
+            fig.add_shape(_cursor(xref, yref, span[0]))
             for shape in _stop_mark(stop, xref, yref, j == 0):
                 fig.add_shape(shape)
             fig.update_yaxes(title_text=f"{names[j]}<br>({unit})", row=j + 1, col=col, title_font_size=11)
@@ -602,7 +612,7 @@ function hookCursors() {
   const motion = document.getElementById("motion");
   motion.on("plotly_animatingframe", (e) => moveCursors(Number(e.name)));
   motion.on("plotly_afterplot", () => { document.body.dataset.frame = String(pending); });
-  moveCursors(0);
+  document.body.dataset.cursor = String(DATA.frame_times[0]);  // drawn there (see _cursor)
   document.body.dataset.frame = "0";
 }
 """
