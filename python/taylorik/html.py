@@ -337,8 +337,11 @@ def _xyz(points: np.ndarray) -> dict:
 
 
 def _cursor(xref: str, yref: str, t0: float) -> dict:
-    """A time plot's cursor, drawn at ``t0``, the first frame's time: the page moves it only
-    when the frame changes (a relayout at load would draw the time plots twice)."""
+    """A time plot's cursor, drawn at ``t0``, the first frame's time.
+
+    The page moves it only when the frame changes (a relayout at load would draw the
+    time plots twice).
+    """
     return dict(
         type="line",
         name="cursor",
