@@ -98,7 +98,7 @@ namespace {
 // takes 12 past values, not the 11 that suffice (design(11, 7)): at its
 // recommended h = 0.45 its error enters the asymptotic range at a σ about
 // √2 larger, so its order shows above the rounding floor (fitted slopes
-// 6.88-6.93 on the five arms against 6.76-6.85, docs/formulas.md).
+// 6.88-6.93 on the five arms against 6.74-6.85, docs/formulas.md).
 const Formula& taylor5() {
   static const Formula f("taylor5",
                          std::vector<Rational>{{-7, 12}, {103, 96}, {47, 48}, {-17, 48}, {-11, 48}, {11, 96}},

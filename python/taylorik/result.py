@@ -205,8 +205,9 @@ class Result:
     qdot : numpy.ndarray, shape (N+1, dof), or None
         The scheme's own joint velocity at each sample, q̇_k = J⁺(v_k − μ e_k) +
         (I − J⁺J) u_k at q_k: Eq. 3 with the paper's μ = h/(bσ), the velocity the
-        step takes, q_{k+1} = Σ c_j q_{k−j} + bσ q̇_k (b = 1 in the start-up; rad/s or
-        m/s; NaN in a failed row).
+        formula's step takes, q_{k+1} = Σ c_j q_{k−j} + bσ q̇_k. In the start-up, b = 1
+        (μ = h/σ); an rk4 or refined start-up step is not q_k + σ q̇_k (rad/s or m/s;
+        NaN in a failed row).
     objectives : tuple of str
         The names of Eq. 3's null-space objectives of the run.
     min_clearance : float or None

@@ -5,7 +5,7 @@ from __future__ import annotations
 import codecs
 import os
 from importlib import resources
-from xml.etree import ElementTree
+from xml.parsers import expat
 from xml.sax.saxutils import quoteattr
 
 import numpy as np
@@ -356,8 +356,8 @@ class Robot:
         offset, angles = (_three(v, label) for v, label in ((xyz, "xyz"), (rpy, "rpy")))
         if not isinstance(name, str) or not name:
             raise InvalidInputError(f"name must be a non-empty link name (str), not {name!r}")
-        root = ElementTree.fromstring(self._xml)
-        taken = {el.get("name") for el in root.iter() if el.tag in ("link", "joint")}
+        text = self._xml if isinstance(self._xml, bytes) else self._xml.encode("utf-8", "surrogateescape")
+        end, taken = _root_end(text)
         joint = f"{name}_joint"
         for label in (name, joint):
             if label in taken:
@@ -370,13 +370,44 @@ class Robot:
             f'<child link={quoteattr(name)}/><origin xyz="{" ".join(map(repr, offset.tolist()))}" '
             f'rpy="{" ".join(map(repr, angles.tolist()))}"/></joint>'
         ).encode("utf-8")
-        end = self._xml.rindex(b"</robot>")
-        xml = self._xml[:end] + added + self._xml[end:]
-        return Robot(_core.Robot.from_urdf_string(xml, self.base, name), xml, self.source)
+        xml = text[:end] + added + text[end:]
+        # source None: the text is no longer the file's (re-reading that file drops the tool)
+        return Robot(_core.Robot.from_urdf_string(xml, self.base, name), xml, None)
 
     def __repr__(self) -> str:
         src = f", source={self.source!r}" if self.source else ""
         return f"Robot(base={self.base!r}, tip={self.tip!r}, dof={self.dof}{src})"
+
+
+def _root_end(xml: bytes) -> tuple[int, set[str]]:
+    """Byte offset of the root element's end tag, and the names of the links and joints.
+
+    By expat without namespace processing, as urdfdom's TinyXML reads the text: a prefix
+    without its declaration is no error, and a tag is matched by its local name.
+    """
+    parser = expat.ParserCreate()
+    depth, end, names = 0, None, set()
+
+    def start(tag, attrs):
+        nonlocal depth
+        if tag.rpartition(":")[2] in ("link", "joint") and "name" in attrs:
+            names.add(attrs["name"])
+        depth += 1
+
+    def stop(tag):
+        nonlocal depth, end
+        depth -= 1
+        if depth == 0:
+            end = parser.CurrentByteIndex  # where the end tag starts
+
+    parser.StartElementHandler, parser.EndElementHandler = start, stop
+    try:
+        parser.Parse(xml, True)
+    except expat.ExpatError as exc:
+        raise URDFError(f"the robot's URDF text does not parse as XML: {exc}") from None
+    if end is None or not xml.startswith(b"</", end):
+        raise URDFError("the robot's URDF has no root element with an end tag to add the tool before")
+    return end, names
 
 
 def _three(value, name: str) -> np.ndarray:

@@ -48,6 +48,16 @@ def test_qdot_is_the_velocity_the_step_takes_with_the_papers_mu(run, puma560):
         want = np.linalg.pinv(J) @ (run.velocity[i] - 0.2 / (f.b * 0.01) * run.error[i])
         np.testing.assert_allclose(run.qdot[i], want, rtol=0, atol=1e-9 * np.abs(want).max())
     assert s == 5
+    # In the (rk4) start-up, b = 1: Eq. 4 at q_k with μ = h/σ (an rk4 step is not q_k + σ q̇_k)
+    for i in range(s - 1):
+        J = puma560.jacobian(run.q[i])[:3]
+        want = np.linalg.pinv(J) @ (run.velocity[i] - 0.2 / 0.01 * run.error[i])
+        np.testing.assert_allclose(run.qdot[i], want, rtol=0, atol=1e-9 * max(np.abs(want).max(), 1e-3))
+    # and an Euler start-up step (Eq. 9) is q_k + σ q̇_k, to the rounding of one addition
+    euler = tk.plan(puma560, paths.astroid(0.15), np.zeros(6), sigma=0.01, h=0.2, startup="euler")
+    np.testing.assert_allclose(
+        euler.q[1:s], euler.q[: s - 1] + 0.01 * euler.qdot[: s - 1], rtol=0, atol=4 * np.finfo(float).eps
+    )
 
 
 def test_qddot_is_the_central_difference_of_qdot(run):

@@ -217,3 +217,26 @@ def test_with_tool_puts_the_pumas_wrist_joints_into_the_position_task():
 def test_with_tool_bad_input_names_the_parameter(puma560, args, match):
     with pytest.raises(tk.InvalidInputError, match=match):
         puma560.with_tool(*args)
+
+
+@pytest.mark.parametrize(
+    "change",
+    [
+        lambda x: x + "\n<!-- </robot> -->\n",  # an end tag in a comment after the root
+        lambda x: x.replace("</robot>", "</robot >"),  # valid XML, not the literal "</robot>"
+        lambda x: x.replace("</robot>", "<xacro:property name='x' value='1'/></robot>"),  # no xmlns
+        lambda x: x.replace("<robot ", '<robot xmlns="http://example.org/urdf" ', 1),
+    ],
+    ids=["comment after the root", "end tag with a space", "undeclared prefix", "default namespace"],
+)
+def test_with_tool_finds_the_root_end_as_a_parser_does(puma560, change):
+    with open(puma560.source, encoding="utf-8") as fh:
+        robot = tk.Robot.from_urdf_string(change(fh.read()), "base_link", "tool0")
+    tool = robot.with_tool([0, 0, 0.1])
+    q = np.array([0.0, 0.5, -0.5, 0.3, 0.4, 0.2])
+    T = np.eye(4)
+    T[2, 3] = 0.1
+    np.testing.assert_allclose(tool.pose(q), robot.pose(q) @ T, rtol=0, atol=1e-15)
+    with pytest.raises(tk.InvalidInputError, match="already has a link or joint named 'link1'"):
+        robot.with_tool([0, 0, 0.1], name="link1")
+    assert tool.source is None  # its text is no longer the file's

@@ -23,8 +23,9 @@ struct PlanResult {
   RowMatrix actual;  ///< (N+1)×p tip position f(q_k) on the task's position rows (m)
   RowMatrix error;   ///< (N+1)×m task error e_k (position rows m, orientation rows rad)
   /// (N+1)×dof the scheme's joint velocity q̇_k = J⁺(v_k − μ e_k) + (I − J⁺J) u_k at q_k,
-  /// μ = h/(bσ) (the paper's: the step is q_{k+1} = Σ c_j q_{k−j} + bσ q̇_k; b = 1 in the
-  /// start-up; rad/s or m/s; the last row at q_N, where no step is taken)
+  /// μ = h/(bσ) (the paper's: the step is q_{k+1} = Σ c_j q_{k−j} + bσ q̇_k; in the start-up
+  /// b = 1, and an rk4 step or a given start-up row is not q_k + σ q̇_k; rad/s or m/s; the
+  /// last row at q_N, where no step is taken)
   RowMatrix qdot;
   /// Smallest singular value of the task Jacobian met (m/rad) and the step it was met at.
   double min_singular_value = std::numeric_limits<double>::infinity();

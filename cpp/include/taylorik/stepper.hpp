@@ -30,7 +30,8 @@ struct StepOutput {
   Eigen::VectorXd q;  ///< q_{k+1} (rad or m)
   /// q̇_k, the scheme's joint velocity at q_k: J⁺(v_k − μ e_k) + (I − J⁺J) u_k with
   /// the paper's μ = h/(bσ), the velocity the step takes (q_{k+1} = Σ c_j q_{k−j} + bσ q̇_k;
-  /// b = 1 in the start-up; rad/s or m/s; with saturated joints, the saturated step's)
+  /// rad/s or m/s; with saturated joints, the saturated step's). In the start-up b = 1;
+  /// an rk4 start-up step is not q_k + σ q̇_k (q̇_k is Eq. 4's velocity at q_k)
   Eigen::VectorXd qdot;
   /// e_k at q_k (the task's rows: position m, orientation rad)
   Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxTaskRows, 1> error;

@@ -99,7 +99,7 @@ class Convergence:
 
     @property
     def excluded(self) -> np.ndarray:
-        """σ values left out of the fit because their error reached the rounding floor."""
+        """σ values left out of the fit: at the rounding floor or, in a family study, pre-asymptotic."""
         return self.sigmas[~self.used]
 
 
@@ -201,7 +201,8 @@ def family_convergence(setup, sigmas=FAMILY_SIGMAS, names=None, progress=None) -
     Each formula runs at its recommended h (taylorik.formulas.optimal_h) with plan()'s
     default start-up. Its slope is fitted over the finest :data:`FAMILY_FIT_POINTS` σ
     whose errors exceed :data:`FAMILY_FLOOR_MARGIN` times the measured floor, the
-    smallest error any formula reaches on the grid (where the errors stop falling):
+    smallest error any formula reaches on the grid, where the errors stop falling (a
+    grid too short to reach it uses taylorik.tolerance.rounding_floor instead):
     the observed order of a convergence study is read from its finest points above
     the rounding noise, since the coarse σ of a high-order formula are not yet
     asymptotic (its local slopes, kept in the result, rise towards the order). At 10
@@ -232,12 +233,21 @@ def family_convergence(setup, sigmas=FAMILY_SIGMAS, names=None, progress=None) -
         h = formulas.optimal_h(f)[0]
         label = f"{setup.name}, {name}"
         runs.append(convergence(setup.robot, setup.path, setup.q0, sigmas, h=h, scheme=f, label=label))
-    floor = float(min(c.max_errors.min() for c in runs))
+    # The measured floor, if the grid reaches it: some formula's error stops falling (its
+    # last slope below half its order); else the estimate of tolerance.rounding_floor
+    # (a short grid's smallest error is no floor).
+    flat = any(c.sigmas.size >= 2 and _last_slope(c) < c.order / 2 for c in runs)
+    floor = float(min(c.max_errors.min() for c in runs)) if flat else runs[0].floor
     out = [_fit_asymptotic(c, FAMILY_FLOOR_MARGIN * floor, floor) for c in runs]
     if progress:
         for c in out:
             progress(f"[formulas] {c.label}: slope {c.slope:.3f} over {c.used.sum()} points")
     return out
+
+
+def _last_slope(c: Convergence) -> float:
+    """The log-log slope between the two finest σ of ``c``."""
+    return float(np.log(c.max_errors[-2] / c.max_errors[-1]) / np.log(c.sigmas[-2] / c.sigmas[-1]))
 
 
 def _fit_asymptotic(c: Convergence, threshold: float, floor: float) -> Convergence:
