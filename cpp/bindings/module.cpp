@@ -205,32 +205,71 @@ PYBIND11_MODULE(_core, m) {
     }
   });
 
-  py::enum_<Backend>(m, "Backend").value("onepass", Backend::onepass).value("kdl", Backend::kdl);
-  py::enum_<Startup>(m, "Startup").value("euler", Startup::euler).value("rk4", Startup::rk4);
+  py::enum_<Backend>(m, "Backend", "How kinematics are computed (PlanOptions.backend).")
+      .value("onepass", Backend::onepass, "taylorik's one-pass solver (the default, the fast one).")
+      .value("kdl", Backend::kdl, "KDL's own solvers (kept as the reference).");
+  py::enum_<Startup>(m, "Startup",
+                     "How the first s − 1 steps, before the formula has its s past values, are made.")
+      .value("euler", Startup::euler,
+             "The paper's Eq. 9 (O(σ²) error near t = 0 where the path starts with an acceleration).")
+      .value("rk4", Startup::rk4,
+             "Classical Runge-Kutta on Eq. 4 with Eq. 9's gain; needs the next sample (the default).");
 
-  py::class_<Robot>(m, "Robot")
-      .def_static("from_urdf_file", &Robot::from_urdf_file, py::arg("path"), py::arg("base"), py::arg("tip"))
+  py::class_<Robot>(m, "Robot",
+                    "The native serial chain from a base link to a tip link of a URDF model.\n\n"
+                    "taylorik.Robot wraps it (as its _core). Joints in rad (revolute) or m (prismatic), "
+                    "positions in m in the base frame.")
+      .def_static("from_urdf_file", &Robot::from_urdf_file, py::arg("path"), py::arg("base"), py::arg("tip"),
+                  "Read a URDF file and take the chain from base to tip.\n\n"
+                  "Parameters\n----------\npath : str\n    The URDF file.\nbase : str\n"
+                  "    Name of the chain's base link.\ntip : str\n"
+                  "    Name of the chain's tip link (a descendant of base).\n\n"
+                  "Returns\n-------\nRobot\n\n"
+                  "Raises\n------\nURDFNotFoundError, URDFError")
       .def_static("from_urdf_string", &Robot::from_urdf_string, py::arg("xml"), py::arg("base"),
-                  py::arg("tip"))
-      .def_property_readonly("dof", &Robot::dof)
-      .def_property_readonly("joint_names", &Robot::joint_names)
-      .def_property_readonly("lower", &Robot::lower)
-      .def_property_readonly("upper", &Robot::upper)
-      .def_property_readonly("max_velocity", &Robot::max_velocity)
-      .def_property_readonly("base", &Robot::base)
-      .def_property_readonly("tip", &Robot::tip)
-      .def_property_readonly("source", &Robot::source)
+                  py::arg("tip"),
+                  "The same as from_urdf_file, from URDF XML held in a string.\n\n"
+                  "Parameters\n----------\nxml : str\n    The URDF text.\nbase : str\n"
+                  "    Name of the chain's base link.\ntip : str\n"
+                  "    Name of the chain's tip link (a descendant of base).\n\n"
+                  "Returns\n-------\nRobot")
+      .def_property_readonly("dof", &Robot::dof, "Number of movable joints on the chain (the paper's n).")
+      .def_property_readonly("joint_names", &Robot::joint_names, "The movable joints' names, base to tip.")
+      .def_property_readonly("lower", &Robot::lower,
+                             "Lower joint limits (rad or m); -inf for continuous joints.")
+      .def_property_readonly("upper", &Robot::upper,
+                             "Upper joint limits (rad or m); +inf for continuous joints.")
+      .def_property_readonly("max_velocity", &Robot::max_velocity,
+                             "Joint speed limits from the URDF (rad/s or m/s); +inf where it gives none.")
+      .def_property_readonly("base", &Robot::base, "Name of the chain's base link.")
+      .def_property_readonly("tip", &Robot::tip, "Name of the chain's tip link.")
+      .def_property_readonly("source", &Robot::source,
+                             "The URDF file it was read from; empty when read from a string.")
       .def(
           "pose",
           [](const Robot& r, const VectorRef& q, const std::string& b) { return r.pose(q, backend_of(b)); },
-          py::arg("q"), py::arg("backend") = "onepass")
+          py::arg("q"), py::arg("backend") = "onepass",
+          "Tip frame in the base frame, a homogeneous 4×4 matrix (translation in m).\n\n"
+          "Parameters\n----------\nq : numpy.ndarray, shape (dof,)\n    Joints (rad or m).\n"
+          "backend : {\"onepass\", \"kdl\"}\n    How to compute it.\n\n"
+          "Returns\n-------\nnumpy.ndarray, shape (4, 4)")
       .def(
           "jacobian",
           [](const Robot& r, const VectorRef& q, const std::string& b) {
             return r.jacobian(q, backend_of(b));
           },
-          py::arg("q"), py::arg("backend") = "onepass")
-      .def("link_positions", &Robot::link_positions, py::arg("q"));
+          py::arg("q"), py::arg("backend") = "onepass",
+          "Geometric Jacobian of the tip: rows vx vy vz, wx wy wz in the base frame.\n\n"
+          "The reference point is the tip origin (KDL's convention); position rows in m/rad for a\n"
+          "revolute joint.\n\n"
+          "Parameters\n----------\nq : numpy.ndarray, shape (dof,)\n    Joints (rad or m).\n"
+          "backend : {\"onepass\", \"kdl\"}\n    How to compute it.\n\n"
+          "Returns\n-------\nnumpy.ndarray, shape (6, dof)")
+      .def("link_positions", &Robot::link_positions, py::arg("q"),
+           "Origins of the base frame and of every segment's tip frame along the chain (m, base frame).\n\n"
+           "Parameters\n----------\nq : numpy.ndarray, shape (dof,)\n    Joints (rad or m).\n\n"
+           "Returns\n-------\nnumpy.ndarray, shape (segments + 1, 3)\n"
+           "    The arm as a stick figure, fixed joints' segments included.");
 
   using Pair = std::pair<std::int64_t, std::int64_t>;
   auto rationals = [](const std::vector<Pair>& v) {
@@ -244,16 +283,34 @@ PYBIND11_MODULE(_core, m) {
     for (const Rational& r : *f.exact_c()) c.append(py::make_tuple(r.num, r.den));
     return py::make_tuple(c, py::make_tuple(f.exact_b()->num, f.exact_b()->den));
   };
-  py::class_<Formula>(m, "Formula")
+  py::class_<Formula>(
+      m, "Formula",
+      "An s-step formula q_{k+1} = Σ c_j q_{k−j} + J⁺(b σ ṗ_k − h e_k) as data (paper Eq. 4).\n\n"
+      "Euler (Eq. 6) has c = (1), b = 1; Taylor (Eq. 8) c = (5/24, 1/2, 1/4, 1/6, −1/8),\n"
+      "b = 2. taylorik.Formula is the Python front end.\n\n"
+      "Parameters\n----------\nname : str\n    Short name (\"euler\", \"taylor\" or a user's own).\n"
+      "c : sequence of float, or of (numerator, denominator) pairs\n"
+      "    Coefficients c_0 … c_{s−1} of q_k … q_{k−s+1}: 1 to max_steps numbers summing to 1\n"
+      "    (to rounding). Given as pairs, the formula keeps them exactly (exact).\n"
+      "b : float, or a (numerator, denominator) pair\n    Weight of σ ṗ_k.")
       .def(py::init<std::string, std::vector<double>, double>(), py::arg("name"), py::arg("c"), py::arg("b"))
       // Exact: c and b as (numerator, denominator) pairs.
       .def(py::init([rationals](const std::string& name, const std::vector<Pair>& c, const Pair& b) {
              return Formula(name, rationals(c), Rational{b.first, b.second});
            }),
            py::arg("name"), py::arg("c"), py::arg("b"))
-      .def_static("by_name", &Formula::by_name, py::arg("name"))
-      .def_static("names", &Formula::names)
-      .def_property_readonly_static("max_steps", [](py::object) { return Formula::kMaxSteps; })
+      .def_static(
+          "by_name", &Formula::by_name, py::arg("name"),
+          "The built-in formula of that name.\n\n"
+          "Parameters\n----------\nname : str\n    One of names().\n\n"
+          "Returns\n-------\nFormula\n\n"
+          "Raises\n------\nInvalidInputError\n    For an unknown name; the message lists the built-in ones.")
+      .def_static("names", &Formula::names,
+                  "Names of the built-in formulas, by order.\n\n"
+                  "Returns\n-------\nlist of str\n    euler, taylor, taylor5, taylor6, taylor7.")
+      .def_property_readonly_static(
+          "max_steps", [](py::object) { return Formula::kMaxSteps; },
+          "Most past values s a formula may use (16).")
       // Pickles as (name, c, b, exact), so sweeps with a custom formula run in process pools.
       .def(py::pickle([exact](const Formula& f) { return py::make_tuple(f.name(), f.c(), f.b(), exact(f)); },
                       [rationals](const py::tuple& t) {
@@ -266,14 +323,26 @@ PYBIND11_MODULE(_core, m) {
                         }
                         return Formula(name, t[1].cast<std::vector<double>>(), t[2].cast<double>());
                       }))
-      .def_property_readonly("name", &Formula::name)
-      .def_property_readonly("c", &Formula::c)
-      .def_property_readonly("b", &Formula::b)
-      .def_property_readonly("exact", exact)
-      .def_property_readonly("steps", &Formula::steps)
-      .def_property_readonly("order", &Formula::order)
-      .def_property_readonly("convergent_h", &Formula::convergent_h)
-      .def("spectral_radius", &Formula::spectral_radius, py::arg("h"));
+      .def_property_readonly("name", &Formula::name, "The formula's short name (Result.scheme).")
+      .def_property_readonly("c", &Formula::c, "Coefficients c_0 … c_{s−1} of q_k … q_{k−s+1}, as floats.")
+      .def_property_readonly("b", &Formula::b, "Weight b of σ ṗ_k, as a float.")
+      .def_property_readonly("exact", exact,
+                             "(c, b) as (numerator, denominator) pairs when the formula was made from "
+                             "exact rationals, else None.")
+      .def_property_readonly("steps", &Formula::steps,
+                             "Number s of past values the recurrence uses; the first s − 1 steps are the "
+                             "start-up.")
+      .def_property_readonly("order", &Formula::order,
+                             "Order p of the tracking error O(σ^p): the Taylor conditions met in a row "
+                             "(each to 1e-10 relative).")
+      .def_property_readonly("convergent_h", &Formula::convergent_h,
+                             "The open interval (0, h_max) of step lengths h (dimensionless) for which every "
+                             "root of the error polynomial lies inside the unit circle: Euler (0, 2), "
+                             "Taylor (0, 2/3).")
+      .def("spectral_radius", &Formula::spectral_radius, py::arg("h"),
+           "Largest root modulus of the error polynomial z^s − Σ_j (c_j − h[j=0]) z^{s−1−j}.\n\n"
+           "Parameters\n----------\nh : float\n    Step length (dimensionless).\n\n"
+           "Returns\n-------\nfloat\n    Below 1 inside convergent_h.");
 
   py::class_<Task, std::shared_ptr<Task>>(m, "Task",
                                           "What the tip must do: its error e_k and Jacobian rows at q_k.\n\n"
@@ -325,25 +394,57 @@ PYBIND11_MODULE(_core, m) {
           [](const py::tuple& s) { return PoseTask(s[0].cast<std::string>()); }));
 
   namespace ob = taylorik::objectives;
-  py::class_<Objective, std::shared_ptr<Objective>>(m, "Objective")
-      .def_property_readonly("name", &Objective::name)
+  py::class_<Objective, std::shared_ptr<Objective>>(
+      m, "Objective",
+      "A null-space objective of the paper's Eq. 3: q̇ = J⁺(ṗ − μ e) + (I − J⁺J) u.\n\n"
+      "Each adds its joint velocity u(q_k, t_k) (rad/s or m/s); the objectives of a run add up.\n"
+      "The base of the classes in taylorik.objectives.")
+      .def_property_readonly("name", &Objective::name,
+                             "Short description with its settings, e.g. \"RepetitiveMotion(gain=5)\".")
       .def("__repr__", &Objective::name);
-  py::class_<ob::RepetitiveMotion, Objective, std::shared_ptr<ob::RepetitiveMotion>>(m, "RepetitiveMotion")
+  py::class_<ob::RepetitiveMotion, Objective, std::shared_ptr<ob::RepetitiveMotion>>(
+      m, "RepetitiveMotion",
+      "u = −κ (q − q_home): a closed path brings the joints back home.\n\n"
+      "Parameters\n----------\ngain : float\n    κ ≥ 0 (1/s).\n"
+      "q_home : numpy.ndarray, shape (dof,), or None\n    Home joints (rad or m); None: the run's q0.")
       .def(py::init<double, std::optional<Eigen::VectorXd>>(), py::arg("gain") = 5.0,
            py::arg("q_home") = py::none())
-      .def_property_readonly("gain", &ob::RepetitiveMotion::gain)
-      .def_property_readonly("q_home", &ob::RepetitiveMotion::q_home);
-  py::enum_<ob::JointLimits::Infeasible>(m, "Infeasible")
-      .value("stop", ob::JointLimits::Infeasible::stop)
-      .value("relax", ob::JointLimits::Infeasible::relax);
-  py::class_<ob::JointLimits, Objective, std::shared_ptr<ob::JointLimits>>(m, "JointLimits")
+      .def_property_readonly("gain", &ob::RepetitiveMotion::gain, "κ (1/s).")
+      .def_property_readonly("q_home", &ob::RepetitiveMotion::q_home,
+                             "Home joints (rad or m), or None for the run's q0.");
+  py::enum_<ob::JointLimits::Infeasible>(
+      m, "Infeasible", "What JointLimits does when no step keeps both the limits and the task.")
+      .value("stop", ob::JointLimits::Infeasible::stop,
+             "The run stops with JointLimitError, naming the joint and the time.")
+      .value("relax", ob::JointLimits::Infeasible::relax,
+             "The limits win: the task's accuracy is given up for that step.");
+  py::class_<ob::JointLimits, Objective, std::shared_ptr<ob::JointLimits>>(
+      m, "JointLimits",
+      "Keep every joint inside its URDF limits (continuous joints are ignored).\n\n"
+      "A smooth push back within margin of a limit and, with hard, saturation in the null\n"
+      "space (SNS) so that a limit is never crossed while the task can be held.\n\n"
+      "Parameters\n----------\nmargin : float\n    ≥ 0: the push starts this far from a limit (rad or m).\n"
+      "gain : float\n    ≥ 0: strength of the push (1/s).\nhard : bool\n    Saturate at the limits.\n"
+      "infeasible : Infeasible\n    What to do when a limit and the task cannot both hold.")
       .def(py::init<double, double, bool, ob::JointLimits::Infeasible>(), py::arg("margin") = 0.2,
            py::arg("gain") = 20.0, py::arg("hard") = true,
            py::arg("infeasible") = ob::JointLimits::Infeasible::stop)
-      .def_property_readonly("margin", &ob::JointLimits::margin)
-      .def_property_readonly("gain", &ob::JointLimits::gain)
-      .def_property_readonly("hard", &ob::JointLimits::hard);
-  py::class_<ob::Obstacles, Objective, std::shared_ptr<ob::Obstacles>>(m, "Obstacles")
+      .def_property_readonly("margin", &ob::JointLimits::margin,
+                             "Distance from a limit at which the push starts (rad or m).")
+      .def_property_readonly("gain", &ob::JointLimits::gain, "Strength of the push (1/s).")
+      .def_property_readonly("hard", &ob::JointLimits::hard,
+                             "True when the joints saturate at their limits (SNS).");
+  py::class_<ob::Obstacles, Objective, std::shared_ptr<ob::Obstacles>>(
+      m, "Obstacles",
+      "Keep every link at least margin away from spheres.\n\n"
+      "The links are the segments between consecutive joint origins, base to tip; a repulsion\n"
+      "acts at each segment's point closest to a sphere, from 0 at clearance margin + influence,\n"
+      "growing without bound as the clearance nears margin.\n\n"
+      "Parameters\n----------\nspheres : sequence of (center, radius)\n"
+      "    Centre, shape (3,), in the base frame (m) and radius > 0 (m).\n"
+      "margin : float\n    Clearance to keep (m), ≥ 0.\ngain : float\n    Strength (m/s), ≥ 0.\n"
+      "link_radius : float\n    The links' radius (m), ≥ 0.\n"
+      "influence : float\n    Width (m), > 0, of the band beyond the margin where the push acts.")
       .def(py::init([](const std::vector<std::pair<Eigen::Vector3d, double>>& spheres, double margin,
                        double gain, double link_radius, double influence) {
              std::vector<ob::Sphere> s;
@@ -359,7 +460,11 @@ PYBIND11_MODULE(_core, m) {
             r.check_configuration(q, "q");
             return o.clearance(r, q.data());
           },
-          py::arg("robot"), py::arg("q"), "Smallest clearance (m) between the links and the spheres at q.")
+          py::arg("robot"), py::arg("q"),
+          "Smallest clearance between the links' surfaces and the spheres at q.\n\n"
+          "Parameters\n----------\nrobot : taylorik.Robot\n    The arm.\n"
+          "q : numpy.ndarray, shape (dof,)\n    Joints (rad or m).\n\n"
+          "Returns\n-------\nfloat\n    The clearance (m).")
       .def(
           "clearances",
           [](const ob::Obstacles& o, const py::object& robot, const Eigen::Ref<const RowMatrix>& Q) {
@@ -372,17 +477,29 @@ PYBIND11_MODULE(_core, m) {
             }
             return out;
           },
-          py::arg("robot"), py::arg("q"), "The clearance (m) at every row of q.")
-      .def_property_readonly("spheres",
-                             [](const ob::Obstacles& o) {
-                               py::list out;
-                               for (const auto& s : o.spheres())
-                                 out.append(py::make_tuple(s.center, s.radius));
-                               return out;
-                             })
-      .def_property_readonly("margin", &ob::Obstacles::margin)
-      .def_property_readonly("link_radius", &ob::Obstacles::link_radius);
-  py::class_<ob::Manipulability, Objective, std::shared_ptr<ob::Manipulability>>(m, "Manipulability")
+          py::arg("robot"), py::arg("q"),
+          "The clearance at every row of q.\n\n"
+          "Parameters\n----------\nrobot : taylorik.Robot\n    The arm.\n"
+          "q : numpy.ndarray, shape (N, dof)\n    A configuration per row (rad or m).\n\n"
+          "Returns\n-------\nnumpy.ndarray, shape (N,)\n"
+          "    The clearance (m) of each row; NaN for a row with a non-finite value.")
+      .def_property_readonly(
+          "spheres",
+          [](const ob::Obstacles& o) {
+            py::list out;
+            for (const auto& s : o.spheres()) out.append(py::make_tuple(s.center, s.radius));
+            return out;
+          },
+          "The spheres as a list of (center (3,) in the base frame, radius), in m.")
+      .def_property_readonly("margin", &ob::Obstacles::margin, "Clearance to keep (m).")
+      .def_property_readonly("link_radius", &ob::Obstacles::link_radius, "The links' radius (m).");
+  py::class_<ob::Manipulability, Objective, std::shared_ptr<ob::Manipulability>>(
+      m, "Manipulability",
+      "Ascend the manipulability w = √det(J Jᵀ): u = gain ∇w.\n\n"
+      "Of the tip's position rows (and angular rows with orientation), by central differences:\n"
+      "2·dof kinematics evaluations per step.\n\n"
+      "Parameters\n----------\ngain : float\n    ≥ 0 (1/s per unit of manipulability).\n"
+      "orientation : bool\n    Include the angular rows of J (6×dof instead of 3×dof).")
       .def(py::init<double, bool>(), py::arg("gain") = 1.0, py::arg("orientation") = false)
       .def(
           "value",
@@ -391,8 +508,18 @@ PYBIND11_MODULE(_core, m) {
             r.check_configuration(q, "q");
             return o.value(r, q.data());
           },
-          py::arg("robot"), py::arg("q"), "√det(J Jᵀ) at q.");
-  py::class_<ob::Custom, Objective, std::shared_ptr<ob::Custom>>(m, "CustomObjective")
+          py::arg("robot"), py::arg("q"),
+          "The manipulability √det(J Jᵀ) at q, of the rows the objective uses.\n\n"
+          "Parameters\n----------\nrobot : taylorik.Robot\n    The arm.\n"
+          "q : numpy.ndarray, shape (dof,)\n    Joints (rad or m).\n\n"
+          "Returns\n-------\nfloat");
+  py::class_<ob::Custom, Objective, std::shared_ptr<ob::Custom>>(
+      m, "CustomObjective",
+      "An objective u = fn(q, t) from Python (taylorik.objectives.Custom makes it).\n\n"
+      "The run takes the GIL to call fn at every step.\n\n"
+      "Parameters\n----------\nname : str\n    Its name in messages.\nfn : callable\n"
+      "    fn(q, t) with q (dof,) joints (rad or m) and t the time (s); returns u, shape (dof,),\n"
+      "    in rad/s or m/s.\ndof : int\n    The arm's number of joints.")
       .def(py::init([](const std::string& name, py::function fn, int dof) {
              // called with the GIL released (inside plan): take it for the Python call
              return ob::Custom(name, [fn, dof](const double* q, double t, double* u) {
@@ -404,21 +531,37 @@ PYBIND11_MODULE(_core, m) {
            }),
            py::arg("name"), py::arg("fn"), py::arg("dof"));
 
-  py::class_<PlanOptions>(m, "PlanOptions")
+  py::class_<PlanOptions>(
+      m, "PlanOptions",
+      "The settings of a run, shared by plan() and Stepper (taylorik.planner.make_options "
+      "fills them).\n\n"
+      "Checked by validate(), not on assignment.")
       .def(py::init<>())
-      .def_readwrite("sigma", &PlanOptions::sigma)
-      .def_readwrite("h", &PlanOptions::h)
-      .def_readwrite("formula", &PlanOptions::formula)
+      .def_readwrite("sigma", &PlanOptions::sigma, "Sampling time σ (s), > 0; default 0.01.")
+      .def_readwrite("h", &PlanOptions::h,
+                     "Step length h (dimensionless), inside formula.convergent_h; default 0.1.")
+      .def_readwrite("formula", &PlanOptions::formula, "The discrete scheme (a Formula); default taylor.")
       .def_property(
           "task", [](const PlanOptions& o) { return std::const_pointer_cast<Task>(o.task); },
-          [](PlanOptions& o, std::shared_ptr<Task> t) { o.task = std::move(t); })
-      .def_readwrite("damping", &PlanOptions::damping)
-      .def_readwrite("singular_threshold", &PlanOptions::singular_threshold)
-      .def_readwrite("check_h", &PlanOptions::check_h)
-      .def_readwrite("max_error_growth", &PlanOptions::max_error_growth)
-      .def_readwrite("max_joint_step", &PlanOptions::max_joint_step)
-      .def_readwrite("backend", &PlanOptions::backend)
-      .def_readwrite("startup", &PlanOptions::startup)
+          [](PlanOptions& o, std::shared_ptr<Task> t) { o.task = std::move(t); },
+          "What the tip must do (a PositionTask or PoseTask); default its position on x, y, z.")
+      .def_readwrite("damping", &PlanOptions::damping,
+                     "λ (m) ≥ 0. With λ > 0, J⁺ = Jᵀ(JJᵀ + λ²I)⁻¹ (damped least squares) and the run "
+                     "carries on through singularities; with λ = 0 it stops at one.")
+      .def_readwrite("singular_threshold", &PlanOptions::singular_threshold,
+                     "Smallest singular value of the task Jacobian (m/rad) below which an undamped run "
+                     "stops with SingularityError; default 1e-4.")
+      .def_readwrite("check_h", &PlanOptions::check_h,
+                     "Refuse an h outside formula.convergent_h (False to explore instability).")
+      .def_readwrite("max_error_growth", &PlanOptions::max_error_growth,
+                     "Divergence guard: the run stops once ‖e_k‖ exceeds ‖e_0‖ + max_error_growth (m); "
+                     "default 1.")
+      .def_readwrite("max_joint_step", &PlanOptions::max_joint_step,
+                     "Divergence guard: the run stops once a joint moves more than this in one step "
+                     "(rad or m); default π.")
+      .def_readwrite("backend", &PlanOptions::backend, "Kinematics backend (Backend); default onepass.")
+      .def_readwrite("startup", &PlanOptions::startup,
+                     "Start-up of the first s − 1 steps (Startup); default rk4.")
       .def_property(
           "objectives",
           [](const PlanOptions& o) {
@@ -428,8 +571,14 @@ PYBIND11_MODULE(_core, m) {
           },
           [](PlanOptions& o, const std::vector<std::shared_ptr<Objective>>& v) {
             o.objectives.assign(v.begin(), v.end());
-          })
-      .def("validate", &PlanOptions::validate, py::arg("robot"));
+          },
+          "Eq. 3's null-space objectives (list of Objective), whose velocities add up; empty: u = 0 "
+          "(Eq. 4).")
+      .def("validate", &PlanOptions::validate, py::arg("robot"),
+           "Check the options for robot; raise InvalidInputError naming the first one out of range.\n\n"
+           "Parameters\n----------\nrobot : taylorik._core.Robot\n"
+           "    The arm the options are for (a task needs at most dof rows).\n\n"
+           "Raises\n------\nInvalidInputError");
 
   m.def(
       "plan",
@@ -472,44 +621,113 @@ PYBIND11_MODULE(_core, m) {
       },
       py::arg("robot"), py::arg("desired"), py::arg("velocity"), py::arg("rotation"),
       py::arg("angular_velocity"), py::arg("q0"), py::arg("options"), py::arg("interruptible") = false,
-      py::arg("start_up") = py::none());
-  m.def("plan_result_bytes", &plan_result_bytes, py::arg("rows"), py::arg("dof"), py::arg("p"), py::arg("m"));
+      py::arg("start_up") = py::none(),
+      "Run the recurrence over a sampled path, one step per row (row k at t = kσ).\n\n"
+      "The native loop of taylorik.plan_samples, with the GIL released.\n\n"
+      "Parameters\n----------\nrobot : Robot\n    The arm (the native one, taylorik.Robot._core).\n"
+      "desired : numpy.ndarray, shape (N+1, p)\n    Desired positions p_k on the task's position rows (m).\n"
+      "velocity : numpy.ndarray, shape (N+1, p)\n    Their time derivatives ṗ_k (m/s).\n"
+      "rotation : numpy.ndarray, shape (N+1, 9), or None\n"
+      "    Desired tool orientations, each row a rotation matrix in row-major order (pose tasks).\n"
+      "angular_velocity : numpy.ndarray, shape (N+1, 3), or None\n"
+      "    Desired angular velocities (rad/s, base frame); given with rotation or not at all.\n"
+      "q0 : numpy.ndarray, shape (dof,)\n    Initial joints (rad or m).\n"
+      "options : PlanOptions\n    σ, h, formula, task, damping, guards, backend, start-up, objectives.\n"
+      "interruptible : bool\n"
+      "    Poll for Ctrl-C every 4096 steps; KeyboardInterrupt then carries partial_arrays.\n"
+      "start_up : numpy.ndarray, shape (s−1, dof), or None\n"
+      "    Rows q_1 … q_{s−1} (rad or m) to use instead of the start-up steps.\n\n"
+      "Returns\n-------\ndict\n"
+      "    q (N+1, dof) joints (rad or m); actual (N+1, p) tip positions f(q_k) (m); error (N+1, m)\n"
+      "    e_k (m, rad); qdot (N+1, dof) the scheme's joint velocity (rad/s or m/s);\n"
+      "    min_singular_value (m/rad) and min_singular_step, the smallest singular value of the task\n"
+      "    Jacobian met and its step.\n\n"
+      "Raises\n------\nInvalidInputError, SingularityError, DivergenceError, JointLimitError");
+  m.def("plan_result_bytes", &plan_result_bytes, py::arg("rows"), py::arg("dof"), py::arg("p"), py::arg("m"),
+        "Bytes plan() allocates for its result: rows · (2 dof + p + m) doubles.\n\n"
+        "Parameters\n----------\nrows : int\n    N + 1 samples.\ndof : int\n    Joints.\n"
+        "p : int\n    Position rows of the task.\nm : int\n    Rows of the task.\n\n"
+        "Returns\n-------\nfloat\n    The size (bytes).");
 
-  py::class_<PyStepper>(m, "Stepper")
+  py::class_<PyStepper>(
+      m, "Stepper",
+      "The scheme one control tick at a time: the step plan() loops over.\n\n"
+      "taylorik.Stepper is the Python front end. A failed step raises SingularityError,\n"
+      "JointLimitError or DivergenceError; later steps raise InvalidInputError until reset.\n\n"
+      "Parameters\n----------\nrobot : Robot\n"
+      "    The arm (the native one, taylorik.Robot._core).\n"
+      "q0 : numpy.ndarray, shape (dof,)\n    Initial joints (rad or m).\n"
+      "options : PlanOptions\n    The run's settings (copied).")
       .def(py::init<const Robot&, const VectorRef&, const PlanOptions&>(), py::arg("robot"), py::arg("q0"),
            py::arg("options"))
       .def("step", &PyStepper::step, py::arg("p"), py::arg("pdot"), py::arg("R") = py::none(),
            py::arg("omega") = py::none(), py::kw_only(), py::arg("q_measured") = py::none(),
            py::arg("next") = py::none(), py::arg("out") = py::none(),
-           "Advance one step from q_k; returns q_{k+1}. p, pdot: the desired position (m) and velocity "
-           "(m/s) at t_k on the task's position rows; R (3x3), omega (3,) rad/s: desired orientation "
-           "and angular velocity for pose tasks; q_measured: measured joints replacing q_k (closed "
-           "loop); next: the sample at t_{k+1}, needed by the rk4 start-up; out: write q_{k+1} there "
-           "instead of a new array.")
+           "Advance one step from q_k and return q_{k+1}.\n\n"
+           "Parameters\n----------\np : numpy.ndarray, shape (p,)\n"
+           "    Desired position at t_k on the task's position rows (m).\n"
+           "pdot : numpy.ndarray, shape (p,)\n    Desired velocity at t_k (m/s).\n"
+           "R : numpy.ndarray, shape (3, 3), optional\n"
+           "    Desired tool orientation in the base frame (pose tasks only).\n"
+           "omega : numpy.ndarray, shape (3,), optional\n"
+           "    Desired angular velocity (rad/s, base frame; pose tasks only).\n"
+           "q_measured : numpy.ndarray, shape (dof,), optional\n"
+           "    Measured joints (rad or m) that replace q_k first (closed loop).\n"
+           "next : tuple, optional\n"
+           "    (p, pdot) or (p, pdot, R, omega) at t_{k+1}: needed while in_startup with the rk4\n"
+           "    start-up, ignored otherwise.\n"
+           "out : numpy.ndarray, shape (dof,), optional\n"
+           "    A writeable, contiguous float64 array to write q_{k+1} into instead of a new one.\n\n"
+           "Returns\n-------\nnumpy.ndarray, shape (dof,)\n    q_{k+1} (rad or m); out when given.\n\n"
+           "Raises\n------\nSingularityError, JointLimitError, DivergenceError\n"
+           "    The step failed (status says which).\nInvalidInputError\n"
+           "    A bad argument, or a step after a failed one.")
       .def(
-          "reset", [](PyStepper& s, const VectorRef& q0) { s.stepper.reset(q0); }, py::arg("q0"))
-      .def_property_readonly("error", [](const PyStepper& s) { return Eigen::VectorXd(s.stepper.error()); })
-      .def_property_readonly("status",
-                             [](const PyStepper& s) {
-                               const Status st = s.stepper.status();
-                               return st == Status::ok         ? "ok"
-                                      : st == Status::singular ? "singular"
-                                      : st == Status::limits   ? "limits"
-                                                               : "diverged";
-                             })
-      .def_property_readonly("message", [](const PyStepper& s) { return s.stepper.message(); })
-      .def_property_readonly("steps", [](const PyStepper& s) { return s.stepper.steps(); })
-      .def_property_readonly("in_startup", [](const PyStepper& s) { return s.stepper.in_startup(); })
-      .def_property_readonly("q", [](const PyStepper& s) { return s.stepper.q(); })
-      .def_property_readonly("position", [](const PyStepper& s) { return Eigen::Vector3d(s.out.position); })
+          "reset", [](PyStepper& s, const VectorRef& q0) { s.stepper.reset(q0); }, py::arg("q0"),
+          "Start again from q0: step count, history, singularity watch and status cleared.\n\n"
+          "Parameters\n----------\nq0 : numpy.ndarray, shape (dof,)\n    Initial joints (rad or m).")
+      .def_property_readonly(
+          "error", [](const PyStepper& s) { return Eigen::VectorXd(s.stepper.error()); },
+          "e_k of the last step on the task's rows (position m, orientation rad); zero before the first.")
+      .def_property_readonly(
+          "status",
+          [](const PyStepper& s) {
+            const Status st = s.stepper.status();
+            return st == Status::ok         ? "ok"
+                   : st == Status::singular ? "singular"
+                   : st == Status::limits   ? "limits"
+                                            : "diverged";
+          },
+          "What the last step ended in: \"ok\", \"singular\", \"limits\" or \"diverged\".")
+      .def_property_readonly(
+          "message", [](const PyStepper& s) { return s.stepper.message(); },
+          "Why the last step failed (\"\" while status is \"ok\").")
+      .def_property_readonly(
+          "steps", [](const PyStepper& s) { return s.stepper.steps(); },
+          "Steps k taken since construction or reset.")
+      .def_property_readonly(
+          "in_startup", [](const PyStepper& s) { return s.stepper.in_startup(); },
+          "True while the next step is a start-up step (k < s − 1).")
+      .def_property_readonly(
+          "q", [](const PyStepper& s) { return s.stepper.q(); }, "The current joints q_k (rad or m).")
+      .def_property_readonly(
+          "position", [](const PyStepper& s) { return Eigen::Vector3d(s.out.position); },
+          "Tip position f(q_k) at the last step's q_k (m, base frame); zero until the first step.")
       .def_property_readonly(
           "qdot", [](const PyStepper& s) { return Eigen::VectorXd(s.out.qdot); },
-          "q̇_k of the last step: J⁺(v_k − (h/σ) e_k) (rad/s or m/s)")
-      .def_property_readonly("min_singular_value",
-                             [](const PyStepper& s) { return s.stepper.min_singular_value(); })
-      .def_property_readonly("min_singular_time",
-                             [](const PyStepper& s) {
-                               return double(s.stepper.min_singular_step()) * s.stepper.options().sigma;
-                             })
-      .def_property_readonly("options", [](const PyStepper& s) { return s.stepper.options(); });
+          "The scheme's joint velocity q̇_k at the last step (rad/s or m/s); zero until the first.\n\n"
+          "q̇_k = J⁺(v_k − μ e_k) + (I − J⁺J) u_k with μ = h/(bσ) (b = 1 in the start-up): the\n"
+          "step is q_{k+1} = Σ c_j q_{k−j} + bσ q̇_k.")
+      .def_property_readonly(
+          "min_singular_value", [](const PyStepper& s) { return s.stepper.min_singular_value(); },
+          "Smallest singular value of the task Jacobian met so far (m/rad); inf before the first step.")
+      .def_property_readonly(
+          "min_singular_time",
+          [](const PyStepper& s) {
+            return double(s.stepper.min_singular_step()) * s.stepper.options().sigma;
+          },
+          "The time t_k = kσ (s) of the step where min_singular_value was met.")
+      .def_property_readonly(
+          "options", [](const PyStepper& s) { return s.stepper.options(); },
+          "A copy of the run's PlanOptions (changing it does not change the stepper).");
 }
