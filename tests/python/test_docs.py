@@ -97,7 +97,7 @@ def _public_api():
                 out[_name(obj)] = obj
                 out.update(_members(obj))
             elif inspect.isroutine(obj):
-                out[_name(obj)] = obj
+                out[f"{obj.__module__}.{obj.__name__}"] = obj  # (a pybind11 qualname names its record type)
 
     for module_name in PUBLIC_MODULES:
         module = importlib.import_module(module_name)
@@ -122,6 +122,7 @@ def test_the_public_api_walk_finds_the_bindings():
         "taylorik._core.Obstacles.clearance",
         "taylorik._core.PlanOptions.sigma",
         "taylorik._core.Backend",
+        "taylorik._core.plan",
         "taylorik.paths.circle",
         "taylorik.formulas.design",
     ):
