@@ -716,8 +716,9 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly(
           "qdot", [](const PyStepper& s) { return Eigen::VectorXd(s.out.qdot); },
           "The scheme's joint velocity q̇_k at the last step (rad/s or m/s); zero until the first.\n\n"
-          "q̇_k = J⁺(v_k − μ e_k) + (I − J⁺J) u_k with μ = h/(bσ) (b = 1 in the start-up): the\n"
-          "step is q_{k+1} = Σ c_j q_{k−j} + bσ q̇_k.")
+          "q̇_k = J⁺(v_k − μ e_k) + (I − J⁺J) u_k with μ = h/(bσ): the formula's step is\n"
+          "q_{k+1} = Σ c_j q_{k−j} + bσ q̇_k. In the start-up b = 1 (μ = h/σ), and an rk4 step is\n"
+          "not q_k + σ q̇_k (q̇_k is Eq. 4's velocity at q_k).")
       .def_property_readonly(
           "min_singular_value", [](const PyStepper& s) { return s.stepper.min_singular_value(); },
           "Smallest singular value of the task Jacobian met so far (m/rad); inf before the first step.")
