@@ -10,6 +10,7 @@
 #include <cstring>
 #include <optional>
 
+#include "result_pool.hpp"
 #include "taylorik/objectives/joint_limits.hpp"
 #include "taylorik/objectives/manipulability.hpp"
 #include "taylorik/objectives/obstacles.hpp"
@@ -603,21 +604,52 @@ PYBIND11_MODULE(_core, m) {
             return true;
           };
         }
-        PlanResult r;
+        // The four arrays live in one block of the result pool (result_pool.hpp);
+        // it goes back there when the last of them is gone (or at once on an error).
+        struct Owner {
+          bindings::ResultPool::Block block;
+          ~Owner() { bindings::ResultPool::instance().give(std::move(block)); }
+        };
+        auto owner = std::make_unique<Owner>();
+        Eigen::Index rows = 0;
+        int cols[4] = {0, 0, 0, 0};  // q, actual, error, qdot
+        const PlanAllocator allocate = [&](Eigen::Index n, int dof, int p, int m) {
+          rows = n;
+          cols[0] = cols[3] = dof;
+          cols[1] = p;
+          cols[2] = m;
+          owner->block = bindings::ResultPool::instance().take(std::size_t(n) * std::size_t(2 * dof + p + m));
+          double* at = owner->block.data.get();
+          return PlanRows{{at, n, dof},
+                          {at + n * dof, n, p},
+                          {at + n * (dof + p), n, m},
+                          {at + n * (dof + p + m), n, dof}};
+        };
+        PlanWatch watch{};
         try {
           py::gil_scoped_release release;
-          if (rotation.has_value() != angular_velocity.has_value()) {
-            throw InvalidArgument("give both rotation and angular_velocity, or neither");
-          }
           const Eigen::Ref<const RowMatrix>* given = start_up ? &*start_up : nullptr;
-          r = rotation ? plan(robot, desired, velocity, *rotation, *angular_velocity, q0, o, interrupt, given)
-                       : plan(robot, desired, velocity, q0, o, interrupt, given);
+          watch =
+              plan_into(robot, desired, velocity, rotation ? &*rotation : nullptr,
+                        angular_velocity ? &*angular_velocity : nullptr, q0, o, interrupt, given, allocate);
         } catch (Interrupted& e) {
           if (!pending) throw;
           py::setattr(pending->value(), "partial_arrays", to_dict(std::move(e.partial)));
           throw std::move(*pending);
         }
-        return to_dict(std::move(r));
+        double* at = owner->block.data.get();
+        py::capsule base(owner.release(), [](void* p) { delete static_cast<Owner*>(p); });
+        py::dict d;
+        const char* names[4] = {"q", "actual", "error", "qdot"};
+        for (int i = 0; i < 4; ++i) {
+          d[names[i]] = py::array_t<double>(
+              {rows, Eigen::Index(cols[i])},
+              {Eigen::Index(cols[i] * sizeof(double)), Eigen::Index(sizeof(double))}, at, base);
+          at += rows * cols[i];
+        }
+        d["min_singular_value"] = watch.min_singular_value;
+        d["min_singular_step"] = watch.min_singular_step;
+        return d;
       },
       py::arg("robot"), py::arg("desired"), py::arg("velocity"), py::arg("rotation"),
       py::arg("angular_velocity"), py::arg("q0"), py::arg("options"), py::arg("interruptible") = false,

@@ -118,10 +118,12 @@ void check_start_up(const Robot& robot, const Eigen::Ref<const RowMatrix>& start
   }
 }
 
-PlanResult run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P, const Eigen::Ref<const RowMatrix>& V,
-               const Eigen::Ref<const RowMatrix>* rotation, const Eigen::Ref<const RowMatrix>* omega,
-               const Eigen::Ref<const Eigen::VectorXd>& q0, const PlanOptions& options,
-               const Interrupt& interrupt, const Eigen::Ref<const RowMatrix>* start_up) {
+PlanWatch run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P, const Eigen::Ref<const RowMatrix>& V,
+              const Eigen::Ref<const RowMatrix>* rotation, const Eigen::Ref<const RowMatrix>* omega,
+              const Eigen::Ref<const Eigen::VectorXd>& q0, const PlanOptions& options,
+              const Interrupt& interrupt, const Eigen::Ref<const RowMatrix>* start_up,
+              const PlanAllocator& allocate) {
+  robot.check_configuration(q0, "q0");
   check_samples(robot, P, V, rotation, omega, options);
   PlanOptions o = options;
   if (start_up) {
@@ -133,11 +135,7 @@ PlanResult run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P, const E
   const Eigen::Index N = P.rows() - 1;
   const int p = o.task->position_rows(), m = o.task->rows(), s = o.formula.steps();
   const std::vector<int> axes = o.task->position_axes();
-  PlanResult r;
-  r.q.resize(N + 1, robot.dof());
-  r.actual.resize(N + 1, p);
-  r.error.resize(N + 1, m);
-  r.qdot.resize(N + 1, robot.dof());
+  PlanRows r = allocate(N + 1, robot.dof(), p, m);
   r.q.row(0) = q0.transpose();
 
   // x, y, z (the paper's task): whole rows, without the loops of a general p.
@@ -239,8 +237,29 @@ PlanResult run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P, const E
   const Status last = core->evaluate(in.now, r.error.row(N).data(), r.qdot.row(N).data());
   record(N);
   if (last != Status::ok) throw DivergenceError(core->message(), N, head(N));
-  r.min_singular_value = core->exact_min_singular_value();
-  r.min_singular_step = core->min_singular_step();
+  return {core->exact_min_singular_value(), core->min_singular_step()};
+}
+
+// plan()'s own storage: the PlanResult's matrices.
+PlanResult run_owned(const Robot& robot, const Eigen::Ref<const RowMatrix>& P,
+                     const Eigen::Ref<const RowMatrix>& V, const Eigen::Ref<const RowMatrix>* rotation,
+                     const Eigen::Ref<const RowMatrix>* omega, const Eigen::Ref<const Eigen::VectorXd>& q0,
+                     const PlanOptions& options, const Interrupt& interrupt,
+                     const Eigen::Ref<const RowMatrix>* start_up) {
+  PlanResult r;
+  const PlanWatch w = run(robot, P, V, rotation, omega, q0, options, interrupt, start_up,
+                          [&r](Eigen::Index rows, int dof, int p, int m) {
+                            r.q.resize(rows, dof);
+                            r.actual.resize(rows, p);
+                            r.error.resize(rows, m);
+                            r.qdot.resize(rows, dof);
+                            return PlanRows{{r.q.data(), rows, dof},
+                                            {r.actual.data(), rows, p},
+                                            {r.error.data(), rows, m},
+                                            {r.qdot.data(), rows, dof}};
+                          });
+  r.min_singular_value = w.min_singular_value;
+  r.min_singular_step = w.min_singular_step;
   return r;
 }
 
@@ -254,8 +273,7 @@ PlanResult plan(const Robot& robot, const Eigen::Ref<const RowMatrix>& desired,
                 const Eigen::Ref<const RowMatrix>& velocity, const Eigen::Ref<const Eigen::VectorXd>& q0,
                 const PlanOptions& options, const Interrupt& interrupt,
                 const Eigen::Ref<const RowMatrix>* start_up) {
-  robot.check_configuration(q0, "q0");
-  return run(robot, desired, velocity, nullptr, nullptr, q0, options, interrupt, start_up);
+  return run_owned(robot, desired, velocity, nullptr, nullptr, q0, options, interrupt, start_up);
 }
 
 PlanResult plan(const Robot& robot, const Eigen::Ref<const RowMatrix>& desired,
@@ -263,8 +281,20 @@ PlanResult plan(const Robot& robot, const Eigen::Ref<const RowMatrix>& desired,
                 const Eigen::Ref<const RowMatrix>& angular_velocity,
                 const Eigen::Ref<const Eigen::VectorXd>& q0, const PlanOptions& options,
                 const Interrupt& interrupt, const Eigen::Ref<const RowMatrix>* start_up) {
-  robot.check_configuration(q0, "q0");
-  return run(robot, desired, velocity, &rotation, &angular_velocity, q0, options, interrupt, start_up);
+  return run_owned(robot, desired, velocity, &rotation, &angular_velocity, q0, options, interrupt, start_up);
+}
+
+PlanWatch plan_into(const Robot& robot, const Eigen::Ref<const RowMatrix>& desired,
+                    const Eigen::Ref<const RowMatrix>& velocity, const Eigen::Ref<const RowMatrix>* rotation,
+                    const Eigen::Ref<const RowMatrix>* angular_velocity,
+                    const Eigen::Ref<const Eigen::VectorXd>& q0, const PlanOptions& options,
+                    const Interrupt& interrupt, const Eigen::Ref<const RowMatrix>* start_up,
+                    const PlanAllocator& allocate) {
+  if ((rotation == nullptr) != (angular_velocity == nullptr)) {
+    throw InvalidArgument("give both rotation and angular_velocity, or neither");
+  }
+  return run(robot, desired, velocity, rotation, angular_velocity, q0, options, interrupt, start_up,
+             allocate);
 }
 
 }  // namespace taylorik

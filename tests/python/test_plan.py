@@ -122,3 +122,23 @@ def test_rk4_startup_leaves_the_papers_cusped_paths_alone(planar5):
     assert b.max_error == pytest.approx(a.max_error, rel=1e-6)
     with pytest.raises(tk.InvalidInputError, match="startup = 'rk2'"):
         tk.plan(planar5, tk.paths.tricuspid(a=0.5), Q0_PLANAR, startup="rk2")
+
+
+def test_results_share_no_memory_while_any_array_of_theirs_lives(puma560):
+    # plan() takes its four arrays from one block the next run may reuse once they are all
+    # gone (cpp/bindings/result_pool.hpp): an array kept alone must keep its values.
+    run = dict(sigma=0.01, h=0.2)
+    first = tk.plan(puma560, tk.paths.astroid(0.15), np.zeros(6), **run)
+    q, qdot = first.q, first.qdot.copy()
+    del first  # q still holds the block
+    other = tk.plan(puma560, tk.paths.circle(0.05), np.full(6, 0.1), **run)
+    again = tk.plan(puma560, tk.paths.astroid(0.15), np.zeros(6), **run)
+    np.testing.assert_array_equal(q, again.q)
+    assert not np.shares_memory(q, other.q) and not np.shares_memory(q, again.q)
+    np.testing.assert_array_equal(again.qdot, qdot)
+    for a in (again.q, again.actual, again.error, again.qdot):
+        assert a.flags.c_contiguous and a.flags.writeable and a.dtype == np.float64
+    # a reused block carries the old run's values beyond the new run's rows: none shows
+    short = tk.plan(puma560, tk.paths.astroid(0.15), np.zeros(6), duration=6.0, **run)
+    assert short.q.shape == (601, 6) and np.isfinite(short.q).all()
+    np.testing.assert_array_equal(short.q, again.q[:601])

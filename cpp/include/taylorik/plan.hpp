@@ -110,4 +110,29 @@ PlanResult plan(const Robot& robot, const Eigen::Ref<const RowMatrix>& desired,
                 const Eigen::Ref<const Eigen::VectorXd>& q0, const PlanOptions& options,
                 const Interrupt& interrupt = {}, const Eigen::Ref<const RowMatrix>* start_up = nullptr);
 
+/// Where a run writes its rows, (N+1) each, row-major: q and q̇ dof columns, the tip p
+/// columns, the error m columns (the units of PlanResult's fields).
+struct PlanRows {
+  Eigen::Map<RowMatrix> q, actual, error, qdot;
+};
+
+/// Gives the storage for a run of `rows` samples once its inputs are checked.
+using PlanAllocator = std::function<PlanRows(Eigen::Index rows, int dof, int p, int m)>;
+
+/// What a run found besides its rows.
+struct PlanWatch {
+  double min_singular_value;       ///< smallest singular value of the task Jacobian met (m/rad)
+  Eigen::Index min_singular_step;  ///< the step it was met at
+};
+
+/// plan() into storage the caller allocates (the Python bindings give memory they
+/// reuse between runs). `rotation` and `angular_velocity` may be nullptr (position
+/// tasks); the rest as plan(). Errors carry copies of the rows done (their `partial`).
+PlanWatch plan_into(const Robot& robot, const Eigen::Ref<const RowMatrix>& desired,
+                    const Eigen::Ref<const RowMatrix>& velocity, const Eigen::Ref<const RowMatrix>* rotation,
+                    const Eigen::Ref<const RowMatrix>* angular_velocity,
+                    const Eigen::Ref<const Eigen::VectorXd>& q0, const PlanOptions& options,
+                    const Interrupt& interrupt, const Eigen::Ref<const RowMatrix>* start_up,
+                    const PlanAllocator& allocate);
+
 }  // namespace taylorik
