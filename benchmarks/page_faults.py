@@ -1,14 +1,16 @@
-"""What the result's memory costs plan(): page faults against taylorik 0.1's loop.
+"""What a result's memory costs a run: page faults, plan() against taylorik 0.1's loop.
 
     python benchmarks/page_faults.py          # glibc's default allocator settings
-    python benchmarks/page_faults.py keep     # freed memory kept in the heap (no faults)
+    python benchmarks/page_faults.py keep     # glibc keeps freed memory in the heap
 
-glibc hands a run's result arrays back to the kernel when Python frees them,
-so the next run's first writes fault every page again. plan()'s result has
-q̇ besides q, the tip and the error (144 B a step against 0.1's 96 B), so it
-faults half as many pages more. ``keep`` raises glibc's mmap and trim
-thresholds (mallopt) for this process only, which shows the two loops side by
-side without the faults. Needs the benchmark module (scripts/setup.sh builds it).
+glibc hands a freed result of some MB back to the kernel, so a run that
+allocates its result afresh faults every page of it in again as it first
+writes it: taylorik 0.1's loop does (203 faults a run at σ = 1 ms). plan() from
+Python takes its result from a pool that keeps the last freed block
+(cpp/bindings/result_pool.hpp), and faults only a few pages. ``keep`` raises
+glibc's mmap and trim thresholds (mallopt) for this process, so that neither
+side faults, which compares the two loops' own work. Needs the benchmark
+module (scripts/setup.sh builds it).
 """
 
 import ctypes
