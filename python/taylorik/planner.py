@@ -169,7 +169,20 @@ def _check_memory(rows: float, dof: int, m: int, what: str) -> None:
         )
 
 
+class _Sampled(np.ndarray):
+    """Samples plan() made itself (fresh, referenced nowhere else): plan_samples keeps them as they are.
+
+    Any other array is copied, so that a Result never changes when its caller later
+    writes into the array it passed; a copy of plan()'s own samples would only cost
+    time (a fresh array of some 100 kB faults its pages in again).
+    """
+
+
 def _samples(array, name: str, rows: int | None, m: int) -> np.ndarray:
+    if type(array) is _Sampled and array.dtype == np.float64 and array.flags.c_contiguous:
+        array = array.view(np.ndarray)
+        if array.ndim == 2 and array.shape[1] == m and (rows is None or array.shape[0] == rows):
+            return array
     try:
         a = np.asarray(array, dtype=np.float64)
     except (TypeError, ValueError) as exc:
@@ -738,8 +751,8 @@ def plan(
     try:
         return plan_samples(
             robot,
-            position,
-            velocity,
+            position.view(_Sampled),
+            velocity.view(_Sampled),
             q0,
             sigma,
             h,

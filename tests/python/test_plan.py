@@ -142,3 +142,14 @@ def test_results_share_no_memory_while_any_array_of_theirs_lives(puma560):
     short = tk.plan(puma560, tk.paths.astroid(0.15), np.zeros(6), duration=6.0, **run)
     assert short.q.shape == (601, 6) and np.isfinite(short.q).all()
     np.testing.assert_array_equal(short.q, again.q[:601])
+
+
+def test_a_result_never_shares_the_callers_samples(puma560):
+    # plan_samples copies what it is given (plan()'s own fresh samples it keeps as they are)
+    ref = tk.plan(puma560, tk.paths.astroid(0.15), np.zeros(6), sigma=0.01, h=0.2)
+    desired, velocity = ref.desired.copy(), ref.velocity.copy()
+    res = tk.plan_samples(puma560, desired, velocity, np.zeros(6), 0.01, 0.2)
+    assert not np.shares_memory(res.desired, desired) and not np.shares_memory(res.velocity, velocity)
+    desired[:] = 0.0
+    np.testing.assert_array_equal(res.desired, ref.desired)
+    assert type(ref.desired) is np.ndarray and type(ref.velocity) is np.ndarray
