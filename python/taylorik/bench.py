@@ -235,12 +235,14 @@ def speed(sigma: float = 1e-4, numpy_sigma: float = 0.01, repeats: int = 5, prog
     }
 
 
-def against_legacy(sigmas=(0.01, 0.001, 1e-4), repeats: int = 5) -> dict[float, tuple[float, float]]:
+def against_legacy(sigmas=(0.01, 0.001, 1e-4), repeats: int = 5) -> dict[float, tuple[float, float, float]]:
     """Time plan()'s core against taylorik 0.1's loop on the PUMA560 Table-1 task.
 
-    Best of ``repeats`` rounds (more for short runs), interleaved. The results grow
-    with the run (q, q̇, tip and error: 144 B a step, against 0.1's 96 B without q̇),
-    so the ratio at the larger runs shows what the memory of the larger result costs.
+    ``repeats`` rounds (more for short runs), each timing the two back to back. The
+    ratio is the median of the rounds' ratios: a shared machine's speed drifts between
+    rounds, and a pair timed together sees the same speed. plan()'s results hold q̇
+    besides q, the tip and the error (144 B a step, against 0.1's 96 B); plan() from
+    Python reuses the memory of a freed result, which 0.1's loop did not.
 
     Parameters
     ----------
@@ -251,8 +253,8 @@ def against_legacy(sigmas=(0.01, 0.001, 1e-4), repeats: int = 5) -> dict[float, 
 
     Returns
     -------
-    dict of float to (float, float)
-        {σ: (plan() ns/step, taylorik 0.1's loop ns/step)}.
+    dict of float to (float, float, float)
+        {σ: (median ratio plan() / 0.1 loop, best plan() ns/step, best 0.1 loop ns/step)}.
     """
     out = {}
     for sigma in sigmas:
@@ -264,13 +266,17 @@ def against_legacy(sigmas=(0.01, 0.001, 1e-4), repeats: int = 5) -> dict[float, 
             lambda: _core.plan(setup.robot._core, P, V, None, None, q0, o),
             lambda: _bench.legacy_plan(setup.robot, P, V, q0, sigma, 0.2),
         )
-        best = [float("inf"), float("inf")]
+        times = []
         rounds = repeats * (20 if sigma >= 0.01 else 5 if sigma >= 0.001 else 1)  # short runs: more
         for _ in range(rounds):
-            for i, fn in enumerate(runs):
-                best[i] = min(best[i], _best(fn, 1)[0])
+            times.append([_best(fn, 1)[0] for fn in runs])
+        t = np.array(times)
         steps = len(P) - 1
-        out[sigma] = (1e9 * best[0] / steps, 1e9 * best[1] / steps)
+        out[sigma] = (
+            float(np.median(t[:, 0] / t[:, 1])),
+            1e9 * t[:, 0].min() / steps,
+            1e9 * t[:, 1].min() / steps,
+        )
     return out
 
 
@@ -612,10 +618,10 @@ def main(out: str | Path = "bench", quick: bool = False, progress=print) -> dict
         f"{sp['plan_seconds'] / sp['loop_seconds']:.2f} ({1e3 * sp['plan_seconds']:.2f} ms vs "
         f"{1e3 * sp['loop_seconds']:.2f} ms)",
     ]
-    for sigma, (a, b) in against_legacy(repeats=3 if quick else 5).items():
+    for sigma, (ratio, a, b) in against_legacy(repeats=3 if quick else 10).items():
         lines.append(
             f"plan() / taylorik 0.1's loop, Table-1 task at sigma = {sigma:g} s ({round(10 / sigma)} steps): "
-            f"{a / b:.3f} ({a:.1f} vs {b:.1f} ns/step)"
+            f"{ratio:.3f}, median of paired rounds (best {a:.1f} vs {b:.1f} ns/step)"
         )
     lines.append(
         "Eq. 3 objectives, Panda circle, plan() per step: "
