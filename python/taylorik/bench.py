@@ -238,9 +238,9 @@ def speed(sigma: float = 1e-4, numpy_sigma: float = 0.01, repeats: int = 5, prog
 def against_legacy(sigmas=(0.01, 0.001, 1e-4), repeats: int = 5) -> dict[float, tuple[float, float, float]]:
     """Time plan()'s core against taylorik 0.1's loop on the PUMA560 Table-1 task.
 
-    ``repeats`` rounds (more for short runs), each timing the two back to back. The
-    ratio is the median of the rounds' ratios: a shared machine's speed drifts between
-    rounds, and a pair timed together sees the same speed. plan()'s results hold q̇
+    ``repeats`` rounds (more for short runs), each timing the two back to back: the best
+    of the rounds for each (noise only adds time), and the median of the rounds' ratios
+    (a pair timed together sees the same speed of a shared machine). plan()'s results hold q̇
     besides q, the tip and the error (144 B a step, against 0.1's 96 B); plan() from
     Python reuses the memory of a freed result, which 0.1's loop did not.
 
@@ -621,7 +621,7 @@ def main(out: str | Path = "bench", quick: bool = False, progress=print) -> dict
     for sigma, (ratio, a, b) in against_legacy(repeats=3 if quick else 10).items():
         lines.append(
             f"plan() / taylorik 0.1's loop, Table-1 task at sigma = {sigma:g} s ({round(10 / sigma)} steps): "
-            f"{ratio:.3f}, median of paired rounds (best {a:.1f} vs {b:.1f} ns/step)"
+            f"{a / b:.3f} best of the rounds ({a:.1f} vs {b:.1f} ns/step), {ratio:.3f} median of pairs"
         )
     lines.append(
         "Eq. 3 objectives, Panda circle, plan() per step: "
