@@ -108,15 +108,16 @@ def _size(value: float, name: str) -> float:
     return _positive(value, name, "m")
 
 
-def _point(value, name: str) -> np.ndarray:
+def _point(value, name: str, what: str = "x, y, z in m") -> np.ndarray:
+    """``value`` as 3 finite floats (``what`` they are, for the messages), or InvalidInputError."""
     if np.iscomplexobj(value):
-        raise InvalidInputError(f"{name} must be 3 real numbers (x, y, z in m), not complex")
+        raise InvalidInputError(f"{name} must be 3 real numbers ({what}), not complex")
     try:
         v = np.asarray(value, dtype=np.float64)
     except (TypeError, ValueError):
-        raise InvalidInputError(f"{name} must be 3 numbers (x, y, z in m), not {value!r}") from None
+        raise InvalidInputError(f"{name} must be 3 numbers ({what}), not {value!r}") from None
     if v.shape != (3,):
-        raise InvalidInputError(f"{name} has shape {v.shape}; expected (3,): x, y, z in m")
+        raise InvalidInputError(f"{name} has shape {v.shape}; expected (3,): {what}")
     if not np.all(np.isfinite(v)):
         raise InvalidInputError(f"{name} = {v.tolist()}: values must be finite")
     return v

@@ -353,7 +353,9 @@ class Robot:
         Robot
             The same chain from the same base, with ``tip == name``.
         """
-        offset, angles = (_three(v, label) for v, label in ((xyz, "xyz"), (rpy, "rpy")))
+        from .paths import _point
+
+        offset, angles = _point(xyz, "xyz"), _point(rpy, "rpy", "roll, pitch, yaw in rad")
         if not isinstance(name, str) or not name:
             raise InvalidInputError(f"name must be a non-empty link name (str), not {name!r}")
         text = self._xml if isinstance(self._xml, bytes) else self._xml.encode("utf-8", "surrogateescape")
@@ -408,22 +410,6 @@ def _root_end(xml: bytes) -> tuple[int, set[str]]:
     if end is None or not xml.startswith(b"</", end):
         raise URDFError("the robot's URDF has no root element with an end tag to add the tool before")
     return end, names
-
-
-def _three(value, name: str) -> np.ndarray:
-    """``value`` as 3 finite floats (a point in m or angles in rad), or a clear error."""
-    try:
-        v = np.asarray(value, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise InvalidInputError(f"{name} must be 3 numbers, not {value!r}") from None
-    if v.shape != (3,):
-        raise InvalidInputError(
-            f"{name} has shape {v.shape}; expected 3 values (x, y, z or roll, pitch, yaw)"
-        )
-    for i, x in enumerate(v):
-        if not np.isfinite(x):
-            raise InvalidInputError(f"{name}[{i}] is {x}: values must be finite")
-    return v
 
 
 def _check_links(base, tip) -> None:

@@ -206,9 +206,9 @@ def test_with_tool_puts_the_pumas_wrist_joints_into_the_position_task():
 @pytest.mark.parametrize(
     "args, match",
     [
-        (([0, 0],), r"xyz has shape \(2,\); expected 3 values"),
-        (([0, 0, np.inf],), r"xyz\[2\] is inf"),
-        (([0, 0, 0.1], [0, np.nan, 0]), r"rpy\[1\] is nan"),
+        (([0, 0],), r"xyz has shape \(2,\); expected \(3,\): x, y, z in m"),
+        (([0, 0, np.inf],), r"xyz = \[0.0, 0.0, inf\]: values must be finite"),
+        (([0, 0, 0.1], [0, np.nan, 0]), r"rpy = \[0.0, nan, 0.0\]: values must be finite"),
         (([0, 0, 0.1], (0, 0, 0), "tool0"), r"already has a link or joint named 'tool0'"),
         (([0, 0, 0.1], (0, 0, 0), "joint1"), r"already has a link or joint named 'joint1'"),
         (([0, 0, 0.1], (0, 0, 0), ""), r"name must be a non-empty link name"),
