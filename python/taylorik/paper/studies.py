@@ -83,8 +83,7 @@ class Convergence:
         asymptotic) and, near the rounding floor, its fall.
         """
         k = np.nonzero(self.used)[0]
-        e, s = self.max_errors[k], self.sigmas[k]
-        return np.log(e[:-1] / e[1:]) / np.log(s[:-1] / s[1:])
+        return _slopes(self.max_errors[k], self.sigmas[k])
 
     @property
     def approach(self) -> np.ndarray:
@@ -94,8 +93,7 @@ class Convergence:
         finest points (:func:`family_convergence`) leaves out.
         """
         end = int(np.nonzero(self.used)[0].max()) + 1 if self.used.any() else 0
-        e, s = self.max_errors[:end], self.sigmas[:end]
-        return np.log(e[:-1] / e[1:]) / np.log(s[:-1] / s[1:])
+        return _slopes(self.max_errors[:end], self.sigmas[:end])
 
     @property
     def excluded(self) -> np.ndarray:
@@ -236,7 +234,7 @@ def family_convergence(setup, sigmas=FAMILY_SIGMAS, names=None, progress=None) -
     # The measured floor, if the grid reaches it: some formula's error stops falling (its
     # last slope below half its order); else the estimate of tolerance.rounding_floor
     # (a short grid's smallest error is no floor).
-    flat = any(c.sigmas.size >= 2 and _last_slope(c) < c.order / 2 for c in runs)
+    flat = any(c.sigmas.size >= 2 and _slopes(c.max_errors, c.sigmas)[-1] < c.order / 2 for c in runs)
     floor = float(min(c.max_errors.min() for c in runs)) if flat else runs[0].floor
     out = [_fit_asymptotic(c, FAMILY_FLOOR_MARGIN * floor, floor) for c in runs]
     if progress:
@@ -245,9 +243,9 @@ def family_convergence(setup, sigmas=FAMILY_SIGMAS, names=None, progress=None) -
     return out
 
 
-def _last_slope(c: Convergence) -> float:
-    """The log-log slope between the two finest σ of ``c``."""
-    return float(np.log(c.max_errors[-2] / c.max_errors[-1]) / np.log(c.sigmas[-2] / c.sigmas[-1]))
+def _slopes(errors: np.ndarray, sigmas: np.ndarray) -> np.ndarray:
+    """Log-log slopes between neighbouring (σ, error) points, coarse to fine."""
+    return np.log(errors[:-1] / errors[1:]) / np.log(sigmas[:-1] / sigmas[1:])
 
 
 def _fit_asymptotic(c: Convergence, threshold: float, floor: float) -> Convergence:
