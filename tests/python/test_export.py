@@ -35,24 +35,29 @@ def test_results_carry_speed_limits_and_units(run, puma560, features_urdf):
 
 def test_qdot_is_the_velocity_the_step_takes_with_the_papers_mu(run, puma560):
     # q_{k+1} = Σ c_j q_{k−j} + bσ q̇_k (Eq. 8, b = 2): q̇_k is the step's increment over bσ.
-    # The two sides differ by the rounding of a sum of five terms of size |q| ≤ 3 rad and of
-    # one division: a few ulps of 3 rad over bσ = 0.02 s, hence 1e-12 rad/s.
+    # The two sides differ by the rounding of a sum of five terms of size |q| ≤ 3 rad, a
+    # subtraction and a division: some 8 ulps of 3 rad (3.6e-15) over bσ = 0.02 s, hence
+    # 2e-13 rad/s (measured 8e-15).
     f = tk.formula("taylor")
     s, k = f.steps, np.arange(f.steps - 1, len(run.q) - 1)
     base = sum(c * run.q[k - j] for j, c in enumerate(f.c))
-    np.testing.assert_allclose(run.qdot[k], (run.q[k + 1] - base) / (f.b * 0.01), rtol=0, atol=1e-12)
+    np.testing.assert_allclose(run.qdot[k], (run.q[k + 1] - base) / (f.b * 0.01), rtol=0, atol=2e-13)
+
     # and it is Eq. 4 at q_k with μ = h/(bσ) (the paper's h = 2μσ), J⁺ from numpy's pinv;
-    # pinv and the core's Cholesky solve of J Jᵀ agree to κ(J)² ε relative (κ < 100 here)
-    for i in (s, len(run.q) // 2, len(run.q) - 1):
+    # pinv and the core's Cholesky solve of J Jᵀ agree to about κ(J)² ε relative: κ < 5 on
+    # these rows (asserted), 25 ε = 5.6e-15, hence 1e-13 of the largest entry (measured 3e-18)
+    def check(i, mu):
         J = puma560.jacobian(run.q[i])[:3]
-        want = np.linalg.pinv(J) @ (run.velocity[i] - 0.2 / (f.b * 0.01) * run.error[i])
-        np.testing.assert_allclose(run.qdot[i], want, rtol=0, atol=1e-9 * np.abs(want).max())
+        assert np.linalg.cond(J) < 5
+        want = np.linalg.pinv(J) @ (run.velocity[i] - mu * run.error[i])
+        np.testing.assert_allclose(run.qdot[i], want, rtol=0, atol=1e-13 * max(np.abs(want).max(), 1e-3))
+
+    for i in (s, len(run.q) // 2, len(run.q) - 1):
+        check(i, 0.2 / (f.b * 0.01))
     assert s == 5
     # In the (rk4) start-up, b = 1: Eq. 4 at q_k with μ = h/σ (an rk4 step is not q_k + σ q̇_k)
     for i in range(s - 1):
-        J = puma560.jacobian(run.q[i])[:3]
-        want = np.linalg.pinv(J) @ (run.velocity[i] - 0.2 / 0.01 * run.error[i])
-        np.testing.assert_allclose(run.qdot[i], want, rtol=0, atol=1e-9 * max(np.abs(want).max(), 1e-3))
+        check(i, 0.2 / 0.01)
     # and an Euler start-up step (Eq. 9) is q_k + σ q̇_k, to the rounding of one addition
     euler = tk.plan(puma560, paths.astroid(0.15), np.zeros(6), sigma=0.01, h=0.2, startup="euler")
     np.testing.assert_allclose(
