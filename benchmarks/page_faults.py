@@ -26,12 +26,19 @@ if len(sys.argv) > 1 and sys.argv[1] == "keep":
     libc.mallopt(M_TRIM_THRESHOLD, 1 << 30)
 
 from taylorik import _bench, _core  # noqa: E402  (after mallopt: no array allocated before)
+from taylorik.bench import _best  # noqa: E402
 from taylorik.paper import experiments  # noqa: E402
 from taylorik.planner import make_options  # noqa: E402
 
 
-def best(fn, rounds: int) -> float:
-    """Shortest wall time of ``rounds`` calls (s)."""
+def best(fn, rounds: int, keep: bool) -> float:
+    """Shortest wall time of ``rounds`` calls (s).
+
+    keep: the last call's result stays alive during the next call (``res = plan(...)`` in
+    a loop) or is dropped at once (a result reduced to a number straight away).
+    """
+    if keep:
+        return _best(fn, rounds)[0]
     out = float("inf")
     for _ in range(rounds):
         start = time.perf_counter()
@@ -50,18 +57,23 @@ for sigma, rounds in ((1e-3, 40), (1e-4, 10)):
     ref = setup.run()
     options = make_options(setup.robot, sigma, 0.2, startup="euler")
     steps = len(ref.desired) - 1
-    f0 = faults()
-    t_plan = best(
-        lambda: _core.plan(setup.robot._core, ref.desired, ref.velocity, None, None, setup.q0, options),
-        rounds,
-    )
-    f1 = faults()
-    t_legacy = best(
-        lambda: _bench.legacy_plan(setup.robot, ref.desired, ref.velocity, setup.q0, sigma, 0.2), rounds
-    )
-    f2 = faults()
-    print(
-        f"{mode}, sigma = {sigma:g} s: plan() {1e9 * t_plan / steps:.1f} ns/step "
-        f"({(f1 - f0) / rounds:.0f} page faults a run), taylorik 0.1's loop {1e9 * t_legacy / steps:.1f} "
-        f"({(f2 - f1) / rounds:.0f}), ratio {t_plan / t_legacy:.3f}"
-    )
+    for keep in (False, True):
+        f0 = faults()
+        t_plan = best(
+            lambda: _core.plan(setup.robot._core, ref.desired, ref.velocity, None, None, setup.q0, options),
+            rounds,
+            keep,
+        )
+        f1 = faults()
+        t_legacy = best(
+            lambda: _bench.legacy_plan(setup.robot, ref.desired, ref.velocity, setup.q0, sigma, 0.2),
+            rounds,
+            keep,
+        )
+        f2 = faults()
+        print(
+            f"{mode}, sigma = {sigma:g} s, last result {'kept' if keep else 'dropped'}: plan() "
+            f"{1e9 * t_plan / steps:.1f} ns/step ({(f1 - f0) / rounds:.0f} page faults a run), "
+            f"taylorik 0.1's loop {1e9 * t_legacy / steps:.1f} ({(f2 - f1) / rounds:.0f}), "
+            f"ratio {t_plan / t_legacy:.3f}"
+        )

@@ -1,9 +1,10 @@
 // The memory of plan()'s results from Python, kept for the next run.
 //
 // A fresh result is memory the kernel must map and zero page by page as the
-// loop first writes it; glibc hands a freed result of some MB back to the
-// kernel, so every run paid that again: 10-15% of a PUMA560 run of 10,000 or
-// 100,000 steps (benchmarks/page_faults.py). plan() from Python takes one block
+// loop first writes it; glibc may hand a freed result of some MB back to the
+// kernel, and a run that follows pays that again (up to 10-15% of a PUMA560
+// run of 100,000 steps when results are dropped between runs;
+// benchmarks/page_faults.py). plan() from Python takes one block
 // for its four arrays from here, and the block comes back when the last array
 // of the result is gone. One freed block of at most kMaxKept bytes is kept;
 // a run reuses it when it needs at least half of it.
