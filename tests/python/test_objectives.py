@@ -91,13 +91,101 @@ def test_repetitive_motion_panda_circle(panda, panda_free):
     # measured: drift 0.356 rad with u = 0 -> 1.04e-6 rad at gain 5 (3e5x), 3.0e-3 at gain 1
     assert drift(panda_free) > 0.3
     assert drift(held5) <= drift(panda_free) / 100
-    # The error does grow (the null-space motion is fast and the step's J⁺ acts on a q that
-    # moves more per step): measured max error 1.113e-8 -> 1.600e-8 m (+44%) at gain 5 and
-    # 1.404e-8 m (+26%) at gain 1. Asserted: it grows less than 2x, and less at the lower gain.
+    # The error does grow: measured max error 1.113e-8 -> 1.600e-8 m (+44%) at gain 5 and
+    # 1.404e-8 m (+26%) at gain 1 (1.436 at gain 20: it saturates, the trajectory tends to the
+    # one with (I − J⁺J)(q − q0) = 0). It is the exact Eq. 3 trajectory's own O(σ⁴) constant,
+    # not the step's (next test). Asserted: it grows less than 2x, and less at the lower gain.
     grow5 = held5.max_error / panda_free.max_error
     grow1 = held1.max_error / panda_free.max_error
     print(f"\nPanda circle: max error x{grow5:.3f} at gain 5, x{grow1:.3f} at gain 1")
     assert 1.0 < grow1 < grow5 < 2.0
+
+
+def eq3_trajectory(robot, path, q0, objectives, sigma, h, formula):
+    """The continuous Eq. 3, q̇ = J⁺(ṗ − μe) + (I − J⁺J)u with the scheme's μ = h/(bσ), by DOP853
+    (rtol 1e-12) on the anchored path: (t_k, q(t_k), q̇(t_k))."""
+    from scipy.integrate import solve_ivp
+
+    mu = h / (formula.b * sigma)
+    shift = robot.position(q0) - path.sample(np.zeros(1), orientation=False).position[0]
+
+    def rate(t, q):
+        s = path.sample(np.atleast_1d(t), orientation=False)
+        J = robot.jacobian(q)[:3]
+        pinv = J.T @ np.linalg.inv(J @ J.T)
+        u = sum((-obj.gain * (q - q0) for obj in objectives), np.zeros_like(q))
+        return pinv @ (s.velocity[0] - mu * (robot.position(q) - s.position[0] - shift)) + u - pinv @ (J @ u)
+
+    sol = solve_ivp(rate, (0, path.duration), q0, method="DOP853", rtol=1e-12, atol=1e-13, dense_output=True)
+    t = np.arange(round(path.duration / sigma) + 1) * sigma
+    q = sol.sol(t).T
+    return t, q, np.array([rate(tk_, qk) for tk_, qk in zip(t, q)])
+
+
+def task_residual(robot, q, qdot, sigma, formula):
+    """max_k ‖J(q_k) τ_k‖ for the formula's residual on the exact trajectory,
+    τ_k = q(t_{k+1}) − Σ c_j q(t_{k−j}) − bσ q̇(t_k) (= 0.625 σ⁴ q⁽⁴⁾ + … for "taylor")."""
+    c, s = np.asarray(formula.c), len(formula.c)
+    worst = 0.0
+    for k in range(s - 1, len(q) - 1):
+        tau = q[k + 1] - sum(c[j] * q[k - j] for j in range(s)) - formula.b * sigma * qdot[k]
+        worst = max(worst, float(np.linalg.norm(robot.jacobian(q[k])[:3] @ tau)))
+    return worst
+
+
+def test_repetitive_motion_panda_circle_error_is_the_exact_trajectorys(panda, panda_free):
+    # Why the x-y circle's error grows: with the error feedback the task error settles at
+    # ≈ ‖J τ‖/h, τ the formula's residual on the exact Eq. 3 joint trajectory. That bound,
+    # computed from DOP853 alone (no step of the scheme), predicts both runs' error and the
+    # growth: the trajectory that comes back has a larger task-projected q⁽⁴⁾ (measured
+    # max ‖J q⁽⁴⁾‖ 0.367 -> 0.531, ×1.446; for Euler ‖J q̈‖ ×1.157 against an error ×1.158,
+    # for taylor5 ‖J q⁽⁵⁾‖ ×1.63 against ×1.60). So no other way of putting the same u into
+    # the step changes the leading error; only the gain (or the objective) does.
+    sigma, h, formula = 0.01, 0.2, tk.formulas.get("taylor")
+    held = circle(panda, objectives=[RepetitiveMotion(gain=5.0)])
+    bound = {}
+    for name, objectives in (("free", []), ("held", [RepetitiveMotion(gain=5.0)])):
+        t, q, qdot = eq3_trajectory(panda, CIRCLE, np.asarray(PANDA_Q0), objectives, sigma, h, formula)
+        bound[name] = task_residual(panda, q, qdot, sigma, formula) / h
+    # measured ‖Jτ‖/h 1.146e-8 and 1.661e-8 m against the runs' 1.113e-8 and 1.600e-8 m
+    assert panda_free.max_error == pytest.approx(bound["free"], rel=0.05)
+    assert held.max_error == pytest.approx(bound["held"], rel=0.05)
+    # measured ×1.450 predicted, ×1.437 run
+    assert bound["held"] / bound["free"] > 1.3
+    assert held.max_error / panda_free.max_error == pytest.approx(bound["held"] / bound["free"], rel=0.03)
+
+
+def test_rk4_start_up_integrates_eq3_with_the_objective(panda):
+    # The rk4 start-up's stages carry (I − J⁺J)u too: its rows are the classical RK4 of Eq. 3
+    # (Eq. 9's gain μ = h/σ, the desired motion between samples by the cubic Hermite
+    # interpolant). A home off q0 (0.1 rad along the null space) makes u O(1) from the start.
+    sigma, h, gain = 0.01, 0.2, 5.0
+    q0 = np.asarray(PANDA_Q0)
+    J = panda.jacobian(q0)[:3]
+    home = q0 + 0.1 * np.linalg.svd(J)[2][-1]
+    res = circle(panda, objectives=[RepetitiveMotion(q_home=home, gain=gain)])
+    free = circle(panda)
+    s = CIRCLE.sample(np.arange(5) * sigma, orientation=False)
+    p, v = s.position + panda.position(q0) - s.position[0], s.velocity
+
+    def rate(q, p, v):
+        J = panda.jacobian(q)[:3]
+        pinv = J.T @ np.linalg.inv(J @ J.T)
+        u = -gain * (q - home)
+        return pinv @ (v - h / sigma * (panda.position(q) - p)) + u - pinv @ (J @ u)
+
+    q = q0.copy()
+    for k in range(4):  # "taylor" has 5 past values: 4 start-up steps
+        pm = (p[k] + p[k + 1]) / 2 + sigma / 8 * (v[k] - v[k + 1])
+        vm = 1.5 / sigma * (p[k + 1] - p[k]) - (v[k] + v[k + 1]) / 4
+        k1 = rate(q, p[k], v[k])
+        k2 = rate(q + sigma / 2 * k1, pm, vm)
+        k3 = rate(q + sigma / 2 * k2, pm, vm)
+        k4 = rate(q + sigma * k3, p[k + 1], v[k + 1])
+        q = q + sigma / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        # measured: agreement ≤ 2.3e-16 rad, while u moves row k from the u = 0 run's by 4.9e-3·k rad
+        assert np.abs(res.q[k + 1] - q).max() < 1e-13
+        assert np.abs(res.q[k + 1] - free.q[k + 1]).max() > 3e-3 * (k + 1)
 
 
 @pytest.mark.parametrize(
