@@ -604,7 +604,7 @@ PYBIND11_MODULE(_core, m) {
             return true;
           };
         }
-        // The four arrays live in one block of the result pool (result_pool.hpp);
+        // The three arrays live in one block of the result pool (result_pool.hpp);
         // it goes back there when the last of them is gone (or at once on an error).
         struct Owner {
           bindings::ResultPool::Block block;
@@ -612,18 +612,14 @@ PYBIND11_MODULE(_core, m) {
         };
         auto owner = std::make_unique<Owner>();
         Eigen::Index rows = 0;
-        int cols[4] = {0, 0, 0, 0};  // q, actual, error, qdot
-        const PlanAllocator allocate = [&](Eigen::Index n, int dof, int p, int m) {
+        int cols[3] = {0, 0, 0};  // q, error, qdot
+        const PlanAllocator allocate = [&](Eigen::Index n, int dof, int, int m) {
           rows = n;
-          cols[0] = cols[3] = dof;
-          cols[1] = p;
-          cols[2] = m;
-          owner->block = bindings::ResultPool::instance().take(std::size_t(n) * std::size_t(2 * dof + p + m));
+          cols[0] = cols[2] = dof;
+          cols[1] = m;
+          owner->block = bindings::ResultPool::instance().take(std::size_t(n) * std::size_t(2 * dof + m));
           double* at = owner->block.data.get();
-          return PlanRows{{at, n, dof},
-                          {at + n * dof, n, p},
-                          {at + n * (dof + p), n, m},
-                          {at + n * (dof + p + m), n, dof}};
+          return PlanRows{{at, n, dof}, {at + n * dof, n, m}, {at + n * (dof + m), n, dof}};
         };
         PlanWatch watch{};
         try {
@@ -640,8 +636,8 @@ PYBIND11_MODULE(_core, m) {
         double* at = owner->block.data.get();
         py::capsule base(owner.release(), [](void* p) { delete static_cast<Owner*>(p); });
         py::dict d;
-        const char* names[4] = {"q", "actual", "error", "qdot"};
-        for (int i = 0; i < 4; ++i) {
+        const char* names[3] = {"q", "error", "qdot"};
+        for (int i = 0; i < 3; ++i) {
           d[names[i]] = py::array_t<double>(
               {rows, Eigen::Index(cols[i])},
               {Eigen::Index(cols[i] * sizeof(double)), Eigen::Index(sizeof(double))}, at, base);
@@ -670,8 +666,8 @@ PYBIND11_MODULE(_core, m) {
       "start_up : numpy.ndarray, shape (s−1, dof), or None\n"
       "    Rows q_1 … q_{s−1} (rad or m) to use instead of the start-up steps.\n\n"
       "Returns\n-------\ndict\n"
-      "    q (N+1, dof) joints (rad or m); actual (N+1, p) tip positions f(q_k) (m); error (N+1, m)\n"
-      "    e_k (m, rad); qdot (N+1, dof) the scheme's joint velocity (rad/s or m/s);\n"
+      "    q (N+1, dof) joints (rad or m); error (N+1, m) e_k (m, rad; the tip is desired plus\n"
+      "    the position rows); qdot (N+1, dof) the scheme's joint velocity (rad/s or m/s);\n"
       "    min_singular_value (m/rad) and min_singular_step, the smallest singular value of the task\n"
       "    Jacobian met and its step.\n\n"
       "Raises\n------\nInvalidInputError, SingularityError, DivergenceError, JointLimitError");

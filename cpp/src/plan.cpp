@@ -29,6 +29,14 @@ bool all_finite(const double* x, Eigen::Index n) {
   return s[0] + s[1] + s[2] + s[3] == 0.0;
 }
 
+// The tip f(q_k) on the position rows, as desired + error: e_k's position rows
+// are f(q_k) − p_k, so this is f(q_k) to within one rounding. A run stores
+// only e_k (a smaller result: 24 bytes a step less for x, y, z); rows from k on
+// where the error is not finite get a non-finite tip too.
+RowMatrix tip_rows(const Eigen::Ref<const RowMatrix>& P, const Eigen::Ref<const RowMatrix>& error) {
+  return P.topRows(error.rows()) + error.leftCols(P.cols());
+}
+
 // The whole array at once when its rows are back to back (numpy's C order).
 bool all_finite(const Eigen::Ref<const RowMatrix>& a) {
   if (a.outerStride() == a.cols()) return all_finite(a.data(), a.size());
@@ -134,12 +142,9 @@ PlanWatch run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P, const Ei
   core->reset(q0);
   const Eigen::Index N = P.rows() - 1;
   const int p = o.task->position_rows(), m = o.task->rows(), s = o.formula.steps();
-  const std::vector<int> axes = o.task->position_axes();
   PlanRows r = allocate(N + 1, robot.dof(), p, m);
   r.q.row(0) = q0.transpose();
 
-  // x, y, z (the paper's task): whole rows, without the loops of a general p.
-  const bool xyz = p == 3 && axes == std::vector<int>{0, 1, 2};
   auto load = [&](Eigen::Index k, Reference& ref) {
     if (p == 3) {
       ref.p = Eigen::Map<const Eigen::Vector3d>(P.row(k).data());
@@ -153,21 +158,12 @@ PlanWatch run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P, const Ei
       ref.omega = omega->row(k).transpose();
     }
   };
-  // Row k's tip on the position rows (its error the step writes itself).
-  auto record = [&](Eigen::Index k) {
-    const Eigen::Vector3d& tip = core->position();
-    if (xyz) {
-      Eigen::Map<Eigen::Vector3d>(r.actual.row(k).data()) = tip;
-    } else {
-      for (int i = 0; i < p; ++i) r.actual(k, i) = tip(axes[i]);
-    }
-  };
   // Rows 0 … k of the run so far, with the exact smallest singular value.
   auto head = [&](Eigen::Index k) {
     PlanResult partial;
     partial.q = r.q.topRows(k + 1);
-    partial.actual = r.actual.topRows(k + 1);
     partial.error = r.error.topRows(k + 1);
+    partial.actual = tip_rows(P, partial.error);
     partial.qdot = r.qdot.topRows(k + 1);  // a failed row's is NaN
     partial.min_singular_value = core->exact_min_singular_value();
     partial.min_singular_step = core->min_singular_step();
@@ -184,10 +180,8 @@ PlanWatch run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P, const Ei
       Eigen::Matrix<double, kMaxTaskRows, 1> e, v;
       Eigen::MatrixXd J(m, robot.dof());
       o.task->evaluate(ws, ref, e.data(), v.data(), J.data());
-      for (int i = 0; i < p; ++i) r.actual(k, i) = ws.position()(axes[i]);
       r.error.row(k) = e.head(m).transpose();
     } else {
-      r.actual.row(k).setConstant(std::numeric_limits<double>::quiet_NaN());
       r.error.row(k).setConstant(std::numeric_limits<double>::quiet_NaN());
     }
   };
@@ -220,7 +214,6 @@ PlanWatch run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P, const Ei
     }
     const Status status =
         core->step(in, given, r.q.row(k + 1).data(), r.error.row(k).data(), r.qdot.row(k).data());
-    record(k);
     if (status != Status::ok) failed(k);
     if (interrupt && k % kInterruptInterval == 0 && k > 0 && interrupt()) {
       throw Interrupted("the run was interrupted at step " + std::to_string(k) +
@@ -235,7 +228,6 @@ PlanWatch run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P, const Ei
   }
   // The last sample: its error and the watch, no step from it.
   const Status last = core->evaluate(in.now, r.error.row(N).data(), r.qdot.row(N).data());
-  record(N);
   if (last != Status::ok) throw DivergenceError(core->message(), N, head(N));
   return {core->exact_min_singular_value(), core->min_singular_step()};
 }
@@ -247,17 +239,15 @@ PlanResult run_owned(const Robot& robot, const Eigen::Ref<const RowMatrix>& P,
                      const PlanOptions& options, const Interrupt& interrupt,
                      const Eigen::Ref<const RowMatrix>* start_up) {
   PlanResult r;
-  const PlanWatch w = run(robot, P, V, rotation, omega, q0, options, interrupt, start_up,
-                          [&r](Eigen::Index rows, int dof, int p, int m) {
-                            r.q.resize(rows, dof);
-                            r.actual.resize(rows, p);
-                            r.error.resize(rows, m);
-                            r.qdot.resize(rows, dof);
-                            return PlanRows{{r.q.data(), rows, dof},
-                                            {r.actual.data(), rows, p},
-                                            {r.error.data(), rows, m},
-                                            {r.qdot.data(), rows, dof}};
-                          });
+  const PlanWatch w =
+      run(robot, P, V, rotation, omega, q0, options, interrupt, start_up,
+          [&r](Eigen::Index rows, int dof, int, int m) {
+            r.q.resize(rows, dof);
+            r.error.resize(rows, m);
+            r.qdot.resize(rows, dof);
+            return PlanRows{{r.q.data(), rows, dof}, {r.error.data(), rows, m}, {r.qdot.data(), rows, dof}};
+          });
+  r.actual = tip_rows(P, r.error);
   r.min_singular_value = w.min_singular_value;
   r.min_singular_step = w.min_singular_step;
   return r;

@@ -153,7 +153,7 @@ def _available_bytes() -> float:
 
 #: Peak bytes per sample of plan(), in doubles: t and the error norm (2), the
 #: path's positions and velocities with their anchored and task-axis copies
-#: (4 × 3 + 2m), the core's q, q̇, actual and error (2 dof + 2m), and the path
+#: (4 × 3 + 2m), the core's q, q̇ and error and the tip (2 dof + 2m), and the path
 #: evaluation's temporaries (about 5). PUMA560, 3 axes: 43 doubles, 344 B.
 def _peak_doubles_per_sample(dof: int, m: int) -> int:
     return 2 + 12 + 2 * m + 2 * dof + 2 * m + 5  # m: task rows (an upper bound for pose tasks)
@@ -465,7 +465,7 @@ def plan_samples(
             q=arrays["q"],
             desired=desired[:n],
             velocity=velocity[:n],
-            actual=arrays["actual"],
+            actual=None,  # desired + error's position rows, on first use (Result)
             error=arrays["error"],
             axes=axes_used,
             scheme=f.name,

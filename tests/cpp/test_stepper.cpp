@@ -355,7 +355,11 @@ TEST_P(StepperRun, StepsGivePlansRowsBitForBit) {
   // The same step on the same inputs: no tolerance.
   EXPECT_EQ(first_difference(run.q, batch.q), -1);
   EXPECT_EQ(first_difference(run.error, batch.error), -1);
-  EXPECT_EQ(first_difference(run.position, batch.actual), -1);  // all three axes are position rows here
+  // plan() stores e_k only and gives the tip as p_k + e_k, the stepper's f(q_k) to within
+  // one rounding (exactly, where f and p are within a factor 2: f − p is then exact, by
+  // Sterbenz's lemma); all three axes are position rows here
+  EXPECT_LE((run.position - batch.actual).cwiseAbs().maxCoeff(),
+            std::numeric_limits<double>::epsilon() * run.position.cwiseAbs().maxCoeff());
   EXPECT_EQ(run.min_singular_value, batch.min_singular_value);
   EXPECT_EQ(run.min_singular_step, batch.min_singular_step);
   EXPECT_EQ(s.steps(), smp.rows() - 1);

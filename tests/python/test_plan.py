@@ -28,6 +28,27 @@ def test_result_shapes_and_dtypes(planar5):
     np.testing.assert_allclose(res.actual, [planar5.position(q)[:2] for q in res.q], atol=1e-12)
 
 
+def test_actual_is_the_tip_made_from_desired_and_error(puma560):
+    """plan() stores e_k only; res.actual is desired + e_k's position rows, made on first use."""
+    import dataclasses
+    import pickle
+
+    res = tk.plan(puma560, tk.paths.astroid(0.15), np.zeros(6), sigma=0.01, h=0.2)
+    assert "actual" not in vars(res)  # not made by plan()
+    tips = np.array([puma560.position(q) for q in res.q])
+    # e_k = f(q_k) − p_k in the core; p_k + e_k is f(q_k) exactly where f − p is exact (f and p
+    # within a factor 2, Sterbenz's lemma), else within one rounding of |f(q_k)|
+    assert np.abs(res.actual - tips).max() <= np.finfo(float).eps * np.abs(tips).max()
+    assert res.actual is res.actual  # made once
+    np.testing.assert_array_equal(res.error, res.actual - res.desired)
+    # given arrays win; copies and pickles keep the values
+    given = dataclasses.replace(res, actual=np.zeros_like(res.desired))
+    assert not given.actual.any()
+    np.testing.assert_array_equal(pickle.loads(pickle.dumps(res)).actual, res.actual)
+    fresh = tk.plan(puma560, tk.paths.astroid(0.15), np.zeros(6), sigma=0.01, h=0.2)
+    np.testing.assert_array_equal(pickle.loads(pickle.dumps(fresh)).actual, res.actual)
+
+
 def test_planar_magnitudes_of_the_paper(planar5):
     assert run_planar(planar5, 0.01, "taylor").max_error < 1e-6  # paper Fig. 2: 4.85e-7 m
     assert run_planar(planar5, 0.001, "taylor").max_error < 1e-9  # paper Fig. 3: order 1e-11

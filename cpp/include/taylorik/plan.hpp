@@ -19,9 +19,11 @@ namespace taylorik {
 using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 struct PlanResult {
-  RowMatrix q;       ///< (N+1)×dof joint trajectory, row k at time kσ (rad or m)
-  RowMatrix actual;  ///< (N+1)×p tip position f(q_k) on the task's position rows (m)
-  RowMatrix error;   ///< (N+1)×m task error e_k (position rows m, orientation rows rad)
+  RowMatrix q;  ///< (N+1)×dof joint trajectory, row k at time kσ (rad or m)
+  /// (N+1)×p tip position on the task's position rows (m): desired + e_k's position
+  /// rows, which is f(q_k) to within one rounding (the run itself stores only e_k)
+  RowMatrix actual;
+  RowMatrix error;  ///< (N+1)×m task error e_k (position rows m, orientation rows rad)
   /// (N+1)×dof the scheme's joint velocity q̇_k = J⁺(v_k − μ e_k) + (I − J⁺J) u_k at q_k,
   /// μ = h/(bσ) (the paper's: the step is q_{k+1} = Σ c_j q_{k−j} + bσ q̇_k; in the start-up
   /// b = 1, and an rk4 step or a given start-up row is not q_k + σ q̇_k; rad/s or m/s; the
@@ -80,7 +82,7 @@ using Interrupt = std::function<bool()>;
 /// benchmarks/README.md).
 constexpr Eigen::Index kInterruptInterval = 4096;
 
-/// Bytes plan() allocates for its result: (N+1)·(2 dof + p + m) doubles.
+/// Bytes of a PlanResult: (N+1)·(2 dof + p + m) doubles (q, q̇, the tip, the error).
 /// \param[in] rows N+1 \param[in] dof joints \param[in] p position rows \param[in] m task rows
 double plan_result_bytes(Eigen::Index rows, int dof, int p, int m);
 
@@ -110,10 +112,10 @@ PlanResult plan(const Robot& robot, const Eigen::Ref<const RowMatrix>& desired,
                 const Eigen::Ref<const Eigen::VectorXd>& q0, const PlanOptions& options,
                 const Interrupt& interrupt = {}, const Eigen::Ref<const RowMatrix>* start_up = nullptr);
 
-/// Where a run writes its rows, (N+1) each, row-major: q and q̇ dof columns, the tip p
-/// columns, the error m columns (the units of PlanResult's fields).
+/// Where a run writes its rows, (N+1) each, row-major: q and q̇ dof columns, the error
+/// m columns (the units of PlanResult's fields; the tip is desired + error).
 struct PlanRows {
-  Eigen::Map<RowMatrix> q, actual, error, qdot;
+  Eigen::Map<RowMatrix> q, error, qdot;
 };
 
 /// Gives the storage for a run of `rows` samples once its inputs are checked.
