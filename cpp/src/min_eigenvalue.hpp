@@ -46,7 +46,8 @@ class MinEigenvalue {
 
   /// True when λ_min(A) > level is certain. The level is raised by 1e-6 of
   /// itself and by 1e-12·tr, beyond the ~100 ε·tr rounding of the test.
-  static bool rules_out(const Matrix& A, const SmallCholesky<M>& chol, double level) {
+  // Always inlined: it runs every step, and out of line its call cost a tenth of it.
+  TAYLORIK_INLINE static bool rules_out(const Matrix& A, const SmallCholesky<M>& chol, double level) {
     if (!chol.ok()) return false;
     const double tr = A.trace(), x = level * (1 + 1e-6) + 1e-12 * tr;
     if constexpr (M == 1) {

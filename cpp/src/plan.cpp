@@ -145,7 +145,8 @@ PlanWatch run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P, const Ei
   PlanRows r = allocate(N + 1, robot.dof(), p, m);
   r.q.row(0) = q0.transpose();
 
-  auto load = [&](Eigen::Index k, Reference& ref) {
+  // Always inlined: GCC kept this out of the loop, a call a step.
+  auto load = [&](Eigen::Index k, Reference & ref) __attribute__((always_inline)) {
     if (p == 3) {
       ref.p = Eigen::Map<const Eigen::Vector3d>(P.row(k).data());
       ref.pdot = Eigen::Map<const Eigen::Vector3d>(V.row(k).data());

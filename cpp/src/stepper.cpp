@@ -129,7 +129,10 @@ class Core final : public StepCore {
     } else if (!has_u_ && !limits_) {
       // Eq. 8 as it reads (Eq. 9 in the start-up), with nothing else to add
       qnext_.noalias() = J_.transpose() * chol_.solve(r);
-      if (qdot) Eigen::Map<JointVector>(qdot, n_) = qnext_ * per_bsigma;
+      if (qdot) {  // a loop: Eigen's assignment ran out of line, a call a step
+        const int n = N == Eigen::Dynamic ? n_ : N;
+        for (int i = 0; i < n; ++i) qdot[i] = qnext_[i] * per_bsigma;
+      }
       if (startup) {
         qnext_ += qk;
       } else {
