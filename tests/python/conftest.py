@@ -36,11 +36,16 @@ def rng():
 #: page and a failed run's, measured with psutil on a 2-core machine). One renderer for every
 #: file:// tab (--process-per-site): a page whose plotly.min.js an open tab has loaded from the
 #: same file does not compile it again, most of a page's load otherwise (benchmarks/README.md).
+#: Source positions with the bytecode: Playwright's inspector session makes V8 record a detailed
+#: stack trace for every Error created, and Plotly creates dozens while its script runs; with lazy
+#: source positions each one re-parsed the bundle's huge top-level function (58 re-parses, 0.6 s
+#: of a cold plotly.min.js's 1.2 s in a trace).
 CHROMIUM_ARGS = [
     "--use-angle=swiftshader",
     "--enable-unsafe-swiftshader",
     "--disable-gpu-compositing",
     "--process-per-site",
+    "--js-flags=--no-enable-lazy-source-positions",
 ]
 
 
