@@ -46,6 +46,11 @@ DESIRED = dict(color="#d62728", width=3, dash="dash")
 ACTUAL = dict(color="#1f77b4", width=2)
 LIMIT = dict(color="#d62728", width=1, dash="dash")
 CONFIG = {"displaylogo": False, "responsive": True}
+#: The time plots' margins (px): wide enough for their tick labels and axis titles, so that
+#: Plotly's automargin does not widen them after the first draw and draw the plot a second
+#: time (needed at most 72 px left and 53 px below on the reproduction's pages; the second
+#: draw cost 0.1-0.2 s of a run page's load in the tests' headless Chromium).
+TIME_MARGIN = dict(l=80, r=20, t=50, b=60)
 FAILED = ' class="failure"'
 
 
@@ -420,7 +425,7 @@ def _error(result, curve, stop):
         title=dict(text="Tip error ‖e‖ = ‖f(q) − p‖ (log scale; a zero error is not drawn)", x=0.02),
         template="plotly_white",
         height=330,
-        margin=dict(l=70, r=20, t=50, b=50),
+        margin=TIME_MARGIN,
         xaxis=dict(
             title="t (s)", range=[float(result.t[0]), float(result.t[-1])] if len(result.t) > 1 else None
         ),
@@ -507,7 +512,7 @@ def _joints(result, curve, stop):
         title=dict(text="Joints against time, URDF limits dashed red", x=0.02),
         template="plotly_white",
         height=140 * dof + 120,
-        margin=dict(l=90, r=20, t=70, b=50),
+        margin=dict(TIME_MARGIN, l=90, t=70),
     )
     return fig
 
@@ -764,7 +769,7 @@ def write_index(path, figures, table, paper_table, convergence, *, pages=(), not
                 template="plotly_white",
                 height=380,
                 width=560,
-                margin=dict(l=70, r=20, t=50, b=50),
+                margin=dict(TIME_MARGIN, b=70),  # log σ's labels are taller
                 xaxis=dict(title="σ (s)", type="log", exponentformat="power"),
                 yaxis=dict(title="maximum error (m)", type="log", exponentformat="power"),
                 legend=dict(x=0.02, y=0.98),

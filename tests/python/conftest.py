@@ -87,6 +87,14 @@ class OpenedPage:
             f"(() => {{ const gd = document.getElementById({div_id!r}); return {expression}; }})()"
         )
 
+    def drawn_again(self) -> list:
+        """The plots Plotly drew a second time at load, to widen margins too narrow for their
+        labels (its automargin): the ids of their divs. A page draws each plot once."""
+        return self.page.evaluate(
+            "Array.from(document.querySelectorAll('.js-plotly-plot'))"
+            ".filter((gd) => '_redrawFromAutoMarginCount' in gd._fullLayout).map((gd) => gd.id)"
+        )
+
     def close(self):
         self.page.close()
 

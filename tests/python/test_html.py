@@ -76,6 +76,7 @@ def cursors_at(page, dof: int) -> float:
 def test_page_loads_from_disk_with_the_network_blocked_and_no_console_errors(page):
     assert page.problems == []
     assert page.page.evaluate("typeof Plotly") == "object"  # plotly.min.js beside it, not a CDN's
+    assert page.drawn_again() == []
 
 
 def test_header_names_robot_task_formula_sigma_h_and_the_maximum_error(page, run):

@@ -168,6 +168,7 @@ def index(quick_run, open_page):
 
 def test_index_loads_from_disk_with_the_network_blocked_and_no_console_errors(index):
     assert index.problems == []
+    assert index.drawn_again() == []
 
 
 def test_index_links_a_page_per_run_and_every_link_resolves(index):
