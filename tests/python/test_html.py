@@ -57,6 +57,21 @@ def arm_drawn(page) -> np.ndarray:
     return np.array(xyz, dtype=float).T
 
 
+def on_screen(page, css: str, text: str = "") -> dict:
+    """The box (px) of the first element matching ``css`` that holds ``text``, scrolled into the
+    viewport first: a mouse click outside it reaches nothing. One round trip to the page, where
+    a locator's scroll and box took two and waited for the page to be still."""
+    return page.page.evaluate(
+        """([css, text]) => {
+          const el = Array.from(document.querySelectorAll(css)).find((e) => e.textContent.includes(text));
+          el.scrollIntoView({block: "center"});
+          const r = el.getBoundingClientRect();
+          return {x: r.x, y: r.y, width: r.width, height: r.height};
+        }""",
+        [css, text],
+    )
+
+
 def cursors_at(page, dof: int) -> float:
     """The time (s) of every cursor in the time plots, once they have caught up with the frame
     drawn (the page moves them to the latest frame only, after the previous move)."""
@@ -121,9 +136,7 @@ def test_motion_has_as_many_frames_as_the_decimation_rule_says(page, run):
 
 def test_moving_the_slider_draws_the_arm_at_the_matching_sample(page, run, planar5):
     frames = rule(len(run.t), tk.html.FRAMES)
-    rail = page.page.locator("#motion .slider-rail-rect")
-    rail.scroll_into_view_if_needed()  # a click outside the viewport reaches nothing
-    rail = rail.bounding_box()
+    rail = on_screen(page, "#motion .slider-rail-rect")
     page.page.mouse.click(rail["x"] + 0.6 * rail["width"], rail["y"] + rail["height"] / 2)
     page.page.wait_for_function("document.body.dataset.frame !== '0'")
     i = int(page.page.evaluate("document.body.dataset.frame"))
@@ -137,9 +150,7 @@ def test_moving_the_slider_draws_the_arm_at_the_matching_sample(page, run, plana
 def test_play_runs_the_arm_through_the_samples_and_pause_stops_it(page, run, planar5):
     frames = rule(len(run.t), tk.html.FRAMES)
     start = int(page.page.evaluate("document.body.dataset.frame"))
-    # in the viewport first: a mouse click outside it reaches nothing
-    page.page.get_by_text("Play").scroll_into_view_if_needed()
-    play, pause = (page.page.get_by_text(label).bounding_box() for label in ("Play", "Pause"))
+    play, pause = (on_screen(page, "#motion .updatemenu-button", label) for label in ("Play", "Pause"))
     # the mouse at the buttons: a locator's click would wait for the playing page to be still
     page.page.mouse.click(play["x"] + play["width"] / 2, play["y"] + play["height"] / 2)
     page.page.wait_for_function(f"Number(document.body.dataset.frame) > {start}")
