@@ -672,7 +672,8 @@ PYBIND11_MODULE(_core, m) {
       "    Jacobian met and its step.\n\n"
       "Raises\n------\nInvalidInputError, SingularityError, DivergenceError, JointLimitError");
   m.def("plan_result_bytes", &plan_result_bytes, py::arg("rows"), py::arg("dof"), py::arg("p"), py::arg("m"),
-        "Bytes plan() allocates for its result: rows · (2 dof + p + m) doubles.\n\n"
+        "Bytes of a run's result with its tip: rows · (2 dof + p + m) doubles (the core writes\n"
+        "the 2 dof + m of q, q̇ and the error; the tip is desired + error).\n\n"
         "Parameters\n----------\nrows : int\n    N + 1 samples.\ndof : int\n    Joints.\n"
         "p : int\n    Position rows of the task.\nm : int\n    Rows of the task.\n\n"
         "Returns\n-------\nfloat\n    The size (bytes).");

@@ -30,9 +30,10 @@ bool all_finite(const double* x, Eigen::Index n) {
 }
 
 // The tip f(q_k) on the position rows, as desired + error: e_k's position rows
-// are f(q_k) − p_k, so this is f(q_k) to within one rounding. A run stores
-// only e_k (a smaller result: 24 bytes a step less for x, y, z); rows from k on
-// where the error is not finite get a non-finite tip too.
+// are f(q_k) − p_k, so this is f(q_k) exactly where f and p are within a factor
+// 2 (f − p is then exact), else within half an ulp of e_k plus half an ulp of f.
+// A run stores only e_k (a smaller result: 24 bytes a step less for x, y, z); a
+// row whose error is not finite gets a non-finite tip too.
 RowMatrix tip_rows(const Eigen::Ref<const RowMatrix>& P, const Eigen::Ref<const RowMatrix>& error) {
   return P.topRows(error.rows()) + error.leftCols(P.cols());
 }

@@ -465,7 +465,8 @@ def plan_samples(
             q=arrays["q"],
             desired=desired[:n],
             velocity=velocity[:n],
-            actual=None,  # desired + error's position rows, on first use (Result)
+            # the tip from desired + e_k's position rows: the core does not store it
+            actual=desired[:n] + arrays["error"][:, :p],
             error=arrays["error"],
             axes=axes_used,
             scheme=f.name,

@@ -178,9 +178,10 @@ class Result:
         Joints q_k (rad or m).
     desired, velocity, actual : numpy.ndarray, shape (N+1, m)
         Desired path p_k (m), its velocity ṗ_k (m/s) and the tip's position (m), on
-        the task ``axes``. Given None (as plan() does), ``actual`` is computed on first
-        use as desired + the error's position rows: f(q_k) to within one rounding (the
-        run stores only e_k, a smaller result).
+        the task ``axes``. plan() makes ``actual`` as desired + the error's position
+        rows (the core stores only e_k, a smaller result): f(q_k) exactly where f and p
+        are within a factor 2 of each other (f − p is then exact), else within half an
+        ulp of e_k plus half an ulp of f(q_k).
     error : numpy.ndarray, shape (N+1, m + orientation_rows)
         e_k = actual − desired (m), then the orientation rows (rad: a PoseTask's
         rotation vector, or for a free-axis task the sines of the tool axis's tilt).
@@ -236,7 +237,7 @@ class Result:
     q: np.ndarray
     desired: np.ndarray
     velocity: np.ndarray
-    actual: np.ndarray | None
+    actual: np.ndarray
     error: np.ndarray
     axes: tuple[int, ...]
     scheme: str
@@ -261,8 +262,6 @@ class Result:
     max_orientation_error: float | None = field(init=False)
 
     def __post_init__(self):
-        if self.actual is None:  # leave it to _Tip, on first use
-            del self.__dict__["actual"]
         p = self.error.shape[1] - self.orientation_rows
         with np.errstate(over="ignore"):  # a diverged partial result may hold huge values
             # np.linalg.norm(e, axis=1) term by term, in its order (the same bits) but with no
@@ -548,24 +547,3 @@ class Result:
             f"Result(scheme={self.scheme!r}, sigma={self.sigma:g}, h={self.h:g}, "
             f"steps={len(self.t) - 1}, {what}, max_error={self.max_error:.4e} m{turn})"
         )
-
-
-class _Tip:
-    """Result.actual when not given: desired + the error's position rows, made on first use.
-
-    e_k's position rows are f(q_k) − p_k, so the sum is the tip f(q_k) to within one
-    rounding. plan() leaves it to this, which keeps the core's result to q, q̇ and e_k
-    (24 bytes a step less for an x, y, z task) and costs a run nothing until asked.
-    A non-data descriptor: a given or computed array in the instance's __dict__ wins.
-    """
-
-    def __get__(self, result, owner=None):
-        if result is None:
-            return self
-        p = result.error.shape[1] - result.orientation_rows
-        value = result.desired + result.error[:, :p]
-        result.__dict__["actual"] = value
-        return value
-
-
-Result.actual = _Tip()  # after @dataclass: the field stays a required __init__ argument

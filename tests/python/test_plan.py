@@ -29,24 +29,18 @@ def test_result_shapes_and_dtypes(planar5):
 
 
 def test_actual_is_the_tip_made_from_desired_and_error(puma560):
-    """plan() stores e_k only; res.actual is desired + e_k's position rows, made on first use."""
-    import dataclasses
-    import pickle
-
+    """The core stores e_k only; plan() gives res.actual as desired + e_k's position rows."""
     res = tk.plan(puma560, tk.paths.astroid(0.15), np.zeros(6), sigma=0.01, h=0.2)
-    assert "actual" not in vars(res)  # not made by plan()
     tips = np.array([puma560.position(q) for q in res.q])
     # e_k = f(q_k) − p_k in the core; p_k + e_k is f(q_k) exactly where f − p is exact (f and p
-    # within a factor 2, Sterbenz's lemma), else within one rounding of |f(q_k)|
+    # within a factor 2, Sterbenz's lemma), else within half an ulp of e_k plus half an ulp
+    # of f: below eps·max|f| over the run
     assert np.abs(res.actual - tips).max() <= np.finfo(float).eps * np.abs(tips).max()
-    assert res.actual is res.actual  # made once
     np.testing.assert_array_equal(res.error, res.actual - res.desired)
-    # given arrays win; copies and pickles keep the values
-    given = dataclasses.replace(res, actual=np.zeros_like(res.desired))
-    assert not given.actual.any()
-    np.testing.assert_array_equal(pickle.loads(pickle.dumps(res)).actual, res.actual)
-    fresh = tk.plan(puma560, tk.paths.astroid(0.15), np.zeros(6), sigma=0.01, h=0.2)
-    np.testing.assert_array_equal(pickle.loads(pickle.dumps(fresh)).actual, res.actual)
+    # its own array: moving the desired path in place leaves it alone (a review's case)
+    before = res.actual.copy()
+    res.desired[:] += [1.0, 2.0, 0.5]
+    np.testing.assert_array_equal(res.actual, before)
 
 
 def test_planar_magnitudes_of_the_paper(planar5):

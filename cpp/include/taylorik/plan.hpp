@@ -21,7 +21,8 @@ using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::R
 struct PlanResult {
   RowMatrix q;  ///< (N+1)×dof joint trajectory, row k at time kσ (rad or m)
   /// (N+1)×p tip position on the task's position rows (m): desired + e_k's position
-  /// rows, which is f(q_k) to within one rounding (the run itself stores only e_k)
+  /// rows (the run itself stores only e_k), f(q_k) exactly where f and p are within a
+  /// factor 2, else within half an ulp of e_k plus half an ulp of f(q_k)
   RowMatrix actual;
   RowMatrix error;  ///< (N+1)×m task error e_k (position rows m, orientation rows rad)
   /// (N+1)×dof the scheme's joint velocity q̇_k = J⁺(v_k − μ e_k) + (I − J⁺J) u_k at q_k,
