@@ -4,9 +4,11 @@
 #include <cmath>
 #include <random>
 
+#include "finite_difference.hpp"
 #include "taylorik/robot.hpp"
 
 using taylorik::Robot;
+using taylorik::testing::finite_difference_jacobian;
 
 namespace {
 
@@ -19,24 +21,6 @@ Eigen::VectorXd random_q(const Robot& r, std::mt19937& gen) {
   Eigen::VectorXd q(r.dof());
   for (int i = 0; i < r.dof(); ++i) q(i) = u(gen);
   return q;
-}
-
-// Central differences of pose(q): position rows from dp/dq_i, angular rows
-// from the skew matrix dR/dq_i Rᵀ = [ω_i]×.
-taylorik::Jacobian finite_difference_jacobian(const Robot& r, const Eigen::VectorXd& q, double eps) {
-  taylorik::Jacobian J(6, r.dof());
-  const Eigen::Matrix3d R = r.pose(q).topLeftCorner<3, 3>();
-  for (int i = 0; i < r.dof(); ++i) {
-    Eigen::VectorXd qp = q, qm = q;
-    qp(i) += eps;
-    qm(i) -= eps;
-    const Eigen::Matrix4d Tp = r.pose(qp), Tm = r.pose(qm);
-    J.block<3, 1>(0, i) = (Tp.topRightCorner<3, 1>() - Tm.topRightCorner<3, 1>()) / (2 * eps);
-    const Eigen::Matrix3d W =
-        (Tp.topLeftCorner<3, 3>() - Tm.topLeftCorner<3, 3>()) / (2 * eps) * R.transpose();
-    J.block<3, 1>(3, i) << W(2, 1), W(0, 2), W(1, 0);
-  }
-  return J;
 }
 
 Eigen::Matrix4d dh(double a, double d, double alpha, double theta) {

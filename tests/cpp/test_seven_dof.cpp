@@ -10,9 +10,11 @@
 #include <string>
 #include <vector>
 
+#include "finite_difference.hpp"
 #include "taylorik/robot.hpp"
 
 using taylorik::Robot;
+using taylorik::testing::finite_difference_jacobian;
 
 namespace {
 
@@ -30,24 +32,6 @@ Eigen::Matrix4d mdh(double a, double d, double alpha, double theta) {
   const double ct = std::cos(theta), st = std::sin(theta), ca = std::cos(alpha), sa = std::sin(alpha);
   T << ct, -st, 0, a, st * ca, ct * ca, -sa, -d * sa, st * sa, ct * sa, ca, d * ca, 0, 0, 0, 1;
   return T;
-}
-
-// Central differences of pose(q), as in test_kinematics.cpp: position rows from
-// dp/dq_i, angular rows from the skew matrix dR/dq_i Rᵀ = [ω_i]×.
-taylorik::Jacobian finite_difference_jacobian(const Robot& r, const Eigen::VectorXd& q, double eps) {
-  taylorik::Jacobian J(6, r.dof());
-  const Eigen::Matrix3d R = r.pose(q).topLeftCorner<3, 3>();
-  for (int i = 0; i < r.dof(); ++i) {
-    Eigen::VectorXd qp = q, qm = q;
-    qp(i) += eps;
-    qm(i) -= eps;
-    const Eigen::Matrix4d Tp = r.pose(qp), Tm = r.pose(qm);
-    J.block<3, 1>(0, i) = (Tp.topRightCorner<3, 1>() - Tm.topRightCorner<3, 1>()) / (2 * eps);
-    const Eigen::Matrix3d W =
-        (Tp.topLeftCorner<3, 3>() - Tm.topLeftCorner<3, 3>()) / (2 * eps) * R.transpose();
-    J.block<3, 1>(3, i) << W(2, 1), W(0, 2), W(1, 0);
-  }
-  return J;
 }
 
 constexpr double kDeg = M_PI / 180;
