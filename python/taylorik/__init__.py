@@ -11,6 +11,7 @@ from .errors import (
     JointLimitError,
     SingularityError,
     TaylorIKError,
+    TrackingWarning,
     URDFError,
     URDFNotFoundError,
 )
@@ -41,6 +42,7 @@ __all__ = [
     "Stepper",
     "Summary",
     "TaylorIKError",
+    "TrackingWarning",
     "URDFError",
     "URDFNotFoundError",
     "formula",

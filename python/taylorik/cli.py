@@ -7,12 +7,13 @@ import contextlib
 import re
 import sys
 import tempfile
+import warnings
 from pathlib import Path
 
 import numpy as np
 
 from . import _core, paths, plots
-from .errors import InvalidInputError, TaylorIKError
+from .errors import InvalidInputError, TaylorIKError, TrackingWarning
 from .paper import experiments
 from .planner import PoseTask, _reach, plan
 from .result import atomic_write
@@ -406,7 +407,8 @@ def cmd_plan(args) -> int:
     Returns
     -------
     int
-        The exit status, 0.
+        The exit status: 0, or 2 when the run lost its path (TrackingWarning; the files
+        are written).
     """
     if args.animate:
         try:
@@ -422,21 +424,23 @@ def cmd_plan(args) -> int:
     out = Path(args.out)
     made = _prepare_out(out)
     try:
-        res = plan(
-            robot,
-            path,
-            q0,
-            sigma=args.sigma,
-            h=args.h,
-            scheme=args.scheme,
-            task=task,
-            axes=None if task is not None else args.axes,
-            duration=args.duration,
-            anchor=not args.no_anchor,
-            damping=args.damping,
-            startup=args.startup,
-            tol=args.tol,
-        )
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", TrackingWarning)
+            res = plan(
+                robot,
+                path,
+                q0,
+                sigma=args.sigma,
+                h=args.h,
+                scheme=args.scheme,
+                task=task,
+                axes=None if task is not None else args.axes,
+                duration=args.duration,
+                anchor=not args.no_anchor,
+                damping=args.damping,
+                startup=args.startup,
+                tol=args.tol,
+            )
     except BaseException as exc:
         if args.html and getattr(exc, "partial", None) is not None:  # show where it failed
             exc.partial.to_html(out / "motion.html", robot, failure=exc)
@@ -485,6 +489,13 @@ def cmd_plan(args) -> int:
         )
     print(f"{res!r}")
     print(f"max error {res.max_error:.4e} m over {len(res.t) - 1} steps; wrote {out}/" + ", ".join(written))
+    lost = [w.message for w in caught if issubclass(w.category, TrackingWarning)]
+    for w in caught:
+        if not issubclass(w.category, TrackingWarning):  # the others, as they would have shown
+            warnings.showwarning(w.message, w.category, w.filename, w.lineno)
+    if lost:  # the files are written, but the run is not a plan to use: say so in the status
+        print(f"taylorik plan: error: {lost[0]}\n(the files in {out} hold the run as it is)", file=sys.stderr)
+        return 2
     return 0
 
 

@@ -12,6 +12,7 @@ __all__ = [
     "SingularityError",
     "DivergenceError",
     "JointLimitError",
+    "TrackingWarning",
 ]
 
 
@@ -74,4 +75,17 @@ class JointLimitError(TaylorIKError):
         The step at which it happened.
     partial : taylorik.Result
         From plan(): the run's rows 0 … step.
+    """
+
+
+class TrackingWarning(UserWarning):
+    """A run that finished but lost its path: its tip error grew to a tenth of the path's size.
+
+    plan() warns (the result is returned as it is) when the largest position error
+    exceeds both TRACKING_LOST_FRACTION (0.1) of the path's extent on the task axes and
+    1 mm: the scheme's own error is orders of magnitude below that, so the path most
+    likely leaves the arm's real workspace (the reach check's bound is the sum of the
+    link lengths, looser than the real reach) or a joint limit or singularity holds the
+    arm back. The message says when and names the likely causes. ``taylorik plan``
+    writes its files and exits with status 2.
     """

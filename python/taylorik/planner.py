@@ -2,15 +2,18 @@
 
 from __future__ import annotations
 
+import contextlib
+import contextvars
 import math
 import os
 import threading
+import warnings
 from fractions import Fraction
 
 import numpy as np
 
 from . import _core
-from .errors import DivergenceError, InvalidInputError, JointLimitError, SingularityError
+from .errors import DivergenceError, InvalidInputError, JointLimitError, SingularityError, TrackingWarning
 from .paths import Path
 from .result import Result
 from .robot import Robot, as_vector, check_backend
@@ -535,16 +538,17 @@ def _refined_start_up(robot, path, q0, sigma, h, f, kwargs) -> np.ndarray | None
     """q_1 … q_{s−1} for a formula of s > 1 past values, from a run REFINE times finer."""
     if f.steps == 1:
         return None
-    fine = plan(
-        robot,
-        path,
-        q0,
-        sigma / REFINE,
-        h,
-        f,
-        duration=(f.steps - 1) * sigma + 0.5 * sigma / REFINE,
-        **{**kwargs, "startup": "rk4"},
-    )
+    with _no_tracking_warning():  # the run it starts says so, if it comes to that
+        fine = plan(
+            robot,
+            path,
+            q0,
+            sigma / REFINE,
+            h,
+            f,
+            duration=(f.steps - 1) * sigma + 0.5 * sigma / REFINE,
+            **{**kwargs, "startup": "rk4"},
+        )
     return fine.q[REFINE : REFINE * f.steps : REFINE]
 
 
@@ -670,21 +674,23 @@ def plan(
     if tol is not None:
         from .tolerance import plan_to_tolerance
 
-        return plan_to_tolerance(
-            plan,
-            robot,
-            path,
-            q0,
-            tol,
-            sigma=sigma,
-            scheme=scheme,
-            h=h,
-            duration=duration,
-            axes=axes,
-            task=task,
-            anchor=anchor,
-            **options,
-        )
+        with _no_tracking_warning():  # its trial runs: ToleranceError reports on them
+            res = plan_to_tolerance(
+                plan,
+                robot,
+                path,
+                q0,
+                tol,
+                sigma=sigma,
+                scheme=scheme,
+                h=h,
+                duration=duration,
+                axes=axes,
+                task=task,
+                anchor=anchor,
+                **options,
+            )
+        return res
     sigma = 0.01 if sigma is None else sigma
     h = 0.2 if h is None else h
     scheme = "taylor" if scheme is None else scheme
@@ -755,7 +761,7 @@ def plan(
             f"rk4 for formulas of order up to 4, refined above)"
         )
     try:
-        return plan_samples(
+        res = plan_samples(
             robot,
             position.view(_Sampled),
             velocity.view(_Sampled),
@@ -774,6 +780,55 @@ def plan(
             f"{exc.args[0] if exc.args else exc}{_divergence_hint(robot, q0, task, far, reach, sigma, h)}",
         ) + exc.args[1:]
         raise
+    _warn_if_lost(res, everything, cols, robot, q0, task, reach, sigma, h)
+    return res
+
+
+#: plan() warns (TrackingWarning) when the tip error exceeds this fraction of the path's
+#: extent on the task axes, and 1 mm: a run that has lost its path, not the scheme's error.
+TRACKING_LOST_FRACTION = 0.1
+
+
+_QUIET: contextvars.ContextVar[bool] = contextvars.ContextVar("taylorik_no_tracking_warning", default=False)
+
+
+@contextlib.contextmanager
+def _no_tracking_warning():
+    """No TrackingWarning from the runs inside.
+
+    Per thread and task (a ContextVar), not through the process-wide warning filters.
+    """
+    token = _QUIET.set(True)
+    try:
+        yield
+    finally:
+        _QUIET.reset(token)
+
+
+def _warn_if_lost(
+    res: Result, position: np.ndarray, cols: list[int], robot, q0, task, reach, sigma, h
+) -> None:
+    """TrackingWarning when ``res`` finished with a tip error a tenth of the path's size."""
+    extent = float(np.ptp(position[:, cols], axis=0).max()) if len(position) else 0.0
+    limit = max(TRACKING_LOST_FRACTION * extent, 1e-3)
+    # growth beyond the start's error, as the divergence guard counts it: a run that starts
+    # off its path (anchor=False) and is pulled onto it has not lost it
+    start = float(res.error_norm[0]) if len(res.error_norm) else 0.0
+    if _QUIET.get() or not res.max_error > start + limit:
+        return
+    first = int(np.argmax(res.error_norm > start + limit))
+    worst = int(np.argmax(res.error_norm))
+    far = _farthest(position, cols)[1]
+    warnings.warn(
+        TrackingWarning(
+            f"the run lost its path: the tip error grew past its start's by {limit:.3g} m (a "
+            f"tenth of the path's {extent:.3g} m extent, at least 1 mm) at t = {res.t[first]:.4g} s "
+            f"and reached "
+            f"{res.max_error:.4g} m at t = {res.t[worst]:.4g} s. The result is returned as it is"
+            f"{_divergence_hint(robot, q0, task, far, reach, sigma, h)}"
+        ),
+        stacklevel=3,
+    )
 
 
 #: A coordinate the task leaves out may vary by this much (m): rounding in placed paths.

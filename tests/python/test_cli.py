@@ -198,3 +198,15 @@ def test_animate_without_pillow_says_so_before_planning(capsys, tmp_path, monkey
     monkeypatch.setitem(sys.modules, "PIL", None)  # import PIL raises ImportError
     code, out, err = run(capsys, "--robot", "planar5", "--animate", "--out", tmp_path / "o")
     assert code == 2 and "--animate needs Pillow" in err
+
+
+def test_a_run_that_loses_its_path_writes_its_files_and_exits_2(capsys, tmp_path):
+    # A line to (0.9, 0, 0.3) m leaves the Panda's workspace (its tip reaches about 0.86 m
+    # from the base there), though within the reach check's bound (the sum of the link
+    # lengths, 1.32 m): the arm stretches and the error grows to 0.86 m (measured 0.8552 m)
+    args = ("--robot", "panda", "--path", "line", "--end", "0.9,0,0.3", "--out", tmp_path)
+    code, out, err = run(capsys, *args)
+    assert code == 2
+    assert "lost its path" in err and "Likely causes" in err and "hold the run as it is" in err
+    assert sorted(os.listdir(tmp_path)) == OUTPUTS  # the run is kept, for a look at what went wrong
+    assert tk.Result.load(tmp_path / "result.npz").max_error > 0.5

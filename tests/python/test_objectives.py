@@ -313,7 +313,9 @@ def test_infeasible_limits_stop_naming_joint_and_time(caged_planar5):
 def test_infeasible_limits_relaxed_complete_inside(caged_planar5):
     # "relax" gives up the task, so the error grows far past the default divergence guard
     # (measured 1.004 m at 2.39 s with max_error_growth = 1): raise it to let the run finish.
-    res = caged_planar5.run(objectives=[JointLimits(infeasible="relax")], max_error_growth=10.0)
+    # The run completes, and plan() says the path was lost (TrackingWarning).
+    with pytest.warns(tk.TrackingWarning, match="lost its path"):
+        res = caged_planar5.run(objectives=[JointLimits(infeasible="relax")], max_error_growth=10.0)
     assert res.q.shape[0] == 1001
     assert res.limit_violations == {}
     assert res.max_error > 0.1  # measured 2.51 m: the task was indeed given up

@@ -43,6 +43,25 @@ def test_actual_is_the_tip_made_from_desired_and_error(puma560):
     np.testing.assert_array_equal(res.actual, before)
 
 
+def test_a_run_that_loses_its_path_warns_and_returns_it():
+    from taylorik.paper.experiments import PANDA_Q0
+
+    panda = tk.load_robot("panda")
+    # out of the Panda's workspace, inside the reach bound: the error grows to 0.86 m, far
+    # past a tenth of the line's 0.59 m extent (the warning's threshold); the scheme's own
+    # error on a reachable line is below 1e-8 m
+    line = tk.paths.line(panda.position(PANDA_Q0), (0.9, 0.0, 0.3))
+    with pytest.warns(tk.TrackingWarning, match=r"lost its path(.|\n)*Likely causes") as info:
+        res = tk.plan(panda, line, PANDA_Q0, sigma=0.01, h=0.2)
+    assert len(info) == 1 and res.max_error > 0.5
+    assert "at t = 9.16 s" in str(info[0].message)  # where it is largest, measured 0.8552 m
+    # tolerance mode's trial runs do not warn (ToleranceError reports on them)
+    from taylorik.tolerance import ToleranceError
+
+    with pytest.raises(ToleranceError):
+        tk.plan(panda, line, PANDA_Q0, tol=1e-9, sigma=0.01)
+
+
 def test_planar_magnitudes_of_the_paper(planar5):
     assert run_planar(planar5, 0.01, "taylor").max_error < 1e-6  # paper Fig. 2: 4.85e-7 m
     assert run_planar(planar5, 0.001, "taylor").max_error < 1e-9  # paper Fig. 3: order 1e-11
