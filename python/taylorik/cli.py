@@ -17,7 +17,7 @@ from .errors import InvalidInputError, TaylorIKError, TrackingWarning
 from .paper import experiments
 from .planner import PoseTask, _reach, plan
 from .result import atomic_write
-from .robot import BUNDLED_ROBOTS, Robot, load_robot
+from .robot import BUNDLED_ROBOTS, Robot, check_radians, load_robot
 
 PATHS = {"tricuspid": paths.tricuspid, "astroid": paths.astroid, "circle": paths.circle}
 #: Default path size as a fraction of the arm's reach bound (the sum of its link lengths):
@@ -336,15 +336,10 @@ def _check_q0(robot: Robot, q0: np.ndarray) -> None:
     """Refuse a q0 more than 2π outside the joint limits (degrees, most likely); warn when outside."""
     if q0.shape != (robot.dof,):
         return  # plan() names the shape
+    check_radians(robot, q0, "q0")
     with np.errstate(invalid="ignore"):
         excess = np.maximum(robot.lower - q0, q0 - robot.upper)
     names = robot.joint_names
-    for j in np.flatnonzero(excess > 2 * np.pi):
-        raise InvalidInputError(
-            f"q0[{j}] = {q0[j]:g} is outside joint {names[j]}'s limits [{robot.lower[j]:g}, "
-            f"{robot.upper[j]:g}] by {excess[j]:.4g}, more than 2π: given in degrees? --q0 is in "
-            f"radians (metres for prismatic joints)"
-        )
     for j in np.flatnonzero(excess > 0):
         print(
             f"warning: q0[{j}] = {q0[j]:g} is outside joint {names[j]}'s limits "

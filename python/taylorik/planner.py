@@ -16,7 +16,7 @@ from . import _core
 from .errors import DivergenceError, InvalidInputError, JointLimitError, SingularityError, TrackingWarning
 from .paths import Path
 from .result import Result
-from .robot import Robot, as_vector, check_backend
+from .robot import Robot, as_vector, check_backend, check_radians
 
 __all__ = [
     "plan",
@@ -406,6 +406,7 @@ def plan_samples(
         raise InvalidInputError("give task or axes, not both (axes is shorthand for PositionTask(axes))")
     task = PositionTask(_letters(("x", "y", "z") if axes is None else axes)) if task is None else _task(task)
     q0 = as_vector(q0, robot.dof, "q0")
+    check_radians(robot, q0, "q0")
     o = make_options(
         robot,
         sigma,
@@ -670,6 +671,7 @@ def plan(
     if task is not None and axes is not None:
         raise InvalidInputError("give task or axes, not both (axes is shorthand for PositionTask(axes))")
     q0 = as_vector(q0, robot.dof, "q0")
+    check_radians(robot, q0, "q0")
     duration = path.duration if duration is None else _number(duration, "duration", "s", positive=True)
     if tol is not None:
         from .tolerance import plan_to_tolerance
@@ -982,5 +984,18 @@ class Stepper(_core.Stepper):
         if not isinstance(robot, Robot):
             raise InvalidInputError(f"robot must be a taylorik.Robot, not {type(robot).__name__}")
         q0 = as_vector(q0, robot.dof, "q0")
+        check_radians(robot, q0, "q0")
         super().__init__(robot._core, q0, make_options(robot, sigma, h, scheme, task, **options))
         self.robot = robot
+
+    def reset(self, q0) -> None:
+        """Start again from q0: step count, history, singularity watch and status cleared.
+
+        Parameters
+        ----------
+        q0 : array_like, shape (dof,)
+            Initial joints (rad or m; more than 2π outside a joint's limits is refused).
+        """
+        q0 = as_vector(q0, self.robot.dof, "q0")
+        check_radians(self.robot, q0, "q0")
+        super().reset(q0)

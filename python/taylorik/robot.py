@@ -25,6 +25,36 @@ BUNDLED_ROBOTS = {
 }
 
 
+def check_radians(robot: "Robot", q: np.ndarray, name: str) -> None:
+    """Refuse joint values more than 2π outside a joint's limits: given in degrees, most likely.
+
+    A revolute joint's values are radians; 45 for 45° lies far outside any real arm's
+    limits, and planning from it gives a run that looks fine but is not the arm's.
+
+    Parameters
+    ----------
+    robot : Robot
+        The arm (its URDF limits; a joint without limits is not checked).
+    q : numpy.ndarray, shape (dof,)
+        Joint values (rad or m).
+    name : str
+        The argument's name, for the error message.
+
+    Raises
+    ------
+    InvalidInputError
+        Naming the first such joint, its limits and the excess.
+    """
+    with np.errstate(invalid="ignore"):
+        excess = np.maximum(robot.lower - q, q - robot.upper)
+    for j in np.flatnonzero(excess > 2 * np.pi):
+        raise InvalidInputError(
+            f"{name}[{j}] = {q[j]:g} is outside joint {robot.joint_names[j]}'s limits "
+            f"[{robot.lower[j]:g}, {robot.upper[j]:g}] by {excess[j]:.4g}, more than 2π: given in "
+            f"degrees? {name} is in radians (metres for prismatic joints; np.radians converts)"
+        )
+
+
 def as_vector(value, size: int, name: str) -> np.ndarray:
     """``value`` as a finite float64 vector of length ``size``.
 

@@ -133,9 +133,10 @@ def test_divergence_says_what_may_have_caused_it(puma560):
     assert isinstance(info.value.partial, tk.Result)
 
 
-def test_divergence_with_q0_in_degrees_says_so(planar5):
-    # 10° for every joint, given as 10 rad; made to diverge at once by a tiny max_joint_step
-    with pytest.raises(tk.DivergenceError, match=r"q0 has values up to 10 rad: given in degrees\?"):
+def test_q0_in_degrees_is_refused_before_it_can_diverge(planar5):
+    # 10° for every joint, given as 10 rad: 6.9 rad outside planar5's ±π, refused up front (the
+    # divergence hint "given in degrees?" stays for joints without limits, which are not checked)
+    with pytest.raises(tk.InvalidInputError, match=r"q0\[0\] = 10 is outside (.|\n)*given in degrees\?"):
         tk.plan(
             planar5,
             paths.tricuspid(0.5),

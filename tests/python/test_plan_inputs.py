@@ -295,3 +295,24 @@ def test_joint_limits_are_reported(planar5):
             assert excess == pytest.approx(np.max(np.abs(res.q[outside, j])) - np.pi)
     inside = tk.plan(planar5, tk.paths.tricuspid(0.5), Q0, sigma=0.01, h=0.15)
     assert inside.limit_violations == {}
+
+
+@pytest.mark.parametrize("entry", ["plan", "plan_samples", "Stepper", "Stepper.reset"])
+def test_q0_in_degrees_is_refused_by_every_entry(entry):
+    """45° given as 45 is 43 rad outside the Panda's joint 2 range: refused, never planned."""
+    from taylorik.paper.experiments import PANDA_Q0
+
+    panda = tk.load_robot("panda")
+    degrees = np.degrees(PANDA_Q0)
+    calls = {
+        "plan": lambda: tk.plan(panda, tk.paths.circle(0.05), degrees),
+        "plan_samples": lambda: tk.plan_samples(panda, np.zeros((5, 3)), np.zeros((5, 3)), degrees, 0.01),
+        "Stepper": lambda: tk.Stepper(panda, degrees),
+        "Stepper.reset": lambda: tk.Stepper(panda, PANDA_Q0).reset(degrees),
+    }
+    with pytest.raises(tk.InvalidInputError, match=r"q0\[1\] = -45 is outside joint panda_joint2's"):
+        calls[entry]()
+    # within 2π of the limits is a start a run may still have (JointLimits pushes it back in)
+    outside = PANDA_Q0.copy()
+    outside[1] = panda.lower[1] - 0.1
+    tk.Stepper(panda, outside)
