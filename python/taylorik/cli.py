@@ -127,14 +127,15 @@ def build_parser() -> argparse.ArgumentParser:
         "--path-file",
         metavar="CSV",
         help="waypoints t,x,y,z[,qx,qy,qz,qw] (s, m, unit quaternion) instead of a shape: "
-        "a quintic spline through them, at rest at both ends",
+        "a quintic spline through the points, at rest at both ends (the orientations: "
+        "scipy's RotationSpline, not at rest)",
     )
     q.add_argument(
         "--start",
         type=_floats,
         default=None,
         metavar="X,Y,Z",
-        help="line start in metres (default: the tip at q0)",
+        help="line start in metres (default: the tip at q0; elsewhere needs --no-anchor)",
     )
     q.add_argument("--end", type=_floats, default=None, metavar="X,Y,Z", help="line end in metres")
     q.add_argument(
@@ -360,7 +361,16 @@ def _path(args, robot: Robot, q0: np.ndarray) -> paths.Path:
             raise InvalidInputError(
                 "--path line needs --end X,Y,Z (and optionally --start X,Y,Z; default: the tip at q0)"
             )
-        start = robot.position(q0) if args.start is None else args.start
+        tip = robot.position(q0)
+        start = tip if args.start is None else np.asarray(args.start, dtype=float)
+        off = float(np.linalg.norm(start - tip)) if start.shape == (3,) else 0.0  # (paths names a bad shape)
+        if off > 1e-3 and not args.no_anchor:  # coordinates the user gave, not to be moved silently
+            raise InvalidInputError(
+                f"--start ({', '.join(f'{v:.4g}' for v in start)}) m is {off:.4g} m from the tip at q0 "
+                f"({', '.join(f'{v:.4g}' for v in tip)}) m: the line would be shifted to start at the "
+                f"tip. Give a --q0 that puts the tip at --start, leave --start out (the line then "
+                f"starts at the tip), or pass --no-anchor (the run then starts {off:.4g} m off its path)"
+            )
         return paths.line(start, args.end, args.period)
     shape = args.path or "tricuspid"
     size = args.size if args.size is not None else SIZE_OF_REACH[shape] * _reach(robot)
@@ -444,7 +454,7 @@ def cmd_plan(args) -> int:
             with contextlib.suppress(OSError):
                 out.rmdir()  # only if still empty
         raise
-    if (args.path_file or args.start) and not args.no_anchor:  # coordinates the user gave
+    if args.path_file and not args.no_anchor:  # coordinates the user gave
         shift = robot.position(q0) - path.start
         if np.linalg.norm(shift) > 1e-3:
             print(

@@ -210,3 +210,12 @@ def test_a_run_that_loses_its_path_writes_its_files_and_exits_2(capsys, tmp_path
     assert "lost its path" in err and "Likely causes" in err and "hold the run as it is" in err
     assert sorted(os.listdir(tmp_path)) == OUTPUTS  # the run is kept, for a look at what went wrong
     assert tk.Result.load(tmp_path / "result.npz").max_error > 0.5
+
+
+def test_a_line_start_off_the_tip_is_refused_not_moved(capsys, tmp_path, monkeypatch):
+    no_planning(monkeypatch)
+    args = ("--robot", "panda", "--path", "line", "--start", "0.3,0,0.5", "--end", "0.4,0.1,0.4")
+    code, out, err = run(capsys, *args, "--out", tmp_path / "o")
+    # the Panda's tip at its default q0 is (0.307, 0, 0.590) m: 0.0905 m from that start
+    assert code == 2 and "--start (0.3, 0, 0.5) m is 0.09054 m from the tip" in err and "--no-anchor" in err
+    assert not (tmp_path / "o").exists()
