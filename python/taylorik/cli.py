@@ -276,20 +276,23 @@ def _numbers_after_options(argv: list[str]) -> list[str]:
     return out
 
 
-def default_q0(robot: Robot) -> np.ndarray:
+def default_q0(robot: Robot, pose: bool = False) -> np.ndarray:
     """A start pose for an arm without one.
 
     Zeros, moved 10% of the range inside the joint limits where 0 is not; if the
-    position Jacobian is near-singular there (smallest singular value below a
-    tenth of the reach bound, m/rad) or the tip is farther than 60% of the reach
-    from the base, the best-conditioned of 256 poses drawn with a fixed seed 10%
-    inside the limits (within ±π for unlimited joints) among those with the tip
-    within 60% of the reach.
+    task Jacobian is near-singular there (smallest singular value below a tenth
+    of the reach bound, m/rad, with the position rows divided by the reach so
+    that a pose task's angular rows count alike) or the tip is farther than 60%
+    of the reach from the base, the best-conditioned of 256 poses drawn with a
+    fixed seed 10% inside the limits (within ±π for unlimited joints) among
+    those with the tip within 60% of the reach.
 
     Parameters
     ----------
     robot : Robot
         The arm.
+    pose : bool
+        Score the pose task's six rows, not the position rows alone.
 
     Returns
     -------
@@ -302,17 +305,19 @@ def default_q0(robot: Robot) -> np.ndarray:
     inner_lo = np.where(np.isfinite(lo), lo + 0.1 * span, -np.inf)
     inner_hi = np.where(np.isfinite(hi), hi - 0.1 * span, np.inf)
     q = np.clip(np.zeros(robot.dof), inner_lo, inner_hi)
-    rows = [0, 1] if robot.is_planar(q) else [0, 1, 2]
+    position = [0, 1] if robot.is_planar(q) and not pose else [0, 1, 2]
+    rows = position + ([3, 4, 5] if pose else [])
     reach = _reach(robot)
+    scale = np.where(np.isin(rows, [0, 1, 2]), 1.0 / reach, 1.0)[:, None]  # position rows: per reach
 
     def score(x):
-        # the smallest singular value of the position Jacobian (m/rad), for a tip within 60% of
-        # the reach (room for a path around it); 0 for a pose that is stretched out further
+        # the smallest singular value of the task Jacobian (position rows over the reach), for a
+        # tip within 60% of the reach (room for a path around it); 0 for a pose stretched further
         if np.linalg.norm(robot.position(x)) > 0.6 * reach:
             return 0.0
-        return np.linalg.svd(robot.jacobian(x)[rows], compute_uv=False).min()
+        return np.linalg.svd(scale * robot.jacobian(x)[rows], compute_uv=False).min()
 
-    if score(q) >= 0.1 * reach:
+    if score(q) >= 0.1:
         return q
     rng = np.random.default_rng(0)
     a, b = np.maximum(inner_lo, -np.pi), np.minimum(inner_hi, np.pi)
@@ -325,7 +330,7 @@ def _robot(args) -> tuple[Robot, np.ndarray]:
         if not (args.base and args.tip):
             raise SystemExit("taylorik plan: --urdf needs --base LINK and --tip LINK")
         robot = Robot.from_urdf_file(args.urdf, args.base, args.tip)  # a path, even one starting with "<"
-        q0 = default_q0(robot)
+        q0 = default_q0(robot, pose=args.task == "pose")
     else:
         name = args.robot or "planar5"
         robot = load_robot(name)

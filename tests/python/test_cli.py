@@ -219,3 +219,15 @@ def test_a_line_start_off_the_tip_is_refused_not_moved(capsys, tmp_path, monkeyp
     # the Panda's tip at its default q0 is (0.307, 0, 0.590) m: 0.0905 m from that start
     assert code == 2 and "--start (0.3, 0, 0.5) m is 0.09054 m from the tip" in err and "--no-anchor" in err
     assert not (tmp_path / "o").exists()
+
+
+def test_the_default_start_of_a_urdf_arm_suits_a_pose_task(capsys, tmp_path):
+    # xArm 6 (public URDF): the start chosen for its position rows was a poor one for all six
+    # rows (smallest singular value 0.031) and the pose run diverged at 4.22 s; scored on the
+    # pose task's rows (position over the reach) the start plans the default path
+    urdf = os.path.join(os.path.dirname(__file__), "..", "data", "public", "xarm6.urdf")
+    args = ("--urdf", urdf, "--base", "world", "--tip", "link_tcp", "--task", "pose")
+    code, out, err = run(capsys, *args, "--out", tmp_path)
+    assert code == 0, err
+    res = tk.Result.load(tmp_path / "result.npz")
+    assert res.max_error < 1e-6 and res.max_orientation_error < 1e-6  # measured 1.4e-7 m, 2.8e-7 rad
