@@ -56,6 +56,9 @@ def build_parser() -> argparse.ArgumentParser:
         description="High-precision motion planning for redundant robot arms: the pseudo-inverse "
         "scheme discretised by Euler (O(sigma^2)) or the Taylor-type formula (O(sigma^4)).",
     )
+    from . import __version__
+
+    p.add_argument("--version", action="version", version=f"taylorik {__version__}")
     sub = p.add_subparsers(dest="command", required=True)
 
     r = sub.add_parser(
@@ -221,6 +224,11 @@ def build_parser() -> argparse.ArgumentParser:
         help="use the path's own coordinates instead of starting it at the tip",
     )
     q.add_argument(
+        "--no-check-h",
+        action="store_true",
+        help="allow an h outside the formula's convergent interval (plan()'s check_h=False)",
+    )
+    q.add_argument(
         "--damping",
         type=float,
         default=0.0,
@@ -332,6 +340,8 @@ def _robot(args) -> tuple[Robot, np.ndarray]:
         robot = Robot.from_urdf_file(args.urdf, args.base, args.tip)  # a path, even one starting with "<"
         q0 = default_q0(robot, pose=args.task == "pose")
     else:
+        if args.base or args.tip:
+            raise InvalidInputError("--base and --tip are for --urdf (a bundled --robot has its own chain)")
         name = args.robot or "planar5"
         robot = load_robot(name)
         q0 = DEFAULT_Q0[name]
@@ -400,9 +410,12 @@ def _prepare_out(folder: Path) -> bool:
     if folder.exists() and not folder.is_dir():
         raise OSError(f"--out {str(folder)!r} exists and is not a folder")
     made = not folder.exists()
-    folder.mkdir(parents=True, exist_ok=True)
-    with tempfile.TemporaryFile(dir=folder):  # can we write there at all?
-        pass
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=folder):  # can we write there at all?
+            pass
+    except OSError as exc:
+        raise OSError(f"--out {str(folder)!r} cannot be written: {exc.strerror or exc}") from None
     return made
 
 
@@ -420,6 +433,8 @@ def cmd_plan(args) -> int:
         The exit status: 0, or 2 when the run lost its path (TrackingWarning; the files
         are written).
     """
+    if args.frames < 2:
+        raise InvalidInputError(f"--frames = {args.frames}: an animation needs at least 2 frames")
     if args.animate:
         try:
             import PIL  # noqa: F401
@@ -448,6 +463,7 @@ def cmd_plan(args) -> int:
                 duration=args.duration,
                 anchor=not args.no_anchor,
                 damping=args.damping,
+                check_h=not args.no_check_h,
                 startup=args.startup,
                 tol=args.tol,
             )

@@ -91,7 +91,7 @@ def test_unwritable_out_fails_before_planning(capsys, tmp_path, monkeypatch):
     assert code == 1 and "exists and is not a folder" in err and "Traceback" not in err
     assert a_file.read_text() == "keep me"
     code, out, err = run(capsys, "--robot", "puma560", "--out", a_file / "below")  # under a file
-    assert code == 1 and "Not a directory" in err
+    assert code == 1 and "Not a directory" in err and f"--out '{a_file / 'below'}' cannot be written" in err
 
 
 def test_a_failed_plan_leaves_no_empty_output_folder(capsys, tmp_path):
@@ -231,3 +231,28 @@ def test_the_default_start_of_a_urdf_arm_suits_a_pose_task(capsys, tmp_path):
     assert code == 0, err
     res = tk.Result.load(tmp_path / "result.npz")
     assert res.max_error < 1e-6 and res.max_orientation_error < 1e-6  # measured 1.4e-7 m, 2.8e-7 rad
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (("--robot", "panda", "--base", "panda_link0"), "--base and --tip are for --urdf"),
+        (("--robot", "panda", "--frames", "0"), "--frames = 0: an animation needs at least 2 frames"),
+        (("--robot", "panda", "--h", "0.7"), "converges only for 0 < h < 0.666667"),
+    ],
+)
+def test_options_that_cannot_apply_are_refused_before_planning(capsys, tmp_path, monkeypatch, args, message):
+    if "--h" not in args:
+        no_planning(monkeypatch)
+    code, out, err = run(capsys, *args, "--out", tmp_path / "o")
+    assert code == 2 and message in err and "Traceback" not in err
+
+
+def test_no_check_h_runs_an_h_outside_the_interval_and_version_prints(capsys, tmp_path):
+    code, out, err = run(capsys, "--robot", "panda", "--h", "0.7", "--no-check-h", "--out", tmp_path)
+    # h = 0.7 > 2/3: run as asked; outside the interval the error grows (measured 3.4e-3 m over
+    # 10 s, against 8.1e-8 m at h = 0.2), short of the divergence guard
+    assert code == 0, err
+    with pytest.raises(SystemExit) as info:
+        main(["--version"])
+    assert info.value.code == 0 and capsys.readouterr().out.strip() == f"taylorik {tk.__version__}"
