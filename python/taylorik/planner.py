@@ -451,7 +451,7 @@ def plan_samples(
     obstacles = [obj for obj in o.objectives if isinstance(obj, _core.Obstacles)]
     customs = [
         obj
-        for obj in ([objectives] if isinstance(objectives, Custom) else objectives)
+        for obj in ([objectives] if isinstance(objectives, (Custom, _core.Objective)) else objectives)
         if isinstance(obj, Custom)
     ]
 
@@ -509,9 +509,11 @@ def plan_samples(
         if hasattr(exc, "partial_arrays"):
             exc.partial = wrap(exc.partial_arrays)
             del exc.partial_arrays
-        for c in customs:
-            if c.problem and hasattr(exc, "add_note"):
-                exc.add_note(f"objective {c.name}: {c.problem}")
+        for c in customs:  # what the Python function did wrong, in the message itself
+            if c.problem:
+                exc.args = (f"{exc.args[0] if exc.args else exc}: {c.problem}",) + exc.args[1:]
+                exc.objective = c.name  # plan() adds no path hints to an objective's failure
+                break
         raise
     return wrap(arrays)
 
@@ -777,6 +779,8 @@ def plan(
             **options,
         )
     except DivergenceError as exc:  # the core's message says what blew up; add why it may have
+        if getattr(exc, "objective", None):  # a Custom objective's own failure, named already
+            raise
         far = _farthest(everything, cols)[1]
         exc.args = (
             f"{exc.args[0] if exc.args else exc}{_divergence_hint(robot, q0, task, far, reach, sigma, h)}",

@@ -214,6 +214,10 @@ class Robot:
                 f"xml must be URDF XML text (str), not {type(xml).__name__}; "
                 f"for a file use Robot.from_urdf_file"
             )
+        if not xml.lstrip("\ufeff \t\r\n").startswith("<") and "\n" not in xml and os.path.isfile(xml):
+            raise InvalidInputError(
+                f"xml = {xml!r} is a file's name, not URDF XML text: use Robot.from_urdf_file({xml!r}, ...)"
+            )
         try:  # surrogateescape: text decoded that way goes back to its own bytes
             data = xml.encode("utf-8", "surrogateescape")
         except UnicodeEncodeError as exc:

@@ -466,9 +466,9 @@ def test_custom_gone_wrong_is_a_divergence_naming_it(panda, fn, problem):
     with pytest.raises(tk.DivergenceError) as info:
         circle(panda, objectives=[obj])
     exc = info.value
-    text = str(exc) + "\n" + "\n".join(getattr(exc, "__notes__", []))
     assert "my_objective" in str(exc)
-    assert re.search(problem, text), text
+    assert re.search(problem, str(exc)), str(exc)  # in the message itself, not in a note
+    assert "Likely causes" not in str(exc)  # the path's hints are not about an objective's failure
     assert isinstance(exc.partial, tk.Result)
     assert exc.partial.q.shape[0] == exc.step + 1
     assert np.all(np.isfinite(exc.partial.q))
@@ -479,7 +479,7 @@ def test_custom_problem_is_not_carried_into_a_later_run(caged_planar5):
 
     Custom.problem records what fn did wrong; each run starts it afresh, so a later run
     with the same Custom that fails for another reason does not get the old note
-    "objective probe: it raised RuntimeError: boom" (planner.plan_samples adds it)."""
+    ": it raised RuntimeError: boom" (planner.plan_samples adds it to the message)."""
     bad = {"now": True}
 
     def fn(q, t):
@@ -493,6 +493,7 @@ def test_custom_problem_is_not_carried_into_a_later_run(caged_planar5):
     bad["now"] = False
     with pytest.raises(tk.JointLimitError) as info:
         caged_planar5.run(objectives=[probe, JointLimits()])
+    assert "probe" not in str(info.value)
     assert not any("probe" in note for note in getattr(info.value, "__notes__", [])), info.value.__notes__
 
 
@@ -588,3 +589,8 @@ def test_stepper_gives_plans_rows_bit_for_bit(label, tight_panda, sphere):
     np.testing.assert_array_equal(e, res.error[:N])
     if label == "limits":
         assert np.count_nonzero(res.q[:, 1] == tight_panda.lower[1]) > 10
+
+
+def test_one_objective_need_not_be_in_a_list(panda):
+    res = circle(panda, objectives=RepetitiveMotion(gain=5.0))
+    assert res.objectives == ("RepetitiveMotion(gain=5)",)

@@ -228,3 +228,10 @@ def test_from_urdf_and_load_robot_check_their_argument_types():
         tk.Robot.from_urdf("<robot/>", None, "b")
     with pytest.raises(tk.InvalidInputError, match="'kuka' is not bundled"):
         tk.load_robot("kuka")
+
+
+def test_a_file_name_given_as_urdf_text_says_which_loader_to_use():
+    path = tk.load_robot("panda").source
+    message = r"a file's name, not URDF XML text: use Robot.from_urdf_file"
+    with pytest.raises(tk.InvalidInputError, match=message):
+        tk.Robot.from_urdf_string(path, "panda_link0", "panda_link8")
