@@ -17,7 +17,7 @@ from .errors import InvalidInputError, TaylorIKError, TrackingWarning
 from .paper import experiments
 from .planner import PoseTask, _reach, plan
 from .result import atomic_write
-from .robot import BUNDLED_ROBOTS, Robot, check_radians, load_robot
+from .robot import BUNDLED_ROBOTS, Robot, as_vector, check_radians, load_robot
 
 PATHS = {"tricuspid": paths.tricuspid, "astroid": paths.astroid, "circle": paths.circle}
 #: Default path size as a fraction of the arm's reach bound (the sum of its link lengths):
@@ -376,7 +376,7 @@ def _path(args, robot: Robot, q0: np.ndarray) -> paths.Path:
             raise InvalidInputError(
                 "--path line needs --end X,Y,Z (and optionally --start X,Y,Z; default: the tip at q0)"
             )
-        tip = robot.position(q0)
+        tip = robot.position(as_vector(q0, robot.dof, "q0"))
         start = tip if args.start is None else np.asarray(args.start, dtype=float)
         off = float(np.linalg.norm(start - tip)) if start.shape == (3,) else 0.0  # (paths names a bad shape)
         if off > 1e-3 and not args.no_anchor:  # coordinates the user gave, not to be moved silently
@@ -419,6 +419,13 @@ def _prepare_out(folder: Path) -> bool:
     return made
 
 
+def _show_other_warnings(caught: list) -> None:
+    """The warnings recorded around plan() other than TrackingWarning, shown as they would have been."""
+    for w in caught:
+        if not issubclass(w.category, TrackingWarning):
+            warnings.showwarning(w.message, w.category, w.filename, w.lineno)
+
+
 def cmd_plan(args) -> int:
     """``taylorik plan``: plan one run and write its files into the output folder.
 
@@ -448,6 +455,7 @@ def cmd_plan(args) -> int:
     task = _task(args)
     out = Path(args.out)
     made = _prepare_out(out)
+    caught: list = []
     try:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always", TrackingWarning)
@@ -468,6 +476,7 @@ def cmd_plan(args) -> int:
                 tol=args.tol,
             )
     except BaseException as exc:
+        _show_other_warnings(caught)
         if args.html and getattr(exc, "partial", None) is not None:  # show where it failed
             exc.partial.to_html(out / "motion.html", robot, failure=exc)
             print(f"wrote {out}/motion.html up to the failure", file=sys.stderr)
@@ -516,9 +525,7 @@ def cmd_plan(args) -> int:
     print(f"{res!r}")
     print(f"max error {res.max_error:.4e} m over {len(res.t) - 1} steps; wrote {out}/" + ", ".join(written))
     lost = [w.message for w in caught if issubclass(w.category, TrackingWarning)]
-    for w in caught:
-        if not issubclass(w.category, TrackingWarning):  # the others, as they would have shown
-            warnings.showwarning(w.message, w.category, w.filename, w.lineno)
+    _show_other_warnings(caught)
     if lost:  # the files are written, but the run is not a plan to use: say so in the status
         print(f"taylorik plan: error: {lost[0]}\n(the files in {out} hold the run as it is)", file=sys.stderr)
         return 2
@@ -562,8 +569,9 @@ def main(argv=None) -> int:
     Returns
     -------
     int
-        The exit status: 0, 2 for a TaylorIKError (bad input, a failed run), 1 for
-        an output that cannot be written.
+        The exit status: 0, 2 for a TaylorIKError (bad input, a failed run) and for a
+        run that lost its path (TrackingWarning; its files are written), 1 for an output
+        that cannot be written.
     """
     argv = sys.argv[1:] if argv is None else list(argv)
     args = build_parser().parse_args(_numbers_after_options(argv))

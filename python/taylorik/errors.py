@@ -79,13 +79,15 @@ class JointLimitError(TaylorIKError):
 
 
 class TrackingWarning(UserWarning):
-    """A run that finished but lost its path: its tip error grew to a tenth of the path's size.
+    """A run that finished but lost its path.
 
-    plan() warns (the result is returned as it is) when the largest position error
-    exceeds both TRACKING_LOST_FRACTION (0.1) of the path's extent on the task axes and
-    1 mm: the scheme's own error is orders of magnitude below that, so the path most
-    likely leaves the arm's real workspace (the reach check's bound is the sum of the
-    link lengths, looser than the real reach) or a joint limit or singularity holds the
-    arm back. The message says when and names the likely causes. ``taylorik plan``
-    writes its files and exits with status 2.
+    plan() warns (the result is returned as it is) when the tip error rises above its
+    lowest value so far by more than TRACKING_LOST_FRACTION (0.1) of the path's extent
+    on the task axes, and by at least 1 mm (for a pose task's orientation rows: a tenth
+    of the path's largest turn, at least 1 mrad). The scheme's own error at a σ that
+    suits the path is far smaller, so such a run has most often left the arm's real
+    workspace (the reach check's bound, the sum of the link lengths, is looser), met a
+    joint limit or a singularity, or given the task up to an objective, or its σ is too
+    coarse for the path. The message says when, how far, and the likely causes.
+    ``taylorik plan`` writes its files and exits with status 2.
     """

@@ -149,20 +149,31 @@ class Custom:
         self.name = name or f"Custom({getattr(fn, '__name__', 'fn')})"
         self.problem = ""
 
-    def _bind(self, dof: int) -> _core.CustomObjective:
+    def _bind(self, dof: int, problems: list | None = None) -> _core.CustomObjective:
+        """The core objective for one run; what fn does wrong goes into that run's own record.
+
+        The record, {"name", "problem"}, is appended to ``problems``: runs in threads may
+        share this Custom, and each must report its own failure. ``self.problem`` keeps the
+        latest run's, for a look after the fact.
+        """
+        record = {"name": self.name, "problem": ""}
+        if problems is not None:
+            problems.append(record)
         self.problem = ""  # a new run: an earlier run's problem is not this one's
+
+        def fail(why: str) -> np.ndarray:
+            record["problem"] = self.problem = why
+            return np.full(dof, np.nan)
 
         def checked(q, t):
             try:
                 u = np.asarray(self.fn(q, t), dtype=np.float64)
             except Exception as exc:  # the run stops with a DivergenceError that says why
-                self.problem = f"it raised {type(exc).__name__}: {exc}"
-                return np.full(dof, np.nan)
+                return fail(f"it raised {type(exc).__name__}: {exc}")
             if u.shape != (dof,):
-                self.problem = f"it returned shape {u.shape}, expected ({dof},)"
-                return np.full(dof, np.nan)
+                return fail(f"it returned shape {u.shape}, expected ({dof},)")
             if not np.all(np.isfinite(u)):
-                self.problem = "it returned a non-finite value"
+                record["problem"] = self.problem = "it returned a non-finite value"
             return u
 
         return _core.CustomObjective(self.name, checked, dof)

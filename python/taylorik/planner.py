@@ -407,6 +407,14 @@ def plan_samples(
     task = PositionTask(_letters(("x", "y", "z") if axes is None else axes)) if task is None else _task(task)
     q0 = as_vector(q0, robot.dof, "q0")
     check_radians(robot, q0, "q0")
+    from .objectives import Custom
+
+    # this run's own record of what each Custom's fn did wrong: concurrent runs may share one
+    problems: list[dict] = []
+    if isinstance(objectives, (Custom, _core.Objective)):
+        objectives = [objectives]
+    if isinstance(objectives, (list, tuple)):
+        objectives = [o._bind(robot.dof, problems) if isinstance(o, Custom) else o for o in objectives]
     o = make_options(
         robot,
         sigma,
@@ -446,14 +454,7 @@ def plan_samples(
     axes_used = tuple(task.position_axes)
     f = o.formula
 
-    from .objectives import Custom
-
     obstacles = [obj for obj in o.objectives if isinstance(obj, _core.Obstacles)]
-    customs = [
-        obj
-        for obj in ([objectives] if isinstance(objectives, (Custom, _core.Objective)) else objectives)
-        if isinstance(obj, Custom)
-    ]
 
     def clearance(q):
         if not obstacles:
@@ -509,10 +510,10 @@ def plan_samples(
         if hasattr(exc, "partial_arrays"):
             exc.partial = wrap(exc.partial_arrays)
             del exc.partial_arrays
-        for c in customs:  # what the Python function did wrong, in the message itself
-            if c.problem:
-                exc.args = (f"{exc.args[0] if exc.args else exc}: {c.problem}",) + exc.args[1:]
-                exc.objective = c.name  # plan() adds no path hints to an objective's failure
+        for c in problems:  # what a Python function did wrong, in the message itself
+            if c["problem"]:
+                exc.args = (f"{exc.args[0] if exc.args else exc}: {c['problem']}",) + exc.args[1:]
+                exc.objective = c["name"]  # plan() adds no path hints to an objective's failure
                 break
         raise
     return wrap(arrays)
@@ -786,7 +787,7 @@ def plan(
             f"{exc.args[0] if exc.args else exc}{_divergence_hint(robot, q0, task, far, reach, sigma, h)}",
         ) + exc.args[1:]
         raise
-    _warn_if_lost(res, everything, cols, robot, q0, task, reach, sigma, h)
+    _warn_if_lost(res, everything, cols, orientation, robot, q0, task, reach, sigma, h, options["damping"])
     return res
 
 
@@ -811,27 +812,69 @@ def _no_tracking_warning():
         _QUIET.reset(token)
 
 
+def _growth(e: np.ndarray) -> np.ndarray:
+    """How far each e_k has risen above the smallest e_j before it (j ≤ k)."""
+    with np.errstate(invalid="ignore"):
+        return e - np.minimum.accumulate(e)
+
+
+def _rotation_range(orientation) -> float:
+    """The largest angle (rad) of R_d,k away from R_d,0; 0 without orientations."""
+    if orientation is None or len(orientation) == 0:
+        return 0.0
+    R = np.asarray(orientation)
+    cos = (np.einsum("ij,kij->k", R[0], R) - 1.0) / 2.0  # tr(R_0ᵀ R_k) = Σ_ij R0_ij Rk_ij
+    return float(np.arccos(np.clip(cos, -1.0, 1.0)).max())
+
+
 def _warn_if_lost(
-    res: Result, position: np.ndarray, cols: list[int], robot, q0, task, reach, sigma, h
+    res: Result, position: np.ndarray, cols: list[int], orientation, robot, q0, task, reach, sigma, h, damping
 ) -> None:
-    """TrackingWarning when ``res`` finished with a tip error a tenth of the path's size."""
-    extent = float(np.ptp(position[:, cols], axis=0).max()) if len(position) else 0.0
-    limit = max(TRACKING_LOST_FRACTION * extent, 1e-3)
-    # growth beyond the start's error, as the divergence guard counts it: a run that starts
-    # off its path (anchor=False) and is pulled onto it has not lost it
-    start = float(res.error_norm[0]) if len(res.error_norm) else 0.0
-    if _QUIET.get() or not res.max_error > start + limit:
+    """TrackingWarning when ``res``'s error has risen above its lowest so far by a tenth of the path's size.
+
+    At least 1 mm; for a pose task's orientation rows, a tenth of the path's turn and at least
+    1 mrad.
+    """
+    if _QUIET.get() or not len(res.t):
         return
-    first = int(np.argmax(res.error_norm > start + limit))
-    worst = int(np.argmax(res.error_norm))
+    extent = float(np.ptp(position[:, cols], axis=0).max())
+    limit = max(TRACKING_LOST_FRACTION * extent, 1e-3)
+    # the rise above the lowest error so far: a run that starts off its path (anchor=False) is
+    # pulled onto it, and has lost it only if the error rises again
+    rise = _growth(res.error_norm)
+    what = f"the tip error rose {np.nanmax(rise):.4g} m above its lowest so far, past " + (
+        f"a tenth of the path's {extent:.3g} m extent" if limit > 1e-3 else "1 mm"
+    )
+    lost, e, unit = rise > limit, res.error_norm, "m"
+    if not lost.any() and res.orientation_rows:
+        turn = _rotation_range(orientation)
+        limit_r = max(TRACKING_LOST_FRACTION * turn, 1e-3)
+        e = np.linalg.norm(res.error[:, res.error.shape[1] - res.orientation_rows :], axis=1)
+        rise = _growth(e)
+        lost, unit = rise > limit_r, "rad"
+        what = f"the orientation error rose {np.nanmax(rise):.4g} rad above its lowest so far, past " + (
+            f"a tenth of the path's {turn:.3g} rad turn" if limit_r > 1e-3 else "1 mrad"
+        )
+    if not lost.any():
+        return
+    first, worst = int(np.argmax(lost)), int(np.nanargmax(e))
+    causes = []
+    if res.objectives:
+        causes.append(
+            f"the objectives {', '.join(res.objectives)} (a limit objective that relaxes gives the task up)"
+        )
+    if res.limit_violations:
+        causes.append(f"joints leaving their limits: {', '.join(res.limit_violations)}")
+    if damping > 0:
+        causes.append(f"damping = {damping:g} m trades accuracy for passing near singularities")
     far = _farthest(position, cols)[1]
+    hint = _divergence_hint(robot, q0, task, far, reach, sigma, h)
+    if causes:
+        hint = hint.replace("Likely causes:\n", "Likely causes:\n" + "".join(f"  - {c}\n" for c in causes), 1)
     warnings.warn(
         TrackingWarning(
-            f"the run lost its path: the tip error grew past its start's by {limit:.3g} m (a "
-            f"tenth of the path's {extent:.3g} m extent, at least 1 mm) at t = {res.t[first]:.4g} s "
-            f"and reached "
-            f"{res.max_error:.4g} m at t = {res.t[worst]:.4g} s. The result is returned as it is"
-            f"{_divergence_hint(robot, q0, task, far, reach, sigma, h)}"
+            f"the run lost its path: {what} at t = {res.t[first]:.4g} s, and reached "
+            f"{e[worst]:.4g} {unit} at t = {res.t[worst]:.4g} s. The result is returned as it is{hint}"
         ),
         stacklevel=3,
     )

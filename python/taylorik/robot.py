@@ -51,7 +51,8 @@ def check_radians(robot: "Robot", q: np.ndarray, name: str) -> None:
         raise InvalidInputError(
             f"{name}[{j}] = {q[j]:g} is outside joint {robot.joint_names[j]}'s limits "
             f"[{robot.lower[j]:g}, {robot.upper[j]:g}] by {excess[j]:.4g}, more than 2π: given in "
-            f"degrees? {name} is in radians (metres for prismatic joints; np.radians converts)"
+            f"degrees (or, for a prismatic joint, millimetres)? {name} is in radians and metres "
+            f"(np.radians converts degrees)"
         )
 
 

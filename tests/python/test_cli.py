@@ -79,7 +79,7 @@ def test_q0_in_degrees_is_refused_before_planning(capsys, tmp_path, monkeypatch)
     no_planning(monkeypatch)
     code, out, err = run(capsys, "--robot", "puma560", "--q0", "0,45,-90,0,30,0", "--out", tmp_path / "o")
     assert code == 2
-    assert "q0[1] = 45 is outside joint joint2's limits" in err and "given in degrees?" in err
+    assert "q0[1] = 45 is outside joint joint2's limits" in err and "given in degrees" in err
     assert not (tmp_path / "o").exists()
 
 

@@ -136,7 +136,7 @@ def test_divergence_says_what_may_have_caused_it(puma560):
 def test_q0_in_degrees_is_refused_before_it_can_diverge(planar5):
     # 10° for every joint, given as 10 rad: 6.9 rad outside planar5's ±π, refused up front (the
     # divergence hint "given in degrees?" stays for joints without limits, which are not checked)
-    with pytest.raises(tk.InvalidInputError, match=r"q0\[0\] = 10 is outside (.|\n)*given in degrees\?"):
+    with pytest.raises(tk.InvalidInputError, match=r"q0\[0\] = 10 is outside (.|\n)*given in degrees"):
         tk.plan(
             planar5,
             paths.tricuspid(0.5),

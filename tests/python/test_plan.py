@@ -187,3 +187,17 @@ def test_a_result_never_shares_the_callers_samples(puma560):
     desired[:] = 0.0
     np.testing.assert_array_equal(res.desired, ref.desired)
     assert type(ref.desired) is np.ndarray and type(ref.velocity) is np.ndarray
+
+
+def test_a_run_pulled_onto_its_path_that_loses_it_later_warns():
+    # a review's case: anchor=False, 0.224 m off at t = 0, on the path (below 1e-6 m) by
+    # 1.2 s, then out of the workspace: 0.253 m at 9.51 s. Below e_0 + a tenth of the extent
+    # (0.224 + 0.045 m), so a test against the start's error missed it; the rise above the
+    # lowest error so far does not
+    from taylorik.paper.experiments import PANDA_Q0
+
+    panda = tk.load_robot("panda")
+    line = tk.paths.line(panda.position(PANDA_Q0) + [0.1, 0, -0.2], (0.86, 0, 0.35))
+    with pytest.warns(tk.TrackingWarning, match="rose .* m above its lowest so far"):
+        res = tk.plan(panda, line, PANDA_Q0, anchor=False)
+    assert res.error_norm[0] > 0.2 and res.error_norm.min() < 1e-6 and res.error_norm[500:].max() > 0.2

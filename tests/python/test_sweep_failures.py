@@ -146,3 +146,33 @@ def test_progress_bar_counts_only_cases_that_ran(arm, capsys):
     settle()
     err = capsys.readouterr().err
     assert "1/6" in err and "6/6" not in err and err.endswith("\n")
+
+
+def test_a_custom_shared_by_runs_in_threads_blames_only_the_run_it_failed_in():
+    # a review's case: one Custom in two concurrent runs, failing in one (q[6] > 1.5 from the
+    # start) while the other diverges on its own; each run reports its own cause
+    from taylorik.paper.experiments import PANDA_Q0
+
+    panda = tk.load_robot("panda")
+
+    def fn(q, t):
+        if q[6] > 1.5:
+            raise ValueError("table lookup out of range")
+        return np.zeros(7)
+
+    shared = tk.objectives.Custom(fn)
+    qa = PANDA_Q0.copy()
+    qa[6] = 1.6
+    good = tk.paths.line(panda.position(qa), panda.position(qa) + [0.05, 0, 0])
+    lost = tk.paths.line(panda.position(PANDA_Q0), (0.9, 0.0, 0.3))
+    cases = [
+        tk.Case(panda, good, qa, options=dict(objectives=[shared])),
+        tk.Case(panda, lost, PANDA_Q0, options=dict(objectives=[shared], max_joint_step=0.05)),
+    ]
+    for order in (cases, cases[::-1]):
+        out = tk.sweep(order, workers=2, errors="keep")
+        by_start = {float(c.q0[6]): r for c, r in zip(order, out)}
+        assert "it raised ValueError: table lookup out of range" in str(by_start[1.6])
+        assert by_start[1.6].objective == "Custom(fn)"
+        other = by_start[float(PANDA_Q0[6])]
+        assert "table lookup" not in str(other) and "Likely causes" in str(other)
