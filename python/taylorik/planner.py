@@ -837,6 +837,10 @@ def _warn_if_lost(
     """
     if _QUIET.get() or not len(res.t):
         return
+    # a rise is at most the largest error, and every limit at least 1 mm (1 mrad): the usual run,
+    # far below, costs nothing more (the rise below takes 50 µs for 10,001 samples)
+    if not (res.max_error > 1e-3 or (res.max_orientation_error or 0.0) > 1e-3):
+        return
     extent = float(np.ptp(position[:, cols], axis=0).max())
     limit = max(TRACKING_LOST_FRACTION * extent, 1e-3)
     # the rise above the lowest error so far: a run that starts off its path (anchor=False) is

@@ -45,8 +45,9 @@ def check_radians(robot: "Robot", q: np.ndarray, name: str) -> None:
     InvalidInputError
         Naming the first such joint, its limits and the excess.
     """
-    with np.errstate(invalid="ignore"):
-        excess = np.maximum(robot.lower - q, q - robot.upper)
+    excess = np.maximum(robot.lower - q, q - robot.upper)  # finite q: −inf for a joint without limits
+    if not (excess > 2 * np.pi).any():
+        return
     for j in np.flatnonzero(excess > 2 * np.pi):
         raise InvalidInputError(
             f"{name}[{j}] = {q[j]:g} is outside joint {robot.joint_names[j]}'s limits "
