@@ -352,9 +352,7 @@ def _check_q0(robot: Robot, q0: np.ndarray) -> None:
     """Refuse a q0 more than 2π outside the joint limits (degrees, most likely); warn when outside."""
     if q0.shape != (robot.dof,):
         return  # plan() names the shape
-    check_radians(robot, q0, "q0")
-    with np.errstate(invalid="ignore"):
-        excess = np.maximum(robot.lower - q0, q0 - robot.upper)
+    excess = check_radians(robot, q0, "q0")
     names = robot.joint_names
     for j in np.flatnonzero(excess > 0):
         print(

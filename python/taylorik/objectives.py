@@ -147,22 +147,19 @@ class Custom:
             raise InvalidInputError(f"Custom needs a callable fn(q, t) -> u, not {fn!r}")
         self.fn = fn
         self.name = name or f"Custom({getattr(fn, '__name__', 'fn')})"
-        self.problem = ""
 
     def _bind(self, dof: int, problems: list | None = None) -> _core.CustomObjective:
         """The core objective for one run; what fn does wrong goes into that run's own record.
 
         The record, {"name", "problem"}, is appended to ``problems``: runs in threads may
-        share this Custom, and each must report its own failure. ``self.problem`` keeps the
-        latest run's, for a look after the fact.
+        share this Custom, and each must report its own failure, so nothing is kept on it.
         """
         record = {"name": self.name, "problem": ""}
         if problems is not None:
             problems.append(record)
-        self.problem = ""  # a new run: an earlier run's problem is not this one's
 
         def fail(why: str) -> np.ndarray:
-            record["problem"] = self.problem = why
+            record["problem"] = why
             return np.full(dof, np.nan)
 
         def checked(q, t):
@@ -173,7 +170,7 @@ class Custom:
             if u.shape != (dof,):
                 return fail(f"it returned shape {u.shape}, expected ({dof},)")
             if not np.all(np.isfinite(u)):
-                record["problem"] = self.problem = "it returned a non-finite value"
+                record["problem"] = "it returned a non-finite value"
             return u
 
         return _core.CustomObjective(self.name, checked, dof)

@@ -414,7 +414,7 @@ def plan_samples(
     if isinstance(objectives, (Custom, _core.Objective)):
         objectives = [objectives]
     if isinstance(objectives, (list, tuple)):
-        objectives = [o._bind(robot.dof, problems) if isinstance(o, Custom) else o for o in objectives]
+        objectives = [x._bind(robot.dof, problems) if isinstance(x, Custom) else x for x in objectives]
     o = make_options(
         robot,
         sigma,

@@ -25,7 +25,7 @@ BUNDLED_ROBOTS = {
 }
 
 
-def check_radians(robot: "Robot", q: np.ndarray, name: str) -> None:
+def check_radians(robot: "Robot", q: np.ndarray, name: str) -> np.ndarray:
     """Refuse joint values more than 2π outside a joint's limits: given in degrees, most likely.
 
     A revolute joint's values are radians; 45 for 45° lies far outside any real arm's
@@ -40,21 +40,27 @@ def check_radians(robot: "Robot", q: np.ndarray, name: str) -> None:
     name : str
         The argument's name, for the error message.
 
+    Returns
+    -------
+    numpy.ndarray, shape (dof,)
+        How far each value lies outside its joint's limits (rad or m; ≤ 0 inside).
+
     Raises
     ------
     InvalidInputError
         Naming the first such joint, its limits and the excess.
     """
     excess = np.maximum(robot.lower - q, q - robot.upper)  # finite q: −inf for a joint without limits
-    if not (excess > 2 * np.pi).any():
-        return
-    for j in np.flatnonzero(excess > 2 * np.pi):
-        raise InvalidInputError(
-            f"{name}[{j}] = {q[j]:g} is outside joint {robot.joint_names[j]}'s limits "
-            f"[{robot.lower[j]:g}, {robot.upper[j]:g}] by {excess[j]:.4g}, more than 2π: given in "
-            f"degrees (or, for a prismatic joint, millimetres)? {name} is in radians and metres "
-            f"(np.radians converts degrees)"
-        )
+    far = np.flatnonzero(excess > 2 * np.pi)
+    if not far.size:
+        return excess
+    j = int(far[0])
+    raise InvalidInputError(
+        f"{name}[{j}] = {q[j]:g} is outside joint {robot.joint_names[j]}'s limits "
+        f"[{robot.lower[j]:g}, {robot.upper[j]:g}] by {excess[j]:.4g}, more than 2π: given in "
+        f"degrees (or, for a prismatic joint, millimetres)? {name} is in radians and metres "
+        f"(np.radians converts degrees)"
+    )
 
 
 def as_vector(value, size: int, name: str) -> np.ndarray:

@@ -477,7 +477,7 @@ def test_custom_gone_wrong_is_a_divergence_naming_it(panda, fn, problem):
 def test_custom_problem_is_not_carried_into_a_later_run(caged_planar5):
     """A Custom that misbehaved in one run leaves no note on the next run's failure.
 
-    Custom.problem records what fn did wrong; each run starts it afresh, so a later run
+    Each run records what fn did wrong afresh (Custom._bind), so a later run
     with the same Custom that fails for another reason does not get the old note
     ": it raised RuntimeError: boom" (planner.plan_samples adds it to the message)."""
     bad = {"now": True}
