@@ -80,15 +80,7 @@ void check_samples(const Robot& robot, const Eigen::Ref<const RowMatrix>& desire
                           "' needs at least " + std::to_string(s + 1) + " (its " + std::to_string(s - 1) +
                           " start-up steps and one step of its own); lengthen the duration or shorten sigma");
   }
-  const std::pair<const char*, const Eigen::Ref<const RowMatrix>*> arrays[] = {{"desired", &desired},
-                                                                               {"velocity", &velocity}};
-  for (const auto& [name, a] : arrays) {
-    if (!all_finite(*a)) {
-      Eigen::Index r = 0;
-      while (a->row(r).allFinite()) ++r;
-      throw InvalidArgument(std::string(name) + " row " + std::to_string(r) + " has a non-finite entry");
-    }
-  }
+  // desired and velocity: their finiteness is checked by the run (check_rows below)
   if (rotation) {
     for (Eigen::Index k = 0; k < rows; ++k) {
       const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(rotation->row(k).data());
@@ -110,6 +102,24 @@ void check_samples(const Robot& robot, const Eigen::Ref<const RowMatrix>& desire
     throw InvalidArgument("the result of " + std::to_string(rows) + " rows would need " +
                           str(need / double(1 << 30)) + " GiB, more than this machine's " +
                           str(have / double(1 << 30)) + " GiB: raise sigma or shorten the duration");
+  }
+}
+
+// A non-finite p_k or ṗ_k makes e_k or q_{k+1} non-finite, which stops the run
+// at step k (its guards): the samples are checked there, on rows 0 … last, and
+// not in a pass of their own before the run (a sixth of the step's work beside
+// the kinematics). The last sample's ṗ_N, read only for q̇_N, is checked apart.
+void check_rows(const Eigen::Ref<const RowMatrix>& desired, const Eigen::Ref<const RowMatrix>& velocity,
+                Eigen::Index last) {
+  const std::pair<const char*, const Eigen::Ref<const RowMatrix>*> arrays[] = {{"desired", &desired},
+                                                                               {"velocity", &velocity}};
+  for (const auto& [name, a] : arrays) {
+    const auto rows = a->topRows(last + 1);
+    if (!all_finite(rows)) {
+      Eigen::Index r = 0;
+      while (a->row(r).allFinite()) ++r;
+      throw InvalidArgument(std::string(name) + " row " + std::to_string(r) + " has a non-finite entry");
+    }
   }
 }
 
@@ -146,20 +156,8 @@ PlanWatch run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P, const Ei
   PlanRows r = allocate(N + 1, robot.dof(), p, m);
   r.q.row(0) = q0.transpose();
 
-  // Always inlined: GCC kept this out of the loop, a call a step.
-  auto load = [&](Eigen::Index k, Reference & ref) __attribute__((always_inline)) {
-    if (p == 3) {
-      ref.p = Eigen::Map<const Eigen::Vector3d>(P.row(k).data());
-      ref.pdot = Eigen::Map<const Eigen::Vector3d>(V.row(k).data());
-    } else {
-      ref.p.head(p) = P.row(k).transpose();
-      ref.pdot.head(p) = V.row(k).transpose();
-    }
-    if (rotation) {
-      ref.R = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(rotation->row(k).data());
-      ref.omega = omega->row(k).transpose();
-    }
-  };
+  const detail::SampleRows samples{P, V, rotation, omega};
+  auto load = [&](Eigen::Index k, Reference& ref) { detail::load(samples, k, ref); };
   // Rows 0 … k of the run so far, with the exact smallest singular value.
   auto head = [&](Eigen::Index k) {
     PlanResult partial;
@@ -188,6 +186,7 @@ PlanWatch run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P, const Ei
     }
   };
   auto failed = [&](Eigen::Index k) {
+    check_rows(P, V, std::min(k + 1, N));  // a non-finite sample is bad input, not a divergence
     // the row whose values are bad gets no joint velocity
     r.qdot.row(core->stepped() ? k + 1 : k).setConstant(std::numeric_limits<double>::quiet_NaN());
     if (core->status() == Status::limits) throw JointLimitError(core->message(), k, head(k));
@@ -202,35 +201,51 @@ PlanWatch run(const Robot& robot, const Eigen::Ref<const RowMatrix>& P, const Ei
     throw DivergenceError(core->message(), k, head(k));
   };
 
+  // The start-up one step at a time (the rk4 start-up reads the next sample;
+  // given rows replace q_1 … q_{s−1} as the stepper's closed loop does, by
+  // q_measured), then the rest in blocks that end where Ctrl-C is polled.
   StepInput in;
   const bool rk4 = o.startup == Startup::rk4;
+  const Eigen::Index first = std::min<Eigen::Index>(N, s);
   load(0, in.now);
-  for (Eigen::Index k = 0; k < N; ++k) {
-    const bool lookahead = rk4 && k < s - 1;  // the rk4 start-up reads the next sample
+  for (Eigen::Index k = 0; k < first; ++k) {
+    const bool lookahead = rk4 && k < s - 1;
     if (lookahead) load(k + 1, in.next);
-    // Given start-up rows replace q_1 … q_{s−1} as the stepper's closed loop does (q_measured).
     const double* given = nullptr;
-    if (start_up && k >= 1 && k < s) {
+    if (start_up && k >= 1) {
       r.q.row(k) = start_up->row(k - 1);
       given = r.q.row(k).data();
     }
     const Status status =
         core->step(in, given, r.q.row(k + 1).data(), r.error.row(k).data(), r.qdot.row(k).data());
     if (status != Status::ok) failed(k);
-    if (interrupt && k % kInterruptInterval == 0 && k > 0 && interrupt()) {
-      throw Interrupted("the run was interrupted at step " + std::to_string(k) +
-                            " (t = " + str(double(k) * o.sigma) + " s)",
-                        k, head(k));
-    }
     if (lookahead) {
       std::swap(in.now, in.next);
     } else {
       load(k + 1, in.now);
     }
   }
+  for (Eigen::Index k = first; k < N;) {
+    // the block's last step a multiple of kInterruptInterval, where the poll comes
+    const Eigen::Index end = std::min(N, (k / kInterruptInterval + 1) * kInterruptInterval + 1);
+    k = core->steps(samples, k, end, r);
+    if (k < end) failed(k);
+    if (interrupt && (k - 1) % kInterruptInterval == 0 && interrupt()) {
+      throw Interrupted("the run was interrupted at step " + std::to_string(k - 1) +
+                            " (t = " + str(double(k - 1) * o.sigma) + " s)",
+                        k - 1, head(k - 1));
+    }
+  }
+  load(N, in.now);
   // The last sample: its error and the watch, no step from it.
+  if (!V.row(N).allFinite()) {
+    throw InvalidArgument("velocity row " + std::to_string(N) + " has a non-finite entry");
+  }
   const Status last = core->evaluate(in.now, r.error.row(N).data(), r.qdot.row(N).data());
-  if (last != Status::ok) throw DivergenceError(core->message(), N, head(N));
+  if (last != Status::ok) {
+    check_rows(P, V, N);
+    throw DivergenceError(core->message(), N, head(N));
+  }
   return {core->exact_min_singular_value(), core->min_singular_step()};
 }
 

@@ -88,11 +88,30 @@ class Core final : public StepCore {
     }
     e_.setZero();
     e_data_ = e_.data();
+    position_ = &tip_;
     rows_ = M;
   }
 
   Status step(const StepInput& in, const double* q_measured, double* q_next, double* error,
               double* qdot) override {
+    return step_inline(in, q_measured, q_next, error, qdot);
+  }
+
+  Eigen::Index steps(const SampleRows& samples, Eigen::Index k, Eigen::Index last, PlanRows& rows) override {
+    StepInput in;
+    for (; k < last; ++k) {
+      load(samples, k, in.now);
+      const Status s = step_inline(in, nullptr, rows.q.row(k + 1).data(), rows.error.row(k).data(),
+                                   rows.qdot.row(k).data());
+      if (s != Status::ok) return k;
+    }
+    return last;
+  }
+
+  // The step, kinematics → e_k → J⁺ → Σ c_j q_{k−j} + J⁺(bσṗ_k − h e_k) (+ bσ(I − J⁺J)u_k);
+  // step() and steps() are this, inlined.
+  TAYLORIK_INLINE Status step_inline(const StepInput& in, const double* q_measured, double* q_next,
+                                     double* error, double* qdot) {
     if (status_ != Status::ok) {
       throw InvalidArgument("step() after a failed step (" + message_ + "): call reset(q0) first");
     }
@@ -102,7 +121,6 @@ class Core final : public StepCore {
     const JointMap qk(history_.col(head_).data(), n_);
     // kinematics → e_k, v_k, J
     task_rows(qk.data(), in.now, e_, v_, J_);
-    position_ = tip_;
     Eigen::Map<TaskVector>(error, M) = e_;
     if (!guard_error()) return status_;
     // J⁺ through the Cholesky factor of J Jᵀ (+ λ² I), watching σ_min
@@ -122,13 +140,15 @@ class Core final : public StepCore {
     const double per_bsigma = startup ? inv_sigma_ : inv_bsigma_;
     const bool rk4 = startup && o_.startup == Startup::rk4;
     if (rk4) {
+      const Eigen::Vector3d tip = tip_;  // f(q_k), which the stages' kinematics overwrite
       qnext_ = rk4_step(qk, in.now, in.next);
+      tip_ = tip;
       base_ = qk;
       d_ = qnext_ - qk;
       dtask_.noalias() = J_.transpose() * chol_.solve(r);  // Euler's, should the saturation re-solve
     } else if (!has_u_ && !limits_) {
       // Eq. 8 as it reads (Eq. 9 in the start-up), with nothing else to add
-      qnext_.noalias() = J_.transpose() * chol_.solve(r);
+      transpose_times(chol_.solve(r), qnext_.data());
       if (qdot) {  // a loop: Eigen's assignment ran out of line, a call a step
         const int n = N == Eigen::Dynamic ? n_ : N;
         for (int i = 0; i < n; ++i) qdot[i] = qnext_[i] * per_bsigma;
@@ -176,7 +196,6 @@ class Core final : public StepCore {
   Status evaluate(const Reference& ref, double* error, double* qdot) override {
     const JointMap qk(history_.col(head_).data(), n_);
     task_rows(qk.data(), ref, e_, v_, J_);
-    position_ = tip_;
     Eigen::Map<TaskVector>(error, M) = e_;
     if (qdot) Eigen::Map<JointVector>(qdot, n_).setConstant(std::numeric_limits<double>::quiet_NaN());
     if (!guard_error()) return status_;
@@ -202,7 +221,6 @@ class Core final : public StepCore {
     message_.clear();
     min_eigen_ = std::numeric_limits<double>::infinity();
     min_step_ = 0;
-    q_at_min_ = q0;
     J_at_min_.setZero();
     error_limit2_ = -1.0;
     watch_ = MinEigenvalue<M>();
@@ -225,18 +243,49 @@ class Core final : public StepCore {
   // Σ_j c_j q_{k−j} added to qnext_, each element in j order as Eigen's
   // qnext_ += c_j q_{k−j} would (the same bits), written out so that GCC
   // keeps it in the step: the Eigen form ran out of line, a call per term.
-  void add_past(const std::vector<double>& c) {
-    const int n = N == Eigen::Dynamic ? n_ : N;
-    double* __restrict x = qnext_.data();  // no q_{k−j} is qnext_'s storage
-    for (int j = 0; j < s_; ++j) {
-      const double cj = c[j];
-      const double* __restrict p = past(j).data();
-      for (int i = 0; i < n; ++i) x[i] += cj * p[i];
+  // For a fixed joint count the sums are kept in a local array (registers):
+  // in qnext_ itself GCC stored every element after every term.
+  TAYLORIK_INLINE void add_past(const std::vector<double>& c) {
+    if constexpr (N != Eigen::Dynamic) {
+      double x[N];
+      for (int i = 0; i < N; ++i) x[i] = qnext_[i];
+      for (int j = 0; j < s_; ++j) {
+        const double cj = c[j];
+        const double* p = past(j).data();
+        for (int i = 0; i < N; ++i) x[i] += cj * p[i];
+      }
+      for (int i = 0; i < N; ++i) qnext_[i] = x[i];
+    } else {
+      double* __restrict x = qnext_.data();  // no q_{k−j} is qnext_'s storage
+      for (int j = 0; j < s_; ++j) {
+        const double cj = c[j];
+        const double* __restrict p = past(j).data();
+        for (int i = 0; i < n_; ++i) x[i] += cj * p[i];
+      }
+    }
+  }
+
+  // x = J_ᵀ y. For up to 3 rows written out, each element summed in row order
+  // as Eigen's coefficient-wise product sums it (the same bits), so that it
+  // stays in the step: Eigen's assignment ran out of line, a call a step.
+  // (Over more rows Eigen sums in pairs of packets: its order is kept.)
+  TAYLORIK_INLINE void transpose_times(const TaskVector& y, double* __restrict x) const {
+    if constexpr (M <= 3) {
+      const int n = N == Eigen::Dynamic ? n_ : N;
+      for (int i = 0; i < n; ++i) {
+        double sum = J_(0, i) * y(0);
+        for (int m = 1; m < M; ++m) sum += J_(m, i) * y(m);
+        x[i] = sum;
+      }
+    } else {
+      Eigen::Map<JointVector>(x, n_).noalias() = J_.transpose() * y;
     }
   }
 
   // e, v and J at q, and the tip f(q) in tip_ (the rk4 stages call this too).
-  void task_rows(const double* q, const Reference& ref, TaskVector& e, TaskVector& v, TaskJacobian& J) {
+  // Always inlined: GCC kept it out of the loop, a call a step.
+  TAYLORIK_INLINE void task_rows(const double* q, const Reference& ref, TaskVector& e, TaskVector& v,
+                                 TaskJacobian& J) {
     if constexpr (M <= 3) {
       if (xyz_) {
         flat_->position_jacobian(q, tip_, J.data());
@@ -289,8 +338,21 @@ class Core final : public StepCore {
     return true;  // (an infinite max_error_growth passes an overflowing ‖e‖²)
   }
 
-  // q_{k+1} finite and within max_joint_step of q_k.
-  bool guard_step(const JointMap& qk) {
+  // q_{k+1} finite and within max_joint_step of q_k: one pass on the usual path
+  // (written out: Eigen's allFinite() and the guard around it ran out of line,
+  // two calls a step), the messages out of line.
+  TAYLORIK_INLINE bool guard_step(const JointMap& qk) {
+    const int n = N == Eigen::Dynamic ? n_ : N;
+    double not_finite = 0.0, step = 0.0;  // x − x is 0 for a finite x, NaN for ±inf or NaN
+    for (int i = 0; i < n; ++i) {
+      not_finite += qnext_[i] - qnext_[i];
+      step = std::max(step, std::abs(qnext_[i] - qk[i]));
+    }
+    if (not_finite == 0.0 && step <= o_.max_joint_step) return true;
+    return guard_step_in_full(qk);
+  }
+
+  bool guard_step_in_full(const JointMap& qk) {
     if (!qnext_.allFinite())
       return fail(Status::diverged, "the run diverged at " + next_at() + ": q is not finite");
     const double step = (qnext_ - qk).cwiseAbs().maxCoeff();
@@ -308,7 +370,7 @@ class Core final : public StepCore {
   // Factor J Jᵀ (+ λ²I) into chol_ and watch its smallest eigenvalue. λ_min is
   // needed only where it could be a new minimum or fall below the threshold;
   // elsewhere a bound rules both out. With `may_stop`, an undamped step below
-  // the threshold fails. Inline, in the step, but for the watch's rarer work.
+  // the threshold fails. Inline, in the step, but for the SVD and the messages.
   TAYLORIK_INLINE bool factor_and_watch(const JointMap& qk, bool may_stop) {
     A_.noalias() = J_ * J_.transpose();
     chol_.compute(A_);
@@ -322,13 +384,14 @@ class Core final : public StepCore {
     return true;
   }
 
-  // λ_min of A_ where the bound could not rule out a new minimum or the threshold.
-  bool watch(const JointMap& qk, bool may_stop) {
+  // λ_min of A_ where the bound could not rule out a new minimum or the threshold
+  // (inline: on a path whose λ_min keeps falling it runs every step; the failure's
+  // message out of line).
+  TAYLORIK_INLINE bool watch(const JointMap& qk, bool may_stop) {
     const double lmin = watch_.value(A_, chol_, k_);
     if (lmin < min_eigen_) {
       min_eigen_ = lmin;
       min_step_ = k_;
-      q_at_min_ = qk;
       J_at_min_ = J_;
     }
     // Near the threshold the decision is taken on the exact value ("near":
@@ -337,14 +400,16 @@ class Core final : public StepCore {
     const double smin = lambda2_ == 0.0 && std::sqrt(std::max(0.0, lmin)) < near
                             ? exact_singular_value(J_)
                             : std::numeric_limits<double>::infinity();
-    if (may_stop && smin < o_.singular_threshold) {
-      singular_value_ = smin;
-      return fail(Status::singular, "the task Jacobian is singular at " + at() + ", q = " + vec_str(qk) +
-                                        ": smallest singular value " + str(smin) +
-                                        " < singular_threshold = " + str(o_.singular_threshold) +
-                                        "; pass damping > 0 to carry on with damped least squares");
-    }
+    if (may_stop && smin < o_.singular_threshold) return singular(qk, smin);
     return true;
+  }
+
+  bool singular(const JointMap& qk, double smin) {
+    singular_value_ = smin;
+    return fail(Status::singular, "the task Jacobian is singular at " + at() + ", q = " + vec_str(qk) +
+                                      ": smallest singular value " + str(smin) +
+                                      " < singular_threshold = " + str(o_.singular_threshold) +
+                                      "; pass damping > 0 to carry on with damped least squares");
   }
 
   // The exact smallest singular value of a task Jacobian, by SVD: the

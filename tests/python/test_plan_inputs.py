@@ -186,6 +186,25 @@ def test_plan_samples_refuses_bad_sample_arrays(planar5, desired, velocity, axes
         tk.plan_samples(planar5, desired, velocity, Q0, sigma=0.01, h=0.15, axes=axes)
 
 
+@pytest.mark.parametrize("startup", ["euler", "rk4"])
+@pytest.mark.parametrize(
+    "name, row", [("desired", 1), ("desired", 5000), ("velocity", 4097), ("desired", 10000)]
+)
+@pytest.mark.parametrize("bad", [np.nan, np.inf])
+def test_a_non_finite_sample_anywhere_is_named_by_its_row(planar5, startup, name, row, bad):
+    # The run checks the samples where its guards stop it (a non-finite p_k or ṗ_k makes e_k or
+    # q_{k+1} non-finite): in the start-up, inside and after the first 4096-step block, and at the
+    # last sample, whose ṗ only q̇_N reads. No DivergenceError, no NaN passed on.
+    t = np.arange(10001) * 1e-3
+    path = tk.paths.tricuspid(0.1)
+    s = path.sample(t, orientation=False)
+    desired = s.position[:, :2] + (planar5.position(Q0)[:2] - s.position[0, :2])
+    velocity = s.velocity[:, :2].copy()
+    (desired if name == "desired" else velocity)[row, 1] = bad
+    with pytest.raises(tk.InvalidInputError, match=f"^{name} row {row} has a non-finite entry$"):
+        tk.plan_samples(planar5, desired, velocity, Q0, sigma=1e-3, h=0.15, axes="xy", startup=startup)
+
+
 def test_the_native_plan_checks_the_samples_itself(planar5):
     # the native layer checks the samples itself, for C++ users and direct calls
     from taylorik import _core
