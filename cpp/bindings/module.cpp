@@ -7,6 +7,8 @@
 #include <pybind11/stl.h>
 
 #include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <optional>
 
@@ -21,6 +23,44 @@ namespace py = pybind11;
 using namespace taylorik;
 
 namespace {
+
+// The tip, desired + e_k's position rows (as C++ plan()'s PlanResult::actual),
+// into `actual` (rows × p), and ‖e_k‖ over those rows into `norm`: the sum of
+// squares in row order, as Result computes it from the error (the same bits).
+void tip_and_error_norm(const Eigen::Ref<const RowMatrix>& desired, const double* error, Eigen::Index rows,
+                        int m, double* actual) {
+  const Eigen::Index p = desired.cols();
+  double* norm = actual + rows * p;
+  if (p == 3 && m == 3 && desired.outerStride() == 3) {  // x, y, z: the common case, unrolled
+    const double* d = desired.data();
+    for (Eigen::Index k = 0; k < 3 * rows; k += 3) {
+      const double e0 = error[k], e1 = error[k + 1], e2 = error[k + 2];
+      actual[k] = d[k] + e0;
+      actual[k + 1] = d[k + 1] + e1;
+      actual[k + 2] = d[k + 2] + e2;
+      norm[k / 3] = std::sqrt(e0 * e0 + e1 * e1 + e2 * e2);
+    }
+    return;
+  }
+  for (Eigen::Index k = 0; k < rows; ++k) {
+    const double* e = error + k * m;
+    const double* d = desired.row(k).data();
+    double sum = p > 0 ? e[0] * e[0] : 0.0;
+    for (Eigen::Index i = 1; i < p; ++i) sum += e[i] * e[i];
+    for (Eigen::Index i = 0; i < p; ++i) actual[k * p + i] = d[i] + e[i];
+    norm[k] = std::sqrt(sum);
+  }
+}
+
+// A block of the result pool, given back when the last array on it is gone.
+struct PoolOwner {
+  bindings::ResultPool::Block block;
+  ~PoolOwner() { bindings::ResultPool::instance().give(std::move(block)); }
+};
+
+py::capsule pool_capsule(std::unique_ptr<PoolOwner> owner) {
+  return py::capsule(owner.release(), [](void* p) { delete static_cast<PoolOwner*>(p); });
+}
 
 py::dict to_dict(PlanResult&& r) {
   py::dict d;
@@ -604,20 +644,20 @@ PYBIND11_MODULE(_core, m) {
             return true;
           };
         }
-        // The three arrays live in one block of the result pool (result_pool.hpp);
-        // it goes back there when the last of them is gone (or at once on an error).
-        struct Owner {
-          bindings::ResultPool::Block block;
-          ~Owner() { bindings::ResultPool::instance().give(std::move(block)); }
-        };
-        auto owner = std::make_unique<Owner>();
+        // The arrays live in one block of the result pool (result_pool.hpp); it
+        // goes back there when the last of them is gone (or at once on an error).
+        // After q, e_k and q̇ the block holds what the Result needs from them at
+        // once, made here in one pass over rows already in cache: the tip and ‖e‖.
+        auto owner = std::make_unique<PoolOwner>();
         Eigen::Index rows = 0;
-        int cols[3] = {0, 0, 0};  // q, error, qdot
-        const PlanAllocator allocate = [&](Eigen::Index n, int dof, int, int m) {
+        int cols[5] = {0, 0, 0, 0, 1};  // q, error, qdot, actual, error_norm
+        const PlanAllocator allocate = [&](Eigen::Index n, int dof, int p, int m) {
           rows = n;
           cols[0] = cols[2] = dof;
           cols[1] = m;
-          owner->block = bindings::ResultPool::instance().take(std::size_t(n) * std::size_t(2 * dof + m));
+          cols[3] = p;
+          owner->block =
+              bindings::ResultPool::instance().take(std::size_t(n) * std::size_t(2 * dof + m + p + 1));
           double* at = owner->block.data.get();
           return PlanRows{{at, n, dof}, {at + n * dof, n, m}, {at + n * (dof + m), n, dof}};
         };
@@ -628,21 +668,25 @@ PYBIND11_MODULE(_core, m) {
           watch =
               plan_into(robot, desired, velocity, rotation ? &*rotation : nullptr,
                         angular_velocity ? &*angular_velocity : nullptr, q0, o, interrupt, given, allocate);
+          double* block = owner->block.data.get();
+          tip_and_error_norm(desired, block + rows * cols[0], rows, cols[1],
+                             block + rows * (cols[0] + cols[1] + cols[2]));
         } catch (Interrupted& e) {
           if (!pending) throw;
           py::setattr(pending->value(), "partial_arrays", to_dict(std::move(e.partial)));
           throw std::move(*pending);
         }
         double* at = owner->block.data.get();
-        py::capsule base(owner.release(), [](void* p) { delete static_cast<Owner*>(p); });
+        py::capsule base = pool_capsule(std::move(owner));
         py::dict d;
-        const char* names[3] = {"q", "error", "qdot"};
-        for (int i = 0; i < 3; ++i) {
+        const char* names[5] = {"q", "error", "qdot", "actual", "error_norm"};
+        for (int i = 0; i < 4; ++i) {
           d[names[i]] = py::array_t<double>(
               {rows, Eigen::Index(cols[i])},
               {Eigen::Index(cols[i] * sizeof(double)), Eigen::Index(sizeof(double))}, at, base);
           at += rows * cols[i];
         }
+        d[names[4]] = py::array_t<double>({rows}, {Eigen::Index(sizeof(double))}, at, base);
         d["min_singular_value"] = watch.min_singular_value;
         d["min_singular_step"] = watch.min_singular_step;
         return d;
@@ -666,11 +710,33 @@ PYBIND11_MODULE(_core, m) {
       "start_up : numpy.ndarray, shape (s−1, dof), or None\n"
       "    Rows q_1 … q_{s−1} (rad or m) to use instead of the start-up steps.\n\n"
       "Returns\n-------\ndict\n"
-      "    q (N+1, dof) joints (rad or m); error (N+1, m) e_k (m, rad; the tip is desired plus\n"
-      "    the position rows); qdot (N+1, dof) the scheme's joint velocity (rad/s or m/s);\n"
+      "    q (N+1, dof) joints (rad or m); error (N+1, m) e_k (m, rad); qdot (N+1, dof) the\n"
+      "    scheme's joint velocity (rad/s or m/s); actual (N+1, p) the tip, desired plus e_k's\n"
+      "    position rows (m); error_norm (N+1,) their norm (m);\n"
       "    min_singular_value (m/rad) and min_singular_step, the smallest singular value of the task\n"
       "    Jacobian met and its step.\n\n"
       "Raises\n------\nInvalidInputError, SingularityError, DivergenceError, JointLimitError");
+  m.def(
+      "empty_rows",
+      [](Eigen::Index rows, Eigen::Index cols) {
+        if (rows < 0 || cols < 1) {
+          throw InvalidArgument("empty_rows(" + std::to_string(rows) + ", " + std::to_string(cols) +
+                                "): rows must be >= 0 and cols >= 1");
+        }
+        auto owner = std::make_unique<PoolOwner>();
+        owner->block =
+            bindings::ResultPool::instance().take(std::size_t(std::max<Eigen::Index>(1, rows * cols)));
+        double* at = owner->block.data.get();
+        return py::array_t<double>({rows, cols},
+                                   {Eigen::Index(cols * sizeof(double)), Eigen::Index(sizeof(double))}, at,
+                                   pool_capsule(std::move(owner)));
+      },
+      py::arg("rows"), py::arg("cols"),
+      "An uninitialised C-ordered float64 array of rows × cols on memory kept from freed arrays.\n\n"
+      "plan()'s path samples are written into these: a fresh array of some 100 kB is faulted in\n"
+      "page by page on first write (cpp/bindings/result_pool.hpp).\n\n"
+      "Parameters\n----------\nrows : int\n    Rows (>= 0).\ncols : int\n    Columns (>= 1).\n\n"
+      "Returns\n-------\nnumpy.ndarray, shape (rows, cols)");
   m.def("plan_result_bytes", &plan_result_bytes, py::arg("rows"), py::arg("dof"), py::arg("p"), py::arg("m"),
         "Bytes of a run's result with its tip: rows · (2 dof + p + m) doubles (the core writes\n"
         "the 2 dof + m of q, q̇ and the error; the tip is desired + error).\n\n"

@@ -37,6 +37,7 @@ from typing import Callable, NamedTuple
 
 import numpy as np
 
+from . import _core
 from .errors import InvalidInputError, TaylorIKError
 
 __all__ = [
@@ -306,13 +307,19 @@ class Path:
         p, v, R, w = s
         if self._rotation is not None and isinstance(p, np.ndarray) and p.ndim == 2 and p.shape[1] == 3:
             A = self._rotation
-            p = p @ A.T
-            v = v @ A.T
+            if isinstance(v, np.ndarray) and v.shape == p.shape:  # onto kept memory (_rows)
+                p, v = (np.matmul(x, A.T, out=_core.empty_rows(x.shape[0], 3)) for x in (p, v))
+            else:
+                p, v = p @ A.T, v @ A.T
             if R is not None:
                 R = A @ R
                 w = w @ A.T
         if self._origin is not None and isinstance(p, np.ndarray):
-            p = p + self._origin
+            if p.ndim == 2 and p.shape[1] == 3 and p.dtype == np.float64:  # p is this call's own
+                for c in range(3):  # a column at a time: 4 times faster than a row-wise broadcast
+                    p[:, c] += self._origin[c]
+            else:
+                p = p + self._origin
         if want and self._constant_R is not None:
             R = np.broadcast_to(self._constant_R, (t.size, 3, 3)).copy()
             w = np.zeros((t.size, 3))
@@ -415,7 +422,16 @@ class Path:
     def _phase(self, t):
         T = self.period
         if self.timing == "warp":  # the paper's, as taylorik 0.1 computed it (the same bits)
-            return (2 * np.pi * np.sin(np.pi * t / (2 * T)) ** 2, (np.pi**2 / T) * np.sin(np.pi * t / T))
+            # φ = 2π sin²(πt / 2T), φ̇ = (π²/T) sin(πt / T), each operation in place
+            x = np.multiply(np.pi, t)
+            phi = np.divide(x, 2 * T)
+            np.sin(phi, out=phi)
+            np.square(phi, out=phi)
+            np.multiply(2 * np.pi, phi, out=phi)
+            np.divide(x, T, out=x)
+            np.sin(x, out=x)
+            np.multiply(np.pi**2 / T, x, out=x)
+            return phi, x
         tau = np.clip(t / T, 0.0, 1.0)  # minimum jerk: u = 10τ³ − 15τ⁴ + 6τ⁵, held after T
         tau2 = tau * tau
         return (
@@ -520,9 +536,22 @@ def _planar(x: np.ndarray, y: np.ndarray) -> np.ndarray:
     return out
 
 
-# The *_both functions give (s(φ), s'(φ) φ̇) in one pass: each cosine and sine computed once
-# and no (K, 3) temporaries (each a fresh allocation that costs page faults), with the
-# expressions of the single functions, so the same bits.
+def _rows(k: int) -> tuple[np.ndarray, np.ndarray]:
+    """Two (k, 3) arrays for a shape's points and velocities, z = 0, x and y unset.
+
+    On memory kept from freed arrays (taylorik._core.empty_rows): fresh from the system,
+    the two arrays of 10,001 samples faulted in some 120 pages, more time than the sines.
+    """
+    pos, vel = _core.empty_rows(k, 3), _core.empty_rows(k, 3)
+    pos[:, 2] = 0.0
+    vel[:, 2] = 0.0
+    return pos, vel
+
+
+# The *_both functions give (s(φ), s'(φ) φ̇) in one pass: each cosine and sine computed once,
+# written into the two (K, 3) arrays through out= with one scratch array (each fresh array
+# costs page faults), with the expressions of the single functions, so the same bits (a
+# product a·x is x·a: IEEE multiplication commutes).
 
 
 def _tricuspid(p, a):
@@ -534,11 +563,27 @@ def _dtricuspid(p, a):
 
 
 def _tricuspid_both(p, dp, a):
-    c1, s1, c2, s2 = np.cos(p), np.sin(p), np.cos(2 * p), np.sin(2 * p)
-    return (
-        _planar(a * (2 * c1 + c2), a * (2 * s1 - s2)),
-        _planar(a * (-2 * s1 - 2 * s2) * dp, a * (2 * c1 - 2 * c2) * dp),
-    )
+    pos, vel = _rows(p.shape[0])
+    c1, s1 = np.cos(p), np.sin(p)
+    s2 = np.multiply(2, p)
+    c2 = np.cos(s2)
+    np.sin(s2, out=s2)
+    tmp, tmp2 = np.multiply(2, c1), np.multiply(2, s2)
+    tmp += c2
+    np.multiply(a, tmp, out=pos[:, 0])  # a (2 c1 + c2)
+    np.multiply(2, s1, out=tmp)
+    tmp -= s2
+    np.multiply(a, tmp, out=pos[:, 1])  # a (2 s1 − s2)
+    np.multiply(-2, s1, out=tmp)
+    tmp -= tmp2
+    tmp *= a
+    np.multiply(tmp, dp, out=vel[:, 0])  # a (−2 s1 − 2 s2) φ̇
+    np.multiply(2, c1, out=tmp)
+    np.multiply(2, c2, out=tmp2)
+    tmp -= tmp2
+    tmp *= a
+    np.multiply(tmp, dp, out=vel[:, 1])  # a (2 c1 − 2 c2) φ̇
+    return pos, vel
 
 
 def _astroid(p, a):
@@ -554,9 +599,20 @@ def _astroid_both(p, dp, a):
     # c³ as c²·c, not c**3: numpy's power has no fast path for 3 and calls pow() per
     # element, 60 times slower, half of plan()'s time outside its core at σ = 1 ms; the
     # product is within an ulp of pow's (the error of a run moves in its 7th digit)
+    pos, vel = _rows(p.shape[0])
     c, s = np.cos(p), np.sin(p)
-    c2, s2 = c * c, s * s
-    return (_planar(a * (c2 * c), a * (s2 * s)), _planar(-3 * a * c2 * s * dp, 3 * a * s2 * c * dp))
+    c2, s2 = np.multiply(c, c), np.multiply(s, s)
+    tmp = np.multiply(c2, c)
+    np.multiply(a, tmp, out=pos[:, 0])  # a c³
+    np.multiply(s2, s, out=tmp)
+    np.multiply(a, tmp, out=pos[:, 1])  # a s³
+    np.multiply(-3 * a, c2, out=tmp)
+    tmp *= s
+    np.multiply(tmp, dp, out=vel[:, 0])  # −3a c² s φ̇
+    np.multiply(3 * a, s2, out=tmp)
+    tmp *= c
+    np.multiply(tmp, dp, out=vel[:, 1])  # 3a s² c φ̇
+    return pos, vel
 
 
 def _circle(p, r):
@@ -568,8 +624,19 @@ def _dcircle(p, r):
 
 
 def _circle_both(p, dp, r):
-    c, s = np.cos(p), np.sin(p)
-    return _planar(r * c, r * s), _planar(-r * s * dp, r * c * dp)
+    return _round_both(np.cos(p), np.sin(p), dp, r, r)
+
+
+def _round_both(c, s, dp, r, k):
+    """(r c, r s) and (−k s φ̇, k c φ̇) into fresh rows: a circle's or an arc's points and velocities."""
+    pos, vel = _rows(c.shape[0])
+    np.multiply(r, c, out=pos[:, 0])
+    np.multiply(r, s, out=pos[:, 1])
+    np.multiply(-k, s, out=s)
+    np.multiply(s, dp, out=vel[:, 0])
+    np.multiply(k, c, out=c)
+    np.multiply(c, dp, out=vel[:, 1])
+    return pos, vel
 
 
 def _line(p, start, delta):
@@ -582,9 +649,7 @@ def _dline(p, delta):
 
 def _arc_both(p, dp, r, a0, span):
     theta = a0 + (span / (2 * np.pi)) * p
-    c, s = np.cos(theta), np.sin(theta)
-    k = r * span / (2 * np.pi)
-    return _planar(r * c, r * s), _planar(-k * s * dp, k * c * dp)
+    return _round_both(np.cos(theta), np.sin(theta), dp, r, r * span / (2 * np.pi))
 
 
 def _arc(p, r, a0, span):

@@ -197,8 +197,11 @@ def _samples(array, name: str, rows: int | None, m: int) -> np.ndarray:
             f"{name} has shape {a.shape}; expected {want}: a row per sample, a column per task axis"
         )
     # A copy, not a view: the Result keeps it, and must not change when the
-    # caller later writes into their array. The core checks the values.
-    return np.array(a, dtype=np.float64, order="C", copy=True)
+    # caller later writes into their array. The core checks the values. Onto
+    # memory kept from freed arrays: a fresh one faults its pages in again.
+    out = _core.empty_rows(a.shape[0], m)
+    np.copyto(out, a)
+    return out
 
 
 def make_options(
@@ -471,8 +474,9 @@ def plan_samples(
             q=arrays["q"],
             desired=desired[:n],
             velocity=velocity[:n],
-            # the tip from desired + e_k's position rows: the core does not store it
-            actual=desired[:n] + arrays["error"][:, :p],
+            # the tip, desired + e_k's position rows, and ‖e_k‖: the core makes both after a
+            # run, in its result's block (a partial result has the tip only)
+            actual=arrays["actual"],
             error=arrays["error"],
             axes=axes_used,
             scheme=f.name,
@@ -491,6 +495,7 @@ def plan_samples(
             min_clearance_time=min_clearance_time,
             max_velocity=robot.max_velocity,
             joint_units=_chain_facts(robot)[1],
+            _error_norm=arrays.get("error_norm"),
         )
 
     try:

@@ -7,7 +7,7 @@ import csv
 import os
 import secrets
 import stat
-from dataclasses import MISSING, dataclass, field, fields
+from dataclasses import MISSING, InitVar, dataclass, field, fields
 
 import numpy as np
 
@@ -163,6 +163,18 @@ def _checked_fields(arrays: dict) -> dict:
     return out
 
 
+def _position_norm(error: np.ndarray, p: int) -> np.ndarray:
+    """‖e_k‖ over the first ``p`` columns of ``error`` (m)."""
+    with np.errstate(over="ignore"):  # a diverged partial result may hold huge values
+        # np.linalg.norm(e, axis=1) term by term, in its order (the same bits) but with no
+        # (N+1, p) temporaries, which were a large part of plan()'s time outside the core
+        columns = [error[:, i] for i in range(p)]
+        norm = columns[0] * columns[0] if p else np.zeros(len(error))
+        for c in columns[1:]:
+            norm = norm + c * c
+        return np.sqrt(norm)
+
+
 @dataclass(frozen=True)
 class Result:
     """One planned run. Row k of every array is time t_k = kσ.
@@ -260,17 +272,12 @@ class Result:
     error_norm: np.ndarray = field(init=False, repr=False)
     max_error: float = field(init=False)
     max_orientation_error: float | None = field(init=False)
+    #: ``error_norm`` when the caller has it already (plan_samples: the core's, the same bits)
+    _error_norm: InitVar[np.ndarray | None] = None
 
-    def __post_init__(self):
+    def __post_init__(self, _error_norm):
         p = self.error.shape[1] - self.orientation_rows
-        with np.errstate(over="ignore"):  # a diverged partial result may hold huge values
-            # np.linalg.norm(e, axis=1) term by term, in its order (the same bits) but with no
-            # (N+1, p) temporaries, which were a large part of plan()'s time outside the core
-            columns = [self.error[:, i] for i in range(p)]
-            norm = columns[0] * columns[0] if p else np.zeros(len(self.t))
-            for c in columns[1:]:
-                norm = norm + c * c
-            norm = np.sqrt(norm)
+        norm = _position_norm(self.error, p) if _error_norm is None else _error_norm
         object.__setattr__(self, "error_norm", norm)
         object.__setattr__(self, "max_error", float(norm.max()) if norm.size else float("nan"))
         worst = None

@@ -1,3 +1,5 @@
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -176,6 +178,51 @@ def test_results_share_no_memory_while_any_array_of_theirs_lives(puma560):
     short = tk.plan(puma560, tk.paths.astroid(0.15), np.zeros(6), duration=6.0, **run)
     assert short.q.shape == (601, 6) and np.isfinite(short.q).all()
     np.testing.assert_array_equal(short.q, again.q[:601])
+
+
+def test_error_norm_from_the_core_is_the_norm_of_the_position_rows(puma560, planar5):
+    # The core makes ‖e_k‖ and the tip in its result's block; Result computes them itself for a
+    # result made another way (e.g. Result.load, a partial result): the same bits either way.
+    for res in (
+        tk.plan(puma560, tk.paths.astroid(0.15), np.zeros(6), sigma=0.001, h=0.2),
+        tk.plan(
+            tk.load_robot("panda"),
+            tk.paths.astroid(0.1),
+            [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785],
+            sigma=0.01,
+            h=0.2,
+            task=tk.PoseTask(),
+        ),
+        (planar := tk.plan(planar5, tk.paths.tricuspid(0.5), Q0_PLANAR, sigma=0.01, h=0.15)),
+        tk.plan_samples(
+            planar5, planar.desired[:, :1], planar.velocity[:, :1], Q0_PLANAR, 0.01, 0.15, axes="x"
+        ),
+    ):
+        p = res.error.shape[1] - res.orientation_rows
+        np.testing.assert_array_equal(res.error_norm, np.linalg.norm(res.error[:, :p], axis=1))
+        np.testing.assert_array_equal(res.actual, res.desired + res.error[:, :p])
+        assert res.max_error == res.error_norm.max()
+        again = dataclasses.replace(res)  # no norm given: Result computes it
+        np.testing.assert_array_equal(again.error_norm, res.error_norm)
+
+
+def test_path_samples_on_kept_memory_are_each_their_own(puma560):
+    # Path.sample writes into arrays on memory kept from freed ones (taylorik._core.empty_rows):
+    # samples alive at once never share it, and a freed one's memory carries nothing over.
+    path, t = tk.paths.astroid(0.15), np.arange(10001) * 1e-3
+    first = path.sample(t)
+    expected = first.position.copy()
+    second = path.sample(t)
+    assert not np.shares_memory(first.position, second.position)
+    assert not np.shares_memory(first.position, first.velocity)
+    first.position[:] = np.nan
+    np.testing.assert_array_equal(second.position, expected)
+    del first
+    third = tk.paths.circle(0.05).sample(t)  # may reuse first's memory
+    np.testing.assert_array_equal(second.position, expected)
+    assert np.isfinite(third.position).all() and (third.position[:, 2] == 0).all()
+    with pytest.raises(tk.InvalidInputError, match="rows must be >= 0 and cols >= 1"):
+        tk._core.empty_rows(10, 0)
 
 
 def test_a_result_never_shares_the_callers_samples(puma560):
