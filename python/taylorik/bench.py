@@ -241,9 +241,9 @@ def against_legacy(sigmas=(0.01, 0.001, 1e-4), repeats: int = 5) -> dict[float, 
     ``repeats`` rounds (more for short runs), each timing the two back to back: the best
     of the rounds for each (noise only adds time), and the median of the rounds' ratios
     (a pair timed together sees the same speed of a shared machine). plan()'s results hold q̇
-    besides q and the error, and make the tip from them on use (120 B a step, against
-    0.1's 96 B with the tip); plan() from Python reuses the memory of a freed result (its
-    benefit depends on the pattern: benchmarks/page_faults.py).
+    and ‖e_k‖ besides q, the tip and the error (152 B a step, against 0.1's 96 B); plan()
+    from Python reuses the memory of freed results (its benefit depends on the pattern:
+    benchmarks/page_faults.py).
 
     Parameters
     ----------
