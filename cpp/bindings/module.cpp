@@ -738,8 +738,8 @@ PYBIND11_MODULE(_core, m) {
       "Parameters\n----------\nrows : int\n    Rows (>= 0).\ncols : int\n    Columns (>= 1).\n\n"
       "Returns\n-------\nnumpy.ndarray, shape (rows, cols)");
   m.def("plan_result_bytes", &plan_result_bytes, py::arg("rows"), py::arg("dof"), py::arg("p"), py::arg("m"),
-        "Bytes of a run's result with its tip: rows · (2 dof + p + m) doubles (the core writes\n"
-        "the 2 dof + m of q, q̇ and the error; the tip is desired + error).\n\n"
+        "Bytes of C++ plan()'s PlanResult: rows · (2 dof + p + m) doubles (q, q̇, the error and\n"
+        "the tip, desired + error). plan() from Python holds one more double a row, ‖e_k‖.\n\n"
         "Parameters\n----------\nrows : int\n    N + 1 samples.\ndof : int\n    Joints.\n"
         "p : int\n    Position rows of the task.\nm : int\n    Rows of the task.\n\n"
         "Returns\n-------\nfloat\n    The size (bytes).");

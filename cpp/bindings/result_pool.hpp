@@ -6,8 +6,10 @@
 // 10-15% of a PUMA560 run of 100,000 steps when results are dropped between
 // runs (benchmarks/page_faults.py), and more than half of sampling a path of
 // 10,000 samples. plan() from Python takes its result's arrays as one block
-// from here, and its path samples as two more (taylorik._core.empty_rows); a
-// block comes back when the last array on it is gone. Up to kMaxBlocks freed
+// from here, and its path samples as more (taylorik._core.empty_rows: two for
+// a shape's points and velocities, two more for a rotated placement, and
+// plan_samples' copies of a caller's arrays); a block comes back when the last
+// array on it is gone. Up to kMaxBlocks freed
 // blocks, kMaxKept bytes in all, are kept (the oldest go first); a request
 // reuses the smallest kept block of at least its size and at most twice it.
 #pragma once
@@ -57,7 +59,7 @@ class ResultPool {
   /// Return a block: it is kept, and the oldest kept go while over the limits.
   void give(Block block) {
     const std::size_t bytes = block.size * sizeof(double);
-    if (bytes > kMaxKept) return;
+    if (!block.data || bytes > kMaxKept) return;  // a run that failed before its rows gives none
     std::lock_guard<std::mutex> lock(mutex_);
     kept_.push_back(std::move(block));
     bytes_ += bytes;

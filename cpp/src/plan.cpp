@@ -47,8 +47,9 @@ bool all_finite(const Eigen::Ref<const RowMatrix>& a) {
   return true;
 }
 
-// Shapes, finiteness, length and memory of the samples (the options are
-// checked by PlanOptions::validate when the step is made).
+// Shapes, length and memory of the samples, and the rotations' and angular
+// velocities' values (the options are checked by PlanOptions::validate when the
+// step is made; desired's and velocity's finiteness by the run, check_rows).
 void check_samples(const Robot& robot, const Eigen::Ref<const RowMatrix>& desired,
                    const Eigen::Ref<const RowMatrix>& velocity, const Eigen::Ref<const RowMatrix>* rotation,
                    const Eigen::Ref<const RowMatrix>* omega, const PlanOptions& o) {

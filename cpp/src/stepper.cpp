@@ -461,6 +461,12 @@ class Core final : public StepCore {
   // the saturated joints, so J d = r still holds while J W keeps full rank.
   bool saturate(const TaskVector& r, double bsigma, const JointMap& qk) {
     saturated_ = true;
+    // a non-finite ṗ_k (e_k is finite by now): a relaxed clamp below would make the
+    // step finite and hide it from the guards, and so from plan()'s check of the samples
+    if (!r.allFinite()) {
+      return fail(Status::diverged,
+                  "the run diverged at " + at() + ": the task's velocity term is not finite");
+    }
     lo_ = robot_.lower() - base_;
     hi_ = robot_.upper() - base_;
     free_.setOnes();

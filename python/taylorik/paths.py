@@ -275,7 +275,10 @@ class Path:
         """The path in its own frame (before placement). Shapes: s(φ(t)), ṡ = s'(φ) φ̇."""
         phi, dphi = self._phase(t)
         if self._shapes is not None:  # one evaluation of the trigonometry for both
-            return Sample(*self._shapes(phi, dphi), None, None)
+            p, v = self._shapes(phi, dphi)
+            if getattr(self._shapes, "func", None) not in _OWN_SHAPES:  # a caller's: copied,
+                p, v = (np.array(a, dtype=np.float64) for a in (p, v))  # since sample() writes into p
+            return Sample(p, v, None, None)
         else:  # a shape of the caller's: copied, since plan() writes into the samples
             p, dp = self.shape(phi), self.dshape(phi)
             if isinstance(p, np.ndarray):
@@ -422,8 +425,9 @@ class Path:
     def _phase(self, t):
         T = self.period
         if self.timing == "warp":  # the paper's, as taylorik 0.1 computed it (the same bits)
-            # φ = 2π sin²(πt / 2T), φ̇ = (π²/T) sin(πt / T), each operation in place
-            x = np.multiply(np.pi, t)
+            # φ = 2π sin²(πt / 2T), φ̇ = (π²/T) sin(πt / T), each operation in place (on
+            # arrays: a number is made one, and given back as one)
+            x = np.multiply(np.pi, np.atleast_1d(t))
             phi = np.divide(x, 2 * T)
             np.sin(phi, out=phi)
             np.square(phi, out=phi)
@@ -431,7 +435,7 @@ class Path:
             np.divide(x, T, out=x)
             np.sin(x, out=x)
             np.multiply(np.pi**2 / T, x, out=x)
-            return phi, x
+            return (phi[0], x[0]) if np.ndim(t) == 0 else (phi, x)
         tau = np.clip(t / T, 0.0, 1.0)  # minimum jerk: u = 10τ³ − 15τ⁴ + 6τ⁵, held after T
         tau2 = tau * tau
         return (
@@ -650,6 +654,10 @@ def _dline(p, delta):
 def _arc_both(p, dp, r, a0, span):
     theta = a0 + (span / (2 * np.pi)) * p
     return _round_both(np.cos(theta), np.sin(theta), dp, r, r * span / (2 * np.pi))
+
+
+#: The built-in shapes' one-pass functions, whose arrays are their own (fresh, on kept memory).
+_OWN_SHAPES = frozenset({_tricuspid_both, _astroid_both, _circle_both, _arc_both})
 
 
 def _arc(p, r, a0, span):

@@ -147,6 +147,40 @@ def test_placement_composes_and_moves_orientation_too():
     np.testing.assert_array_equal(twice.angular_velocity(t), 0)
 
 
+def test_phase_takes_numbers_and_arrays():
+    # φ(t) is computed in place on arrays; a number (or 0-d array) is given back as a number
+    path, T = tk.paths.circle(0.05), 10.0
+    for t in (1.0, np.float64(2.0), np.array(3.0)):
+        phi, dphi = path.phase(t)
+        assert np.ndim(phi) == 0 and np.ndim(dphi) == 0
+        assert phi == 2 * np.pi * np.sin(np.pi * float(t) / (2 * T)) ** 2
+        assert dphi == (np.pi**2 / T) * np.sin(np.pi * float(t) / T)
+    phi, dphi = path.phase([1.0, 2.0, 3.0])
+    assert phi.shape == dphi.shape == (3,) and phi[0] == path.phase(1.0)[0]
+
+
+def test_placing_a_path_leaves_the_arrays_of_a_callers_shapes_alone():
+    # sample() adds a placement's origin in place, into arrays of its own only: a caller's
+    # shapes= callable may hand back its own (or read-only) arrays
+    zeros = lambda phi: np.zeros((len(phi), 3))  # noqa: E731
+    store_p, store_v = np.zeros((11, 3)), np.zeros((11, 3))
+    path = tk.paths.Path("user", zeros, zeros, 10.0, shapes=lambda phi, dphi: (store_p, store_v))
+    s = path.placed(origin=[1, 2, 3]).sample(np.linspace(0, 10, 11))
+    assert not np.shares_memory(s.position, store_p) and not store_p.any()
+    np.testing.assert_array_equal(s.position, np.tile([1.0, 2.0, 3.0], (11, 1)))
+    point = np.array([0.1, 0.2, 0.3])
+    held = tk.paths.Path(
+        "held",
+        zeros,
+        zeros,
+        10.0,
+        shapes=lambda phi, dphi: (np.broadcast_to(point, (len(phi), 3)), zeros(phi)),
+    )
+    np.testing.assert_array_equal(
+        held.placed(origin=[1, 0, 0]).sample(np.zeros(2)).position, [[1.1, 0.2, 0.3]] * 2
+    )
+
+
 def test_normal_places_a_planar_shape_in_that_plane():
     for normal in [(1, 0, 0), (0, 1, 0), (0, 0, -1), (1, 2, 3)]:
         p = paths.tricuspid(0.2).placed(normal=normal).position(np.linspace(0, 10, 40))

@@ -205,6 +205,37 @@ def test_a_non_finite_sample_anywhere_is_named_by_its_row(planar5, startup, name
         tk.plan_samples(planar5, desired, velocity, Q0, sigma=1e-3, h=0.15, axes="xy", startup=startup)
 
 
+PRISMATIC = (
+    '<robot name="one"><link name="base"/><link name="l1"/><link name="tip"/>'
+    '<joint name="j1" type="prismatic"><parent link="base"/><child link="l1"/><axis xyz="1 0 0"/>'
+    '<limit lower="-1" upper="1" effort="1" velocity="3"/></joint>'
+    '<joint name="t" type="fixed"><parent link="l1"/><child link="tip"/><origin xyz="0.5 0 0"/></joint>'
+    "</robot>"
+)
+
+
+@pytest.mark.parametrize("bad", [np.inf, -np.inf, np.nan])
+@pytest.mark.parametrize("infeasible", ["relax", "stop"])
+def test_a_non_finite_velocity_is_named_when_the_limits_saturate(bad, infeasible):
+    # One prismatic joint on an x task: an infinite ṗ_k oversteps the limit, and the task cannot
+    # be held without the joint; a relaxed clamp made that step finite, out of the guards' sight.
+    robot = tk.Robot.from_urdf_string(PRISMATIC, "base", "tip")
+    t = np.arange(1001) * 1e-2
+    desired, velocity = (0.5 + 0.3 * np.sin(t))[:, None], (0.3 * np.cos(t))[:, None]
+    velocity[300, 0] = bad
+    with pytest.raises(tk.InvalidInputError, match="^velocity row 300 has a non-finite entry$"):
+        tk.plan_samples(
+            robot,
+            desired,
+            velocity,
+            [0.0],
+            1e-2,
+            0.2,
+            axes="x",
+            objectives=[tk.objectives.JointLimits(infeasible=infeasible)],
+        )
+
+
 def test_the_native_plan_checks_the_samples_itself(planar5):
     # the native layer checks the samples itself, for C++ users and direct calls
     from taylorik import _core

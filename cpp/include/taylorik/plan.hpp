@@ -119,7 +119,9 @@ struct PlanRows {
   Eigen::Map<RowMatrix> q, error, qdot;
 };
 
-/// Gives the storage for a run of `rows` samples once its inputs are checked.
+/// Gives the storage for a run of `rows` samples once its inputs' shapes are checked
+/// (a non-finite desired or velocity entry is found by the run, which then throws
+/// InvalidArgument after writing rows).
 using PlanAllocator = std::function<PlanRows(Eigen::Index rows, int dof, int p, int m)>;
 
 /// What a run found besides its rows.
