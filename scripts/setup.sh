@@ -6,9 +6,10 @@
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
-# chromium: the headless browser of the web pages' tests (Playwright drives it; it downloads none)
+# chromium-headless-shell: the headless browser of the web pages' tests (Playwright drives it; it
+# downloads none); chromium, the same release with its window: to look at the pages
 packages=(build-essential python3-venv python3-dev libeigen3-dev liborocos-kdl-dev
-          liburdfdom-dev libgtest-dev libbenchmark-dev clang-format chromium)
+          liburdfdom-dev libgtest-dev libbenchmark-dev clang-format chromium chromium-headless-shell)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

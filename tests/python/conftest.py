@@ -48,23 +48,32 @@ CHROMIUM_ARGS = [
     "--js-flags=--no-enable-lazy-source-positions",
 ]
 
+#: The browser preferred: Debian's build of Chromium's headless shell (package
+#: chromium-headless-shell, the same Chromium release as package chromium), the browser
+#: Playwright itself runs headless. Full Chromium's headless mode runs the whole browser with
+#: its window drawn off-screen: its browser process took 1.9 CPU-s against the shell's 0.35 s
+#: for the tests' three pages, the GPU process 3.2 against 2.2 s, a launch 0.3 s against 0.1 s
+#: (psutil, 2-core machine).
+HEADLESS_SHELL = "chromium-headless-shell"
+
 
 @pytest.fixture(scope="session")
 def browser():
-    """Headless Chromium from the system (``chromium``), never a downloaded one, launched once
-    for the session. Missing, the browser tests skip, unless TAYLORIK_REQUIRE_BROWSER=1
-    (scripts/test.sh sets it, as its set-up installs both): then they fail."""
+    """Headless Chromium from the system, never a downloaded one, launched once for the
+    session: Debian's ``chromium-headless-shell`` (see HEADLESS_SHELL), else ``chromium``.
+    Missing, the browser tests skip, unless TAYLORIK_REQUIRE_BROWSER=1 (scripts/test.sh sets
+    it, as its set-up installs both): then they fail."""
     import os
     import shutil
 
     required = os.environ.get("TAYLORIK_REQUIRE_BROWSER") == "1"
-    executable = shutil.which("chromium")
+    executable = shutil.which(HEADLESS_SHELL) or shutil.which("chromium")
     try:
         from playwright.sync_api import sync_playwright
     except ImportError:
         sync_playwright = None
     if sync_playwright is None or executable is None:
-        reason = "the browser tests need playwright (pip) and chromium (apt)"
+        reason = "the browser tests need playwright (pip) and chromium-headless-shell or chromium (apt)"
         if required:
             pytest.fail(reason)
         pytest.skip(reason)
