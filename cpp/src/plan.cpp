@@ -16,19 +16,6 @@ namespace {
 using detail::str;
 using detail::vec_str;
 
-// Every entry of x[0 … n) finite, without a branch per entry: x − x is 0 for
-// a finite x and NaN for ±inf or NaN, and a NaN survives the sums (four
-// independent ones, so that the additions need not wait on each other).
-bool all_finite(const double* x, Eigen::Index n) {
-  double s[4] = {0.0, 0.0, 0.0, 0.0};
-  Eigen::Index i = 0;
-  for (; i + 4 <= n; i += 4) {
-    for (int j = 0; j < 4; ++j) s[j] += x[i + j] - x[i + j];
-  }
-  for (; i < n; ++i) s[0] += x[i] - x[i];
-  return s[0] + s[1] + s[2] + s[3] == 0.0;
-}
-
 // The tip f(q_k) on the position rows, as desired + error: e_k's position rows
 // are f(q_k) − p_k, so this is f(q_k) exactly where f and p are within a factor
 // 2 (f − p is then exact), else within half an ulp of e_k plus half an ulp of f.
@@ -36,15 +23,6 @@ bool all_finite(const double* x, Eigen::Index n) {
 // row whose error is not finite gets a non-finite tip too.
 RowMatrix tip_rows(const Eigen::Ref<const RowMatrix>& P, const Eigen::Ref<const RowMatrix>& error) {
   return P.topRows(error.rows()) + error.leftCols(P.cols());
-}
-
-// The whole array at once when its rows are back to back (numpy's C order).
-bool all_finite(const Eigen::Ref<const RowMatrix>& a) {
-  if (a.outerStride() == a.cols()) return all_finite(a.data(), a.size());
-  for (Eigen::Index r = 0; r < a.rows(); ++r) {
-    if (!all_finite(a.row(r).data(), a.cols())) return false;
-  }
-  return true;
 }
 
 // Shapes, length and memory of the samples, and the rotations' and angular
@@ -110,16 +88,16 @@ void check_samples(const Robot& robot, const Eigen::Ref<const RowMatrix>& desire
 // at step k (its guards): the samples are checked there, on rows 0 … last, and
 // not in a pass of their own before the run (a sixth of the step's work beside
 // the kinematics). The last sample's ṗ_N, read only for q̇_N, is checked apart.
+// Only a failed run comes here: a plain scan.
 void check_rows(const Eigen::Ref<const RowMatrix>& desired, const Eigen::Ref<const RowMatrix>& velocity,
                 Eigen::Index last) {
   const std::pair<const char*, const Eigen::Ref<const RowMatrix>*> arrays[] = {{"desired", &desired},
                                                                                {"velocity", &velocity}};
   for (const auto& [name, a] : arrays) {
-    const auto rows = a->topRows(last + 1);
-    if (!all_finite(rows)) {
-      Eigen::Index r = 0;
-      while (a->row(r).allFinite()) ++r;
-      throw InvalidArgument(std::string(name) + " row " + std::to_string(r) + " has a non-finite entry");
+    for (Eigen::Index r = 0; r <= last; ++r) {
+      if (!a->row(r).allFinite()) {
+        throw InvalidArgument(std::string(name) + " row " + std::to_string(r) + " has a non-finite entry");
+      }
     }
   }
 }

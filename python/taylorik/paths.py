@@ -319,8 +319,7 @@ class Path:
                 w = w @ A.T
         if self._origin is not None and isinstance(p, np.ndarray):
             if p.ndim == 2 and p.shape[1] == 3 and p.dtype == np.float64:  # p is this call's own
-                for c in range(3):  # a column at a time: 4 times faster than a row-wise broadcast
-                    p[:, c] += self._origin[c]
+                _shift_rows(p, self._origin)
             else:
                 p = p + self._origin
         if want and self._constant_R is not None:
@@ -538,6 +537,16 @@ def _planar(x: np.ndarray, y: np.ndarray) -> np.ndarray:
     out[:, 1] = y
     out[:, 2] = 0.0
     return out
+
+
+def _shift_rows(a: np.ndarray, offset) -> None:
+    """Add the 3-vector ``offset`` to every row of the (K, 3) ``a``, in place.
+
+    A column at a time: numpy broadcasts a 3-vector over (K, 3) row by row, 4 times
+    slower (55 against 15 µs for 10,001 rows); the same additions, so the same bits.
+    """
+    for c in range(3):
+        a[:, c] += offset[c]
 
 
 def _rows(k: int) -> tuple[np.ndarray, np.ndarray]:

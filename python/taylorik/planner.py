@@ -14,7 +14,7 @@ import numpy as np
 
 from . import _core
 from .errors import DivergenceError, InvalidInputError, JointLimitError, SingularityError, TrackingWarning
-from .paths import Path
+from .paths import Path, _shift_rows
 from .result import Result
 from .robot import Robot, as_vector, check_backend, check_radians
 
@@ -733,11 +733,7 @@ def plan(
             )
     if anchor:
         with np.errstate(all="ignore"):
-            shift = robot.position(q0) - position[0]  # row 0 is t = 0: the path's start
-            # a column at a time: numpy broadcasts a 3-vector over (N+1, 3) row by row, 4
-            # times slower (55 against 15 µs for 10,001 rows); the same additions
-            for c in range(3):
-                position[:, c] += shift[c]
+            _shift_rows(position, robot.position(q0) - position[0])  # row 0: the path's start
     orientation = omega = None
     if task.needs_rotation:
         tool = robot.pose(q0)[:3, :3]
