@@ -12,7 +12,10 @@
 #include <cstring>
 #include <optional>
 
+#include "piecewise.hpp"
 #include "result_pool.hpp"
+#include "row_bounds.hpp"
+#include "shapes.hpp"
 #include "taylorik/objectives/joint_limits.hpp"
 #include "taylorik/objectives/manipulability.hpp"
 #include "taylorik/objectives/obstacles.hpp"
@@ -60,6 +63,16 @@ struct PoolOwner {
 
 py::capsule pool_capsule(std::unique_ptr<PoolOwner> owner) {
   return py::capsule(owner.release(), [](void* p) { delete static_cast<PoolOwner*>(p); });
+}
+
+// An uninitialised rows × cols C-ordered array on a block of the result pool.
+py::array_t<double> pooled_rows(Eigen::Index rows, Eigen::Index cols) {
+  auto owner = std::make_unique<PoolOwner>();
+  owner->block = bindings::ResultPool::instance().take(std::size_t(std::max<Eigen::Index>(1, rows * cols)));
+  double* at = owner->block.data.get();
+  return py::array_t<double>({rows, cols},
+                             {Eigen::Index(cols * sizeof(double)), Eigen::Index(sizeof(double))}, at,
+                             pool_capsule(std::move(owner)));
 }
 
 py::dict to_dict(PlanResult&& r) {
@@ -723,13 +736,7 @@ PYBIND11_MODULE(_core, m) {
           throw InvalidArgument("empty_rows(" + std::to_string(rows) + ", " + std::to_string(cols) +
                                 "): rows must be >= 0 and cols >= 1");
         }
-        auto owner = std::make_unique<PoolOwner>();
-        owner->block =
-            bindings::ResultPool::instance().take(std::size_t(std::max<Eigen::Index>(1, rows * cols)));
-        double* at = owner->block.data.get();
-        return py::array_t<double>({rows, cols},
-                                   {Eigen::Index(cols * sizeof(double)), Eigen::Index(sizeof(double))}, at,
-                                   pool_capsule(std::move(owner)));
+        return pooled_rows(rows, cols);
       },
       py::arg("rows"), py::arg("cols"),
       "An uninitialised C-ordered float64 array of rows × cols on memory kept from freed arrays.\n\n"
@@ -737,6 +744,104 @@ PYBIND11_MODULE(_core, m) {
       "page by page on first write (cpp/bindings/result_pool.hpp).\n\n"
       "Parameters\n----------\nrows : int\n    Rows (>= 0).\ncols : int\n    Columns (>= 1).\n\n"
       "Returns\n-------\nnumpy.ndarray, shape (rows, cols)");
+  m.def(
+      "piecewise_rows",
+      [](const py::array_t<double, py::array::c_style | py::array::forcecast>& x,
+         const py::array_t<double, py::array::c_style | py::array::forcecast>& c,
+         const py::array_t<double, py::array::c_style | py::array::forcecast>& dc,
+         const py::array_t<double, py::array::c_style | py::array::forcecast>& t, double end) {
+        if (x.ndim() != 1 || x.shape(0) < 2)
+          throw InvalidArgument("piecewise_rows: x must have shape (n,), n >= 2");
+        const Eigen::Index n = x.shape(0);
+        if (c.ndim() != 3 || c.shape(0) < 2 || c.shape(1) != n - 1 || c.shape(2) < 1) {
+          throw InvalidArgument("piecewise_rows: c must have shape (k, n - 1, cols) with k >= 2");
+        }
+        const Eigen::Index k = c.shape(0), cols = c.shape(2);
+        if (dc.ndim() != 3 || dc.shape(0) != k - 1 || dc.shape(1) != n - 1 || dc.shape(2) != cols) {
+          throw InvalidArgument("piecewise_rows: dc must have shape (k - 1, n - 1, cols), c's derivative");
+        }
+        if (t.ndim() != 1) throw InvalidArgument("piecewise_rows: t must have shape (rows,)");
+        const Eigen::Index rows = t.shape(0);
+        py::array_t<double> value = pooled_rows(rows, cols), rate = pooled_rows(rows, cols);
+        bindings::evaluate_piecewise(c.data(), dc.data(), k, x.data(), n, cols, t.data(), rows, end,
+                                     value.mutable_data(), rate.mutable_data());
+        return py::make_tuple(value, rate);
+      },
+      py::arg("x"), py::arg("c"), py::arg("dc"), py::arg("t"), py::arg("end"),
+      "A piecewise polynomial's values and derivatives at the times t, clipped to [0, end].\n\n"
+      "The arithmetic of scipy.interpolate.PPoly(c, x)(t) and of PPoly.derivative() (the same\n"
+      "bits), in one pass (cpp/bindings/piecewise.hpp); the derivative is 0 where t was outside\n"
+      "[0, end], and a NaN time gives NaN rows.\n\n"
+      "Parameters\n----------\nx : numpy.ndarray, shape (n,)\n    Ascending breakpoints.\n"
+      "c : numpy.ndarray, shape (k, n - 1, cols)\n    Coefficients, highest power first.\n"
+      "dc : numpy.ndarray, shape (k - 1, n - 1, cols)\n    Those of the derivative.\n"
+      "t : numpy.ndarray, shape (rows,)\n    Times.\nend : float\n    The last time.\n\n"
+      "Returns\n-------\n(numpy.ndarray, numpy.ndarray), shape (rows, cols) each, on kept memory");
+  m.def(
+      "sample_shape",
+      [](const std::string& kind, double size, double a0, double span, const std::string& timing,
+         double period, const py::array_t<double, py::array::c_style | py::array::forcecast>& t) {
+        static const std::pair<const char*, bindings::ShapeKind> kinds[] = {
+            {"tricuspid", bindings::ShapeKind::tricuspid},
+            {"astroid", bindings::ShapeKind::astroid},
+            {"circle", bindings::ShapeKind::circle},
+            {"arc", bindings::ShapeKind::arc}};
+        const auto it =
+            std::find_if(std::begin(kinds), std::end(kinds), [&](const auto& k) { return kind == k.first; });
+        if (it == std::end(kinds)) {
+          throw InvalidArgument("sample_shape: kind = '" + kind +
+                                "': accepted are tricuspid, astroid, circle, arc");
+        }
+        if (timing != "warp" && timing != "min_jerk") {
+          throw InvalidArgument("sample_shape: timing = '" + timing + "': accepted are warp and min_jerk");
+        }
+        if (t.ndim() != 1) throw InvalidArgument("sample_shape: t must have shape (rows,)");
+        const Eigen::Index rows = t.shape(0);
+        py::array_t<double> pos = pooled_rows(rows, 3), vel = pooled_rows(rows, 3);
+        const bindings::Shape shape{it->second, size, a0, span};
+        const bindings::Phase phase{timing == "warp" ? bindings::Timing::warp : bindings::Timing::min_jerk,
+                                    period};
+        bindings::sample_shape(shape, phase, t.data(), rows, pos.mutable_data(), vel.mutable_data());
+        return py::make_tuple(pos, vel);
+      },
+      py::arg("kind"), py::arg("size"), py::arg("a0"), py::arg("span"), py::arg("timing"), py::arg("period"),
+      py::arg("t"),
+      "A built-in shape's points and velocities at the times t, in one pass (cpp/bindings/shapes.hpp).\n\n"
+      "The bits of taylorik.paths' shape(φ) and dshape(φ)·φ̇ with Path.phase's φ, φ̇.\n\n"
+      "Parameters\n----------\nkind : {'tricuspid', 'astroid', 'circle', 'arc'}\n"
+      "size : float\n    a or the radius (m).\na0, span : float\n    An arc's start angle and angle "
+      "swept (rad).\ntiming : {'warp', 'min_jerk'}\nperiod : float\n    T (s).\n"
+      "t : numpy.ndarray, shape (rows,)\n    Times (s).\n\n"
+      "Returns\n-------\n(numpy.ndarray, numpy.ndarray), shape (rows, 3) each, on kept memory");
+  m.def(
+      "shift_and_bound",
+      [](py::array position, std::optional<Eigen::Vector3d> tip, const std::vector<int>& cols) {
+        // untyped, so never a converted copy: the shift must land in the caller's array
+        if (!position.dtype().is(py::dtype::of<double>()) || position.ndim() != 2 || position.shape(1) != 3 ||
+            !(position.flags() & py::array::c_style) || !position.writeable()) {
+          throw InvalidArgument(
+              "shift_and_bound: position must be a writeable C-ordered (K, 3) float64 array");
+        }
+        bool use[3] = {false, false, false};
+        for (int c : cols) {
+          if (c < 0 || c > 2) throw InvalidArgument("shift_and_bound: cols must be 0, 1 or 2");
+          use[c] = true;
+        }
+        const bindings::RowBounds b =
+            bindings::shift_and_bound(static_cast<double*>(position.mutable_data()), position.shape(0),
+                                      tip ? tip->data() : nullptr, use);
+        return py::make_tuple(py::make_tuple(b.lo[0], b.lo[1], b.lo[2]),
+                              py::make_tuple(b.hi[0], b.hi[1], b.hi[2]), b.distance);
+      },
+      py::arg("position"), py::arg("tip"), py::arg("cols"),
+      "Move the path samples in place so that row 0 lands on tip, then bound them, in one pass\n"
+      "(cpp/bindings/row_bounds.hpp).\n\n"
+      "Parameters\n----------\nposition : numpy.ndarray, shape (K, 3)\n    Points (m), C-ordered, "
+      "written in place.\ntip : array_like, shape (3,), or None\n    Where row 0 goes (m); None: no "
+      "move.\ncols : list of int\n    The columns of the distance (the task's axes).\n\n"
+      "Returns\n-------\n(lo, hi, distance)\n    Each column's smallest and largest finite value "
+      "(0, 0 without one),\n    and the largest distance from the origin on cols over the rows finite "
+      "there (m; NaN when none is).");
   m.def("plan_result_bytes", &plan_result_bytes, py::arg("rows"), py::arg("dof"), py::arg("p"), py::arg("m"),
         "Bytes of C++ plan()'s PlanResult: rows · (2 dof + p + m) doubles (q, q̇, the error and\n"
         "the tip, desired + error). plan() from Python holds one more double a row, ‖e_k‖.\n\n"
