@@ -186,7 +186,12 @@ def _needs_scipy(what: str):
 
 
 def _times(t) -> np.ndarray:
-    t = np.asarray(t, dtype=np.float64)
+    try:
+        t = np.asarray(t, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise InvalidInputError(f"t must be a time or a sequence of times (s), not {t!r}") from None
+    if t.ndim > 1:
+        raise InvalidInputError(f"t has shape {t.shape}: give a time or a sequence of times (s), shape (K,)")
     return np.atleast_1d(t) if t.ndim == 0 else t
 
 
@@ -217,7 +222,7 @@ class Path:
     timing : {"warp", "min_jerk"}
         The time scaling φ(t) (:data:`TIMINGS`).
     shapes : callable, optional
-        ``shapes(φ, φ̇)`` giving (s(φ), s'(φ) φ̇) in one pass (the built-in shapes' speed-up).
+        ``shapes(φ, φ̇)`` giving (s(φ), s'(φ) φ̇) in one pass (one evaluation of the trigonometry for both).
     """
 
     def __init__(
@@ -235,7 +240,7 @@ class Path:
         if not (np.isfinite(period) and period > 0):
             raise InvalidInputError(f"period = {period} s: must be finite and > 0")
         self._init(name, float(period))
-        self._set(shape=shape, dshape=dshape, timing=_timing(timing), _shapes=shapes)
+        self._set(shape=shape, dshape=dshape, timing=_timing(timing), _shapes=shapes, _builtin=None)
 
     # -- common state: a placement (p ↦ origin + R p), a constant orientation, held axes --
     def _init(self, name: str, duration: float) -> None:
@@ -251,6 +256,11 @@ class Path:
         raise AttributeError(
             f"paths are immutable: cannot set {name!r} (placed(), oriented(), projected() return new paths)"
         )
+
+    def _set_builtin(self, kind: str, size: float, a0: float = 0.0, span: float = 0.0) -> "Path":
+        """Mark the path as the built-in shape ``kind`` (taylorik._core.sample_shape); return it."""
+        self._set(_builtin=(kind, size, a0, span))
+        return self
 
     def _copy(self, **values) -> "Path":
         new = copy.copy(self)
@@ -273,12 +283,13 @@ class Path:
     # -- evaluation ---------------------------------------------------------------------
     def _local(self, t: np.ndarray, rotations: bool) -> Sample:
         """The path in its own frame (before placement). Shapes: s(φ(t)), ṡ = s'(φ) φ̇."""
+        if self._builtin is not None:  # a built-in shape: in one pass, the same bits
+            p, v = _core.sample_shape(*self._builtin, self.timing, self.period, t)
+            return Sample(p, v, None, None)
         phi, dphi = self._phase(t)
         if self._shapes is not None:  # one evaluation of the trigonometry for both
-            p, v = self._shapes(phi, dphi)
-            if getattr(self._shapes, "func", None) not in _OWN_SHAPES:  # a caller's: copied,
-                p, v = (np.array(a, dtype=np.float64) for a in (p, v))  # since sample() writes into p
-            return Sample(p, v, None, None)
+            p, v = self._shapes(phi, dphi)  # a caller's arrays: copied, since sample() writes into p
+            return Sample(*(np.array(a, dtype=np.float64) for a in (p, v)), None, None)
         else:  # a shape of the caller's: copied, since plan() writes into the samples
             p, dp = self.shape(phi), self.dshape(phi)
             if isinstance(p, np.ndarray):
@@ -310,7 +321,7 @@ class Path:
         p, v, R, w = s
         if self._rotation is not None and isinstance(p, np.ndarray) and p.ndim == 2 and p.shape[1] == 3:
             A = self._rotation
-            if isinstance(v, np.ndarray) and v.shape == p.shape:  # onto kept memory (_rows)
+            if isinstance(v, np.ndarray) and v.shape == p.shape:  # onto kept memory (empty_rows)
                 p, v = (np.matmul(x, A.T, out=_core.empty_rows(x.shape[0], 3)) for x in (p, v))
             else:
                 p, v = p @ A.T, v @ A.T
@@ -549,22 +560,10 @@ def _shift_rows(a: np.ndarray, offset) -> None:
         a[:, c] += offset[c]
 
 
-def _rows(k: int) -> tuple[np.ndarray, np.ndarray]:
-    """Two (k, 3) arrays for a shape's points and velocities, z = 0, x and y unset.
-
-    On memory kept from freed arrays (taylorik._core.empty_rows): fresh from the system,
-    the two arrays of 10,001 samples faulted in some 120 pages, more time than the sines.
-    """
-    pos, vel = _core.empty_rows(k, 3), _core.empty_rows(k, 3)
-    pos[:, 2] = 0.0
-    vel[:, 2] = 0.0
-    return pos, vel
-
-
-# The *_both functions give (s(φ), s'(φ) φ̇) in one pass: each cosine and sine computed once,
-# written into the two (K, 3) arrays through out= with one scratch array (each fresh array
-# costs page faults), with the expressions of the single functions, so the same bits (a
-# product a·x is x·a: IEEE multiplication commutes).
+# The built-in shapes: s(φ) and s'(φ) as numpy functions (Path.shape, Path.dshape; also for
+# times of more than one dimension). Path.sample evaluates them with their time scaling in
+# one pass in C++ (taylorik._core.sample_shape, cpp/bindings/shapes.hpp), with the same
+# operations in the same order, so the same bits.
 
 
 def _tricuspid(p, a):
@@ -573,30 +572,6 @@ def _tricuspid(p, a):
 
 def _dtricuspid(p, a):
     return _planar(a * (-2 * np.sin(p) - 2 * np.sin(2 * p)), a * (2 * np.cos(p) - 2 * np.cos(2 * p)))
-
-
-def _tricuspid_both(p, dp, a):
-    pos, vel = _rows(p.shape[0])
-    c1, s1 = np.cos(p), np.sin(p)
-    s2 = np.multiply(2, p)
-    c2 = np.cos(s2)
-    np.sin(s2, out=s2)
-    tmp, tmp2 = np.multiply(2, c1), np.multiply(2, s2)
-    tmp += c2
-    np.multiply(a, tmp, out=pos[:, 0])  # a (2 c1 + c2)
-    np.multiply(2, s1, out=tmp)
-    tmp -= s2
-    np.multiply(a, tmp, out=pos[:, 1])  # a (2 s1 − s2)
-    np.multiply(-2, s1, out=tmp)
-    tmp -= tmp2
-    tmp *= a
-    np.multiply(tmp, dp, out=vel[:, 0])  # a (−2 s1 − 2 s2) φ̇
-    np.multiply(2, c1, out=tmp)
-    np.multiply(2, c2, out=tmp2)
-    tmp -= tmp2
-    tmp *= a
-    np.multiply(tmp, dp, out=vel[:, 1])  # a (2 c1 − 2 c2) φ̇
-    return pos, vel
 
 
 def _astroid(p, a):
@@ -608,48 +583,12 @@ def _dastroid(p, a):
     return _planar(-3 * a * np.cos(p) ** 2 * np.sin(p), 3 * a * np.sin(p) ** 2 * np.cos(p))
 
 
-def _astroid_both(p, dp, a):
-    # c³ as c²·c, not c**3: numpy's power has no fast path for 3 and calls pow() per
-    # element, 60 times slower, half of plan()'s time outside its core at σ = 1 ms; the
-    # product is within an ulp of pow's (the error of a run moves in its 7th digit)
-    pos, vel = _rows(p.shape[0])
-    c, s = np.cos(p), np.sin(p)
-    c2, s2 = np.multiply(c, c), np.multiply(s, s)
-    tmp = np.multiply(c2, c)
-    np.multiply(a, tmp, out=pos[:, 0])  # a c³
-    np.multiply(s2, s, out=tmp)
-    np.multiply(a, tmp, out=pos[:, 1])  # a s³
-    np.multiply(-3 * a, c2, out=tmp)
-    tmp *= s
-    np.multiply(tmp, dp, out=vel[:, 0])  # −3a c² s φ̇
-    np.multiply(3 * a, s2, out=tmp)
-    tmp *= c
-    np.multiply(tmp, dp, out=vel[:, 1])  # 3a s² c φ̇
-    return pos, vel
-
-
 def _circle(p, r):
     return _planar(r * np.cos(p), r * np.sin(p))
 
 
 def _dcircle(p, r):
     return _planar(-r * np.sin(p), r * np.cos(p))
-
-
-def _circle_both(p, dp, r):
-    return _round_both(np.cos(p), np.sin(p), dp, r, r)
-
-
-def _round_both(c, s, dp, r, k):
-    """(r c, r s) and (−k s φ̇, k c φ̇) into fresh rows: a circle's or an arc's points and velocities."""
-    pos, vel = _rows(c.shape[0])
-    np.multiply(r, c, out=pos[:, 0])
-    np.multiply(r, s, out=pos[:, 1])
-    np.multiply(-k, s, out=s)
-    np.multiply(s, dp, out=vel[:, 0])
-    np.multiply(k, c, out=c)
-    np.multiply(c, dp, out=vel[:, 1])
-    return pos, vel
 
 
 def _line(p, start, delta):
@@ -660,21 +599,14 @@ def _dline(p, delta):
     return np.broadcast_to(delta / (2 * np.pi), (p.shape[0], 3)).copy()
 
 
-def _arc_both(p, dp, r, a0, span):
-    theta = a0 + (span / (2 * np.pi)) * p
-    return _round_both(np.cos(theta), np.sin(theta), dp, r, r * span / (2 * np.pi))
-
-
-#: The built-in shapes' one-pass functions, whose arrays are their own (fresh, on kept memory).
-_OWN_SHAPES = frozenset({_tricuspid_both, _astroid_both, _circle_both, _arc_both})
-
-
 def _arc(p, r, a0, span):
-    return _arc_both(p, 1.0, r, a0, span)[0]
+    theta = a0 + (span / (2 * np.pi)) * p
+    return _planar(r * np.cos(theta), r * np.sin(theta))
 
 
 def _darc(p, r, a0, span):
-    return _arc_both(p, 1.0, r, a0, span)[1]
+    theta, k = a0 + (span / (2 * np.pi)) * p, r * span / (2 * np.pi)
+    return _planar(-k * np.sin(theta), k * np.cos(theta))
 
 
 def _in_plane(path: Path, center, normal) -> Path:
@@ -710,8 +642,7 @@ def tricuspid(a: float = 0.5, period: float = 10.0, *, timing: str = "warp") -> 
         partial(_dtricuspid, a=a),
         period,
         timing=timing,
-        shapes=partial(_tricuspid_both, a=a),
-    )
+    )._set_builtin("tricuspid", a)
 
 
 def astroid(a: float = 0.15, period: float = 10.0, *, timing: str = "warp") -> Path:
@@ -737,8 +668,7 @@ def astroid(a: float = 0.15, period: float = 10.0, *, timing: str = "warp") -> P
         partial(_dastroid, a=a),
         period,
         timing=timing,
-        shapes=partial(_astroid_both, a=a),
-    )
+    )._set_builtin("astroid", a)
 
 
 def circle(
@@ -773,8 +703,7 @@ def circle(
         partial(_dcircle, r=r),
         period,
         timing=timing,
-        shapes=partial(_circle_both, r=r),
-    )
+    )._set_builtin("circle", r)
     return _in_plane(path, center, normal)
 
 
@@ -824,8 +753,7 @@ def arc(
         partial(_darc, r=r, a0=a0, span=span),
         _positive(duration, "duration", "s"),
         timing=timing,
-        shapes=partial(_arc_both, r=r, a0=a0, span=span),
-    )
+    )._set_builtin("arc", r, a0, span)
     return _in_plane(path, center, normal)
 
 
@@ -881,12 +809,14 @@ class Waypoints(Path):
 
     def _local(self, t, rotations):
         T = self.period
-        tc = np.clip(t, 0.0, T)
-        p = self._spline(tc)
-        v = self._dspline(tc)
-        v[(t < 0) | (t > T)] = 0.0
+        # the spline and its derivative at t clipped to [0, T], in one pass, by SciPy's
+        # arithmetic (the same bits as self._spline(tc), self._dspline(tc)): 0.11 against
+        # 0.44 ms for 10,001 samples (cpp/bindings/piecewise.hpp); the velocity is 0 outside
+        s = self._spline
+        p, v = _core.piecewise_rows(s.x, s.c, self._dspline.c, t, T)
         R = w = None
         if rotations:
+            tc = np.clip(t, 0.0, T)
             R = self._rotations(tc).as_matrix()
             w = np.einsum("kij,kj->ki", R, self._rotations(tc, 1))  # body rate -> base frame
             w[(t < 0) | (t > T)] = 0.0
