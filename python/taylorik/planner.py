@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import functools
 import contextvars
 import math
 import os
@@ -14,7 +15,8 @@ import numpy as np
 
 from . import _core
 from .errors import DivergenceError, InvalidInputError, JointLimitError, SingularityError, TrackingWarning
-from .paths import Path, _shift_rows
+from .objectives import Custom
+from .paths import Path
 from .result import Result
 from .robot import Robot, as_vector, check_backend, check_radians
 
@@ -101,7 +103,13 @@ def formula(scheme) -> _core.Formula:
         return scheme
     if not isinstance(scheme, str):
         raise InvalidInputError(f"scheme must be a formula name or a Formula, not {scheme!r}")
-    return _core.Formula.by_name(scheme)
+    return _formula_by_name(scheme)
+
+
+@functools.lru_cache(maxsize=64)
+def _formula_by_name(name: str) -> _core.Formula:
+    """A built-in Formula, made once: a Formula is immutable, and making one is a call into the bindings."""
+    return _core.Formula.by_name(name)
 
 
 def parse_axes(axes) -> tuple[int, ...]:
@@ -134,6 +142,13 @@ def parse_axes(axes) -> tuple[int, ...]:
 
 
 def _number(value, name: str, unit: str, *, positive: bool = False, minimum: float | None = None) -> float:
+    if (
+        type(value) is float
+        and math.isfinite(value)
+        and (value > 0 or not positive)
+        and (minimum is None or value >= minimum)
+    ):
+        return value  # the usual case, without the checks' numpy calls (plan() makes some ten)
     if isinstance(value, np.ndarray) and value.ndim == 0 and value.dtype.kind in "iuf":
         value = value.item()  # a 0-d array, e.g. from arithmetic on numpy scalars
     if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
@@ -148,6 +163,7 @@ def _number(value, name: str, unit: str, *, positive: bool = False, minimum: flo
     return v
 
 
+@functools.lru_cache(maxsize=1)
 def _available_bytes() -> float:
     try:
         return float(os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE"))
@@ -163,12 +179,13 @@ def _peak_doubles_per_sample(dof: int, m: int) -> int:
     return 2 + 12 + 2 * m + 2 * dof + 2 * m + 5  # m: task rows (an upper bound for pose tasks)
 
 
-def _check_memory(rows: float, dof: int, m: int, what: str) -> None:
+def _check_memory(rows: float, dof: int, m: int, what) -> None:
+    """InvalidInputError when ``rows`` samples would not fit in memory; ``what()`` names the settings."""
     need = rows * _peak_doubles_per_sample(dof, m) * 8.0
     have = _available_bytes()
     if need > have:
         raise InvalidInputError(
-            f"{what} gives {rows:.4g} samples, which would need about {need / 2**30:.4g} GiB, "
+            f"{what()} gives {rows:.4g} samples, which would need about {need / 2**30:.4g} GiB, "
             f"more than this machine's {have / 2**30:.4g} GiB: raise sigma or shorten the duration"
         )
 
@@ -272,22 +289,25 @@ def make_options(
     o.check_h = bool(check_h)
     o.max_error_growth = _number(max_error_growth, "max_error_growth", "m")
     o.max_joint_step = _number(max_joint_step, "max_joint_step", "rad or m")
-    o.backend = _core.Backend.__members__[check_backend(backend)]
+    o.backend = _BACKENDS[check_backend(backend)]
     if startup not in ("euler", "rk4"):
         raise InvalidInputError(f"startup = {startup!r}: accepted are 'euler' (Eq. 9) and 'rk4'")
-    o.startup = _core.Startup.__members__[startup]
+    o.startup = _STARTUPS[startup]
     o.objectives = _objectives(objectives, robot.dof)
     o.validate(robot._core)
     return o
 
 
-def _objectives(objectives, dof: int) -> list:
-    from .objectives import Custom
+#: The core's enums by name (pybind11 builds __members__ afresh at each use).
+_BACKENDS = dict(_core.Backend.__members__)
+_STARTUPS = dict(_core.Startup.__members__)
 
+
+def _objectives(objectives, dof: int) -> list:
     if isinstance(objectives, (_core.Objective, Custom)):
         objectives = [objectives]
     out = []
-    for i, obj in enumerate(objectives):
+    for i, obj in enumerate(objectives or ()):
         if isinstance(obj, Custom):
             out.append(obj._bind(dof))
         elif isinstance(obj, _core.Objective):
@@ -295,6 +315,18 @@ def _objectives(objectives, dof: int) -> list:
         else:
             raise InvalidInputError(f"objectives[{i}] is {obj!r}, not a taylorik.objectives objective")
     return out
+
+
+@functools.lru_cache(maxsize=64)
+def _task_axes(task: _core.Task) -> tuple[int, ...]:
+    """task.position_axes, read once per task (immutable; reading it is a call into the bindings)."""
+    return tuple(task.position_axes)
+
+
+@functools.lru_cache(maxsize=16)
+def _position_task(letters: str) -> _core.Task:
+    """PositionTask(letters), made once: a task is immutable, and making one is a call into the bindings."""
+    return PositionTask(letters)
 
 
 def _task(task) -> _core.Task:
@@ -407,11 +439,62 @@ def plan_samples(
         raise InvalidInputError(f"robot must be a taylorik.Robot, not {type(robot).__name__}")
     if task is not None and axes is not None:
         raise InvalidInputError("give task or axes, not both (axes is shorthand for PositionTask(axes))")
-    task = PositionTask(_letters(("x", "y", "z") if axes is None else axes)) if task is None else _task(task)
+    if task is None:
+        task = _position_task(_letters(("x", "y", "z") if axes is None else axes))
+    task = _task(task)
     q0 = as_vector(q0, robot.dof, "q0")
     check_radians(robot, q0, "q0")
-    from .objectives import Custom
+    return _run(
+        robot,
+        desired,
+        velocity,
+        q0,
+        sigma,
+        h,
+        scheme,
+        task,
+        orientation,
+        angular_velocity,
+        None,
+        damping=damping,
+        singular_threshold=singular_threshold,
+        check_h=check_h,
+        max_error_growth=max_error_growth,
+        max_joint_step=max_joint_step,
+        backend=backend,
+        startup=startup,
+        objectives=objectives,
+        start_up=start_up,
+    )
 
+
+def _run(
+    robot: Robot,
+    desired,
+    velocity,
+    q0: np.ndarray,
+    sigma,
+    h,
+    scheme,
+    task,
+    orientation,
+    angular_velocity,
+    t: np.ndarray | None,
+    *,
+    damping,
+    singular_threshold,
+    check_h,
+    max_error_growth,
+    max_joint_step,
+    backend,
+    startup,
+    objectives,
+    start_up,
+) -> Result:
+    """plan_samples() after its checks of robot, task and q0 (plan() has made those already).
+
+    ``t``: the sample times, or None to make them (rows · σ).
+    """
     # this run's own record of what each Custom's fn did wrong: concurrent runs may share one
     problems: list[dict] = []
     if isinstance(objectives, (Custom, _core.Objective)):
@@ -453,8 +536,8 @@ def plan_samples(
         raise InvalidInputError(
             f"sigma = {o.sigma} s over {rows} samples spans a time that overflows: give a sigma in seconds"
         )
-    t = np.arange(rows, dtype=np.float64) * o.sigma
-    axes_used = tuple(task.position_axes)
+    if t is None:
+        t = np.arange(rows, dtype=np.float64) * o.sigma
     f = o.formula
 
     obstacles = [obj for obj in o.objectives if isinstance(obj, _core.Obstacles)]
@@ -465,6 +548,19 @@ def plan_samples(
         c = np.min([obs.clearances(robot, q) for obs in obstacles], axis=0)
         k = int(np.nanargmin(c)) if np.isfinite(c).any() else 0
         return float(c[k]), float(t[k])
+
+    # the Result's fields that do not depend on the run, gathered before it: the core's loop
+    # leaves the caches cold, and each of these is a call into the bindings
+    fixed = dict(
+        axes=tuple(task.position_axes),
+        scheme=f.name,
+        sigma=o.sigma,
+        h=o.h,
+        task=task.name,
+        orientation_rows=task.rows - p,
+        objectives=tuple(obj.name for obj in o.objectives),
+        **_robot_fields(robot),
+    )
 
     def wrap(arrays) -> Result:
         n = arrays["q"].shape[0]
@@ -478,24 +574,13 @@ def plan_samples(
             # run, in its result's block (a partial result has the tip only)
             actual=arrays["actual"],
             error=arrays["error"],
-            axes=axes_used,
-            scheme=f.name,
-            sigma=o.sigma,
-            h=o.h,
-            joint_names=robot.joint_names,
             min_singular_value=float(arrays["min_singular_value"]),
             min_singular_time=float(arrays["min_singular_step"]) * o.sigma,
-            lower=robot.lower,
-            upper=robot.upper,
-            task=task.name,
-            orientation_rows=task.rows - p,
             qdot=arrays["qdot"],
-            objectives=tuple(obj.name for obj in o.objectives),
             min_clearance=min_clearance,
             min_clearance_time=min_clearance_time,
-            max_velocity=robot.max_velocity,
-            joint_units=_chain_facts(robot)[1],
             _error_norm=arrays.get("error_norm"),
+            **fixed,
         )
 
     try:
@@ -706,14 +791,13 @@ def plan(
     scheme = "taylor" if scheme is None else scheme
     sigma = _number(sigma, "sigma", "s", positive=True)
     if task is None:
-        planar = axes is None and robot.is_planar(q0)
-        task = PositionTask(
-            _letters(("x", "y") if planar else ("x", "y", "z")) if axes is None else _letters(axes)
-        )
+        planar = axes is None and _is_planar(robot, q0)
+        letters = ("xy" if planar else "xyz") if axes is None else _letters(axes)
+        task = _position_task(letters)
     task = _task(task)
     f = formula(scheme)
     steps = np.ceil(duration / sigma - 1e-9)  # the last sample at or just after the duration
-    _check_memory(steps + 1, robot.dof, task.rows, f"duration = {duration} s with sigma = {sigma} s")
+    _check_memory(steps + 1, robot.dof, task.rows, lambda: f"duration = {duration} s with sigma = {sigma} s")
     if steps < f.steps:
         raise InvalidInputError(
             f"duration = {duration} s with sigma = {sigma} s gives {int(steps)} steps; formula "
@@ -731,9 +815,13 @@ def plan(
                 f"path {path.name!r}: its {name} gave shape "
                 f"{getattr(a, 'shape', type(a).__name__)}, expected ({t.size}, 3)"
             )
-    if anchor:
-        with np.errstate(all="ignore"):
-            _shift_rows(position, robot.position(q0) - position[0])  # row 0: the path's start
+    if not (position.dtype == np.float64 and position.flags.c_contiguous and position.flags.writeable):
+        position = np.array(position, dtype=np.float64)  # a caller's path's own kind of array
+    cols = list(_task_axes(task))
+    # the anchoring shift (row 0, the path's start, onto the tip at q0), each coordinate's range
+    # and the farthest distance, in one pass
+    tip = robot._core.pose(q0, "onepass")[:3, 3] if anchor else None
+    lo, hi, far = _core.shift_and_bound(position, tip, cols)
     orientation = omega = None
     if task.needs_rotation:
         tool = robot.pose(q0)[:3, :3]
@@ -745,10 +833,9 @@ def plan(
         else:  # a path without orientation: hold the tool's orientation at q0
             orientation = np.broadcast_to(tool, (t.size, 3, 3))
             omega = np.zeros((t.size, 3))
-    cols = list(task.position_axes)
-    _check_axes(path, position, cols)
+    _check_axes(path, lo, hi, cols)
     reach = _reach(robot)
-    _check_reach(path, position, cols, t, reach)
+    _check_reach(path, position, cols, t, far, reach)
     everything = position
     if cols != [0, 1, 2]:
         position, velocity = position[:, cols], velocity[:, cols]
@@ -767,7 +854,7 @@ def plan(
             f"rk4 for formulas of order up to 4, refined above)"
         )
     try:
-        res = plan_samples(
+        res = _run(
             robot,
             position.view(_Sampled),
             velocity.view(_Sampled),
@@ -775,20 +862,22 @@ def plan(
             sigma,
             h,
             f,
-            task=task,
-            orientation=orientation,
-            angular_velocity=omega,
-            **options,
+            task,
+            orientation,
+            omega,
+            t,
+            **{"startup": "rk4", "start_up": None, **options},
         )
     except DivergenceError as exc:  # the core's message says what blew up; add why it may have
         if getattr(exc, "objective", None):  # a Custom objective's own failure, named already
             raise
-        far = _farthest(everything, cols)[1]
         exc.args = (
             f"{exc.args[0] if exc.args else exc}{_divergence_hint(robot, q0, task, far, reach, sigma, h)}",
         ) + exc.args[1:]
         raise
-    _warn_if_lost(res, everything, cols, orientation, robot, q0, task, reach, sigma, h, options["damping"])
+    _warn_if_lost(
+        res, everything, cols, orientation, robot, q0, task, far, reach, sigma, h, options["damping"]
+    )
     return res
 
 
@@ -829,7 +918,18 @@ def _rotation_range(orientation) -> float:
 
 
 def _warn_if_lost(
-    res: Result, position: np.ndarray, cols: list[int], orientation, robot, q0, task, reach, sigma, h, damping
+    res: Result,
+    position: np.ndarray,
+    cols: list[int],
+    orientation,
+    robot,
+    q0,
+    task,
+    far,
+    reach,
+    sigma,
+    h,
+    damping,
 ) -> None:
     """TrackingWarning when ``res``'s error has risen above its lowest so far by a tenth of the path's size.
 
@@ -872,7 +972,6 @@ def _warn_if_lost(
         causes.append(f"joints leaving their limits: {', '.join(res.limit_violations)}")
     if damping > 0:
         causes.append(f"damping = {damping:g} m trades accuracy for passing near singularities")
-    far = _farthest(position, cols)[1]
     hint = _divergence_hint(robot, q0, task, far, reach, sigma, h)
     if causes:
         hint = hint.replace("Likely causes:\n", "Likely causes:\n" + "".join(f"  - {c}\n" for c in causes), 1)
@@ -889,18 +988,19 @@ def _warn_if_lost(
 AXIS_MOTION_TOL = 1e-9
 
 
-def _check_axes(path: Path, position: np.ndarray, cols: list[int]) -> None:
-    """Refuse a task that leaves out a base coordinate in which the path moves."""
-    for a in (a for a in range(3) if a not in cols):
-        column = position[:, a]
-        column = column[np.isfinite(column)]  # non-finite rows: the core's check names them
-        lo, hi = (column.min(), column.max()) if column.size else (0.0, 0.0)
-        if hi - lo > AXIS_MOTION_TOL:
+def _check_axes(path: Path, lo, hi, cols: list[int]) -> None:
+    """Refuse a task that leaves out a base coordinate in which the path moves.
+
+    ``lo``, ``hi``: each coordinate's smallest and largest finite value (m; non-finite rows
+    are the core's to name).
+    """
+    for a in (a for a in range(3) if a not in cols) if len(cols) < 3 else ():
+        if hi[a] - lo[a] > AXIS_MOTION_TOL:
             letters, name = "".join("xyz"[c] for c in cols), "xyz"[a]
             raise InvalidInputError(
                 f"axes = {letters!r} leaves out {name}, in which path {path.name!r} moves by "
-                f"{hi - lo:.4g} m (from {lo:.6g} to {hi:.6g} m): the plan would ignore that motion. "
-                f"Add {name} to the axes, or hold it on purpose with path.projected({letters!r})"
+                f"{hi[a] - lo[a]:.4g} m (from {lo[a]:.6g} to {hi[a]:.6g} m): the plan would ignore that "
+                f"motion. Add {name} to the axes, or hold it on purpose with path.projected({letters!r})"
             )
 
 
@@ -935,41 +1035,51 @@ def _chain_facts(robot: Robot) -> tuple[float, tuple[str, ...]]:
     return _FACTS[key]
 
 
+def _robot_fields(robot: Robot) -> dict:
+    """A Result's fields from the robot (names, limits, units), gathered once per URDF text and chain.
+
+    The limits are the robot's own read-only arrays, as its properties give them.
+    """
+    key = ("fields", robot._xml, robot.base, robot.tip)
+    if key not in _FACTS:
+        _FACTS[key] = dict(
+            joint_names=robot.joint_names,
+            lower=robot.lower,
+            upper=robot.upper,
+            max_velocity=robot.max_velocity,
+            joint_units=_chain_facts(robot)[1],
+        )
+    return _FACTS[key]
+
+
+def _is_planar(robot: Robot, q0: np.ndarray) -> bool:
+    """robot.is_planar(q0), remembered for the last q0 of each URDF text and chain (plan()'s default axes)."""
+    key = ("planar", robot._xml, robot.base, robot.tip)
+    seen, at = _FACTS.get(key), q0.tobytes()
+    if seen is None or seen[0] != at:
+        seen = _FACTS[key] = (at, robot.is_planar(q0))
+    return seen[1]
+
+
 def _reach(robot: Robot) -> float:
     return _chain_facts(robot)[0]
 
 
-def _farthest(position: np.ndarray, cols: list[int]) -> tuple[int, float]:
-    """The row of the path point farthest from the base origin on the task axes, and its distance (m).
-
-    Non-finite points are skipped (the core's check names them).
-    """
-    sub = position if len(cols) == 3 else position[:, cols]
-    with np.errstate(all="ignore"):
-        d2 = np.einsum("ij,ij->i", sub, sub)
-        k = int(np.argmax(np.where(np.isfinite(d2), d2, -1.0)))
-    return k, float(np.sqrt(d2[k])) if np.isfinite(d2[k]) else float("nan")
-
-
-def _check_reach(path: Path, position: np.ndarray, cols: list[int], t: np.ndarray, reach: float) -> None:
-    """InvalidInputError when a path point on the task axes is beyond the reach bound."""
-    # first a bound on every point, farther than any of them: the largest |coordinate| M over
-    # the whole (contiguous) array, two reductions, with ‖p‖ ≤ √3 M; then the corner of the
-    # bounding box on the task axes, six strided reductions; a distance per sample last
-    with np.errstate(invalid="ignore"):
-        if math.sqrt(3.0) * max(position.max(), -position.min()) <= reach:
-            return
-        corner = np.sqrt(sum(max(-position[:, c].min(), position[:, c].max()) ** 2 for c in cols))
-    if corner <= reach:
+def _check_reach(
+    path: Path, position: np.ndarray, cols: list[int], t: np.ndarray, far: float, reach: float
+) -> None:
+    """InvalidInputError when the path point farthest on the task axes, ``far`` m away, is beyond reach."""
+    if not far > reach:
         return
-    k, far = _farthest(position, cols)
-    if far > reach:
-        point = ", ".join(f"{v:.4g}" for v in position[k])
-        raise InvalidInputError(
-            f"path {path.name!r} is out of reach: its point at t = {t[k]:g} s, ({point}) m, is "
-            f"{far:.4g} m from the base origin, beyond the arm's reach of {reach:.4g} m (the sum of "
-            f"its link lengths): make the path smaller or move it towards the base"
-        )
+    with np.errstate(all="ignore"):  # which point: a distance per sample, only now
+        d2 = np.einsum("ij,ij->i", position[:, cols], position[:, cols])
+        k = int(np.argmax(np.where(np.isfinite(d2), d2, -1.0)))
+    point = ", ".join(f"{v:.4g}" for v in position[k])
+    raise InvalidInputError(
+        f"path {path.name!r} is out of reach: its point at t = {t[k]:g} s, ({point}) m, is "
+        f"{far:.4g} m from the base origin, beyond the arm's reach of {reach:.4g} m (the sum of "
+        f"its link lengths): make the path smaller or move it towards the base"
+    )
 
 
 def _divergence_hint(

@@ -51,10 +51,10 @@ def check_radians(robot: "Robot", q: np.ndarray, name: str) -> np.ndarray:
         Naming the first such joint, its limits and the excess.
     """
     excess = np.maximum(robot.lower - q, q - robot.upper)  # finite q: −inf for a joint without limits
-    far = np.flatnonzero(excess > 2 * np.pi)
-    if not far.size:
+    far = excess > 2 * np.pi
+    if not far.any():
         return excess
-    j = int(far[0])
+    j = int(np.flatnonzero(far)[0])
     raise InvalidInputError(
         f"{name}[{j}] = {q[j]:g} is outside joint {robot.joint_names[j]}'s limits "
         f"[{robot.lower[j]:g}, {robot.upper[j]:g}] by {excess[j]:.4g}, more than 2π: given in "
@@ -84,19 +84,22 @@ def as_vector(value, size: int, name: str) -> np.ndarray:
     InvalidInputError
         If ``value`` is not ``size`` finite real numbers.
     """
-    if np.iscomplexobj(value):
-        raise InvalidInputError(f"{name} must be real numbers (rad or m), not complex")
-    try:
-        v = np.asarray(value, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise InvalidInputError(f"{name} must be a sequence of {size} numbers: {exc}") from None
+    if type(value) is np.ndarray and value.dtype == np.float64:
+        v = value  # the usual case, without iscomplexobj's and asarray's Python wrappers
+    else:
+        if np.iscomplexobj(value):
+            raise InvalidInputError(f"{name} must be real numbers (rad or m), not complex")
+        try:
+            v = np.asarray(value, dtype=np.float64)
+        except (TypeError, ValueError) as exc:
+            raise InvalidInputError(f"{name} must be a sequence of {size} numbers: {exc}") from None
     if v.ndim != 1 or v.shape[0] != size:
         raise InvalidInputError(
             f"{name} has shape {v.shape}; expected ({size},): one value per joint (dof = {size})"
             if size
             else f"{name} has shape {v.shape}; expected ({size},)"
         )
-    if not np.all(np.isfinite(v)):
+    if not np.isfinite(v).all():
         bad = int(np.flatnonzero(~np.isfinite(v))[0])
         raise InvalidInputError(f"{name}[{bad}] is {v[bad]}: values must be finite")
     return v
@@ -368,7 +371,7 @@ class Robot:
         bool
         """
         J = self.jacobian(q)
-        return bool(np.all(np.abs(J[[2, 3, 4]]) < 1e-12))
+        return bool((np.abs(J[2:5]) < 1e-12).all())
 
     def with_tool(self, xyz, rpy=(0.0, 0.0, 0.0), name: str = "tool") -> "Robot":
         """The arm with a tool: a link fixed to the tip, which becomes the new tip.
