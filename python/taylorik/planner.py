@@ -501,21 +501,18 @@ def _run(
         objectives = [objectives]
     if isinstance(objectives, (list, tuple)):
         objectives = [x._bind(robot.dof, problems) if isinstance(x, Custom) else x for x in objectives]
-    o = make_options(
-        robot,
+    settings = (
         sigma,
         h,
         scheme,
         task,
-        damping=damping,
-        singular_threshold=singular_threshold,
-        check_h=check_h,
-        max_error_growth=max_error_growth,
-        max_joint_step=max_joint_step,
-        backend=backend,
-        startup=startup,
-        objectives=objectives,
+        damping,
+        singular_threshold,
+        check_h,
+        max_error_growth,
+        max_joint_step,
     )
+    o = _options(robot, settings, backend, startup, objectives)
     p = task.position_rows
     desired = _samples(desired, "desired", None, p)
     velocity = _samples(velocity, "velocity", desired.shape[0], p)
@@ -532,7 +529,7 @@ def _run(
         raise InvalidInputError(
             f"task {task.name} has no orientation rows: pass no orientation or angular_velocity"
         )
-    if not np.isfinite((rows - 1) * o.sigma):
+    if not math.isfinite((rows - 1) * o.sigma):
         raise InvalidInputError(
             f"sigma = {o.sigma} s over {rows} samples spans a time that overflows: give a sigma in seconds"
         )
@@ -540,7 +537,8 @@ def _run(
         t = np.arange(rows, dtype=np.float64) * o.sigma
     f = o.formula
 
-    obstacles = [obj for obj in o.objectives if isinstance(obj, _core.Obstacles)]
+    bound = o.objectives if objectives else []  # (reading o.objectives converts the whole list)
+    obstacles = [obj for obj in bound if isinstance(obj, _core.Obstacles)]
 
     def clearance(q):
         if not obstacles:
@@ -558,7 +556,7 @@ def _run(
         h=o.h,
         task=task.name,
         orientation_rows=task.rows - p,
-        objectives=tuple(obj.name for obj in o.objectives),
+        objectives=tuple(obj.name for obj in bound),
         **_robot_fields(robot),
     )
 
@@ -607,6 +605,49 @@ def _run(
                 break
         raise
     return wrap(arrays)
+
+
+_OPTIONS: dict = {}
+
+
+def _options(robot: Robot, settings: tuple, backend, startup, objectives) -> _core.PlanOptions:
+    """make_options() for a run, validated once per robot and settings when there are no objectives.
+
+    A run only reads its options, so runs with the same settings share one (plan() in a sweep
+    or a benchmark loop makes a dozen calls into the bindings less); a run with objectives
+    (whose Custom functions are bound per run) gets its own.
+    """
+    sigma, h, scheme, task, damping, singular_threshold, check_h, max_error_growth, max_joint_step = settings
+    key = None
+    if not objectives:
+        # with the settings' types: False == 0.0, but make_options refuses a bool where a number goes
+        key = (robot._xml, robot.base, robot.tip, backend, startup, settings, tuple(map(type, settings)))
+        try:
+            o = _OPTIONS.get(key)
+        except TypeError:  # an unhashable setting (an array): no sharing
+            o, key = None, None
+        if o is not None:
+            return o
+    o = make_options(
+        robot,
+        sigma,
+        h,
+        scheme,
+        task,
+        damping=damping,
+        singular_threshold=singular_threshold,
+        check_h=check_h,
+        max_error_growth=max_error_growth,
+        max_joint_step=max_joint_step,
+        backend=backend,
+        startup=startup,
+        objectives=objectives,
+    )
+    if key is not None:
+        if len(_OPTIONS) >= 32:
+            _OPTIONS.clear()
+        _OPTIONS[key] = o
+    return o
 
 
 def _start_rows(start_up, rows: int, dof: int) -> np.ndarray:
@@ -796,7 +837,8 @@ def plan(
         task = _position_task(letters)
     task = _task(task)
     f = formula(scheme)
-    steps = np.ceil(duration / sigma - 1e-9)  # the last sample at or just after the duration
+    steps = duration / sigma - 1e-9  # steps to the last sample at or just after the duration
+    steps = math.ceil(steps) if math.isfinite(steps) else steps
     _check_memory(steps + 1, robot.dof, task.rows, lambda: f"duration = {duration} s with sigma = {sigma} s")
     if steps < f.steps:
         raise InvalidInputError(
