@@ -2,11 +2,12 @@
 // their time scalings, sampled in one pass: s(φ(t)) and s'(φ) φ̇ at each time.
 //
 // Why in C++: numpy's sines are glibc's (the same bits), but each of the twenty
-// array operations around them is a pass over the samples of its own; for
-// 10,001 samples of the astroid those cost as much as a third of the sines.
-// Here every sample is a few products next to its sines, with numpy's
+// array operations around them is a pass over the samples of its own: 0.29-0.35
+// ms for the astroid's 10,001 samples in numpy, 0.26 ms here (timeit, one run
+// each), where most of the time is the sines themselves. Here every sample is a
+// few products next to its sines, with numpy's
 // operations in numpy's order, so the bits are those of paths.py's shape,
-// dshape and Path.phase (tests/python/test_paths.py checks it).
+// dshape and Path.phase (tests/python/test_sampling_kernels.py checks it).
 #pragma once
 
 #include <algorithm>
