@@ -161,7 +161,7 @@ def speed(sigma: float = 1e-4, numpy_sigma: float = 0.01, repeats: int = 5, prog
     Returns
     -------
     dict
-        ``rows`` (SpeedRow), ``plan_seconds`` and ``loop_seconds`` (s), ``agreement``
+        ``rows`` (SpeedRow), ``agreement``
         (largest joint differences between implementations, rad) and ``python_step``
         (see :func:`python_step`).
     """
@@ -203,14 +203,6 @@ def speed(sigma: float = 1e-4, numpy_sigma: float = 0.01, repeats: int = 5, prog
     rows = [SpeedRow(name, steps, best[name]) for name in runs]
     rows.append(SpeedRow("numpy implementation", np_steps, t_np))
 
-    # plan() from Python against its core loop, Table 1's sigma = 0.001 case
-    t1 = experiments.puma560(sigma=0.001, h=0.2)
-    r1 = t1.run()
-    t_plan, _ = _best(lambda: t1.run(), repeats)
-    o1 = make_options(t1.robot, 0.001, 0.2, startup="euler")
-    t_loop, _ = _best(
-        lambda: _core.plan(t1.robot._core, r1.desired, r1.velocity, None, None, t1.q0, o1), repeats
-    )
     agree = {
         "one-pass vs KDL backend, max |dq|": float(
             np.abs(outputs["one-pass backend"]["q"] - outputs["KDL backend"]["q"]).max()
@@ -228,8 +220,6 @@ def speed(sigma: float = 1e-4, numpy_sigma: float = 0.01, repeats: int = 5, prog
     }
     return {
         "rows": rows,
-        "plan_seconds": t_plan,
-        "loop_seconds": t_loop,
         "agreement": agree,
         "python_step": python_step(setup, P, V, repeats),
     }
@@ -615,9 +605,6 @@ def main(out: str | Path = "bench", quick: bool = False, progress=print) -> dict
         f"KDL backend / one-pass:                {by['KDL backend'].ns_per_step / one.ns_per_step:.2f}",
         "numpy / one-pass:                      "
         f"{by['numpy implementation'].ns_per_step / one.ns_per_step:.0f}",
-        f"plan() from Python / its core loop (sigma = 0.001 s, 10,000 steps): "
-        f"{sp['plan_seconds'] / sp['loop_seconds']:.2f} ({1e3 * sp['plan_seconds']:.2f} ms vs "
-        f"{1e3 * sp['loop_seconds']:.2f} ms)",
     ]
     for sigma, (ratio, a, b) in against_legacy(repeats=3 if quick else 10).items():
         lines.append(
@@ -639,6 +626,8 @@ def main(out: str | Path = "bench", quick: bool = False, progress=print) -> dict
         progress(line)
     from .bench_paths import plan_overhead
 
+    # plan() from Python against its core loop (Table 1's astroid at sigma = 1 ms, and a
+    # waypoint path through it): interleaved with the core, plan_samples and the sampling
     overhead = plan_overhead(repeats=10 if quick else 30, progress=progress)
     acc = accuracy(progress=progress, quick=quick)
     progress("")
