@@ -779,18 +779,27 @@ PYBIND11_MODULE(_core, m) {
       "Returns\n-------\n(numpy.ndarray, numpy.ndarray), shape (rows, cols) each, on kept memory");
   m.def(
       "sample_shape",
-      [](const std::string& kind, double size, double a0, double span, const std::string& timing,
-         double period, const py::array_t<double, py::array::c_style | py::array::forcecast>& t) {
-        static const std::pair<const char*, bindings::ShapeKind> kinds[] = {
-            {"tricuspid", bindings::ShapeKind::tricuspid},
-            {"astroid", bindings::ShapeKind::astroid},
-            {"circle", bindings::ShapeKind::circle},
-            {"arc", bindings::ShapeKind::arc}};
+      [](const std::string& kind, const std::vector<double>& params, const std::string& timing, double period,
+         const py::array_t<double, py::array::c_style | py::array::forcecast>& t) {
+        struct Known {
+          const char* name;
+          bindings::ShapeKind kind;
+          std::size_t params;
+        };
+        static const Known kinds[] = {{"tricuspid", bindings::ShapeKind::tricuspid, 1},
+                                      {"astroid", bindings::ShapeKind::astroid, 1},
+                                      {"circle", bindings::ShapeKind::circle, 1},
+                                      {"arc", bindings::ShapeKind::arc, 3},
+                                      {"line", bindings::ShapeKind::line, 6}};
         const auto it =
-            std::find_if(std::begin(kinds), std::end(kinds), [&](const auto& k) { return kind == k.first; });
+            std::find_if(std::begin(kinds), std::end(kinds), [&](const Known& k) { return kind == k.name; });
         if (it == std::end(kinds)) {
           throw InvalidArgument("sample_shape: kind = '" + kind +
-                                "': accepted are tricuspid, astroid, circle, arc");
+                                "': accepted are tricuspid, astroid, circle, arc, line");
+        }
+        if (params.size() != it->params) {
+          throw InvalidArgument("sample_shape: " + kind + " takes " + std::to_string(it->params) +
+                                " parameters, not " + std::to_string(params.size()));
         }
         if (timing != "warp" && timing != "min_jerk") {
           throw InvalidArgument("sample_shape: timing = '" + timing + "': accepted are warp and min_jerk");
@@ -798,19 +807,20 @@ PYBIND11_MODULE(_core, m) {
         if (t.ndim() != 1) throw InvalidArgument("sample_shape: t must have shape (rows,)");
         const Eigen::Index rows = t.shape(0);
         py::array_t<double> pos = pooled_rows(rows, 3), vel = pooled_rows(rows, 3);
-        const bindings::Shape shape{it->second, size, a0, span};
+        bindings::Shape shape{it->kind, {0, 0, 0, 0, 0, 0}};
+        std::copy(params.begin(), params.end(), shape.param);
         const bindings::Phase phase{timing == "warp" ? bindings::Timing::warp : bindings::Timing::min_jerk,
                                     period};
         bindings::sample_shape(shape, phase, t.data(), rows, pos.mutable_data(), vel.mutable_data());
         return py::make_tuple(pos, vel);
       },
-      py::arg("kind"), py::arg("size"), py::arg("a0"), py::arg("span"), py::arg("timing"), py::arg("period"),
-      py::arg("t"),
+      py::arg("kind"), py::arg("params"), py::arg("timing"), py::arg("period"), py::arg("t"),
       "A built-in shape's points and velocities at the times t, in one pass (cpp/bindings/shapes.hpp).\n\n"
       "The bits of taylorik.paths' shape(φ) and dshape(φ)·φ̇ with Path.phase's φ, φ̇.\n\n"
-      "Parameters\n----------\nkind : {'tricuspid', 'astroid', 'circle', 'arc'}\n"
-      "size : float\n    a or the radius (m).\na0, span : float\n    An arc's start angle and angle "
-      "swept (rad).\ntiming : {'warp', 'min_jerk'}\nperiod : float\n    T (s).\n"
+      "Parameters\n----------\nkind : {'tricuspid', 'astroid', 'circle', 'arc', 'line'}\n"
+      "params : sequence of float\n    a (m) for tricuspid and astroid; r (m) for circle; r (m), start "
+      "angle,\n    angle swept (rad) for arc; start x, y, z, end − start (m) for line.\n"
+      "timing : {'warp', 'min_jerk'}\nperiod : float\n    T (s).\n"
       "t : numpy.ndarray, shape (rows,)\n    Times (s).\n\n"
       "Returns\n-------\n(numpy.ndarray, numpy.ndarray), shape (rows, 3) each, on kept memory");
   m.def(

@@ -1,4 +1,4 @@
-// The built-in shapes (taylorik.paths: tricuspid, astroid, circle, arc) with
+// The built-in shapes (taylorik.paths: tricuspid, astroid, circle, arc, line) with
 // their time scalings, sampled in one pass: s(φ(t)) and s'(φ) φ̇ at each time.
 //
 // Why in C++: numpy's sines are glibc's (the same bits), but each of the twenty
@@ -16,14 +16,15 @@
 
 namespace taylorik::bindings {
 
-enum class ShapeKind { tricuspid, astroid, circle, arc };
+enum class ShapeKind { tricuspid, astroid, circle, arc, line };
 enum class Timing { warp, min_jerk };
 
+// The parameters, as taylorik.paths passes them to its shape functions:
+// tricuspid, astroid: a (m); circle: r (m); arc: r (m), a0, span (rad);
+// line: start x, y, z, then delta = end − start (m).
 struct Shape {
   ShapeKind kind;
-  double size;        // a (tricuspid, astroid) or the radius r (circle, arc), m
-  double a0 = 0.0;    // arc: start angle (rad)
-  double span = 0.0;  // arc: angle swept (rad)
+  double param[6];
 };
 
 // φ(t) and φ̇(t) as Path._phase computes them, operation for operation.
@@ -51,13 +52,13 @@ struct Phase {
 inline void sample_shape(const Shape& shape, const Phase& phase, const double* t, std::ptrdiff_t rows,
                          double* pos, double* vel) {
   constexpr double pi = M_PI;
-  const double a = shape.size;
+  const double a = shape.param[0];
   for (std::ptrdiff_t k = 0; k < rows; ++k) {
     double phi, dphi;
     phase.at(t[k], phi, dphi);
     double* p = pos + 3 * k;
     double* v = vel + 3 * k;
-    p[2] = v[2] = 0.0;
+    p[2] = v[2] = 0.0;  // in the x-y plane, but for a line
     switch (shape.kind) {
       case ShapeKind::tricuspid: {  // a(2cos φ + cos 2φ), a(2sin φ − sin 2φ)
         double s1, c1, s2, c2;
@@ -82,14 +83,23 @@ inline void sample_shape(const Shape& shape, const Phase& phase, const double* t
       case ShapeKind::circle:
       case ShapeKind::arc: {  // r(cos θ, sin θ), θ = φ or a0 + (span/2π)φ; rate k = r or r·span/2π
         const bool arc = shape.kind == ShapeKind::arc;
-        const double theta = arc ? shape.a0 + (shape.span / (2 * pi)) * phi : phi;
-        const double rate = arc ? a * shape.span / (2 * pi) : a;
+        const double a0 = shape.param[1], span = shape.param[2];
+        const double theta = arc ? a0 + (span / (2 * pi)) * phi : phi;
+        const double rate = arc ? a * span / (2 * pi) : a;
         double s, c;
         sincos(theta, &s, &c);
         p[0] = a * c;
         p[1] = a * s;
         v[0] = (-rate * s) * dphi;
         v[1] = (rate * c) * dphi;
+        break;
+      }
+      case ShapeKind::line: {  // start + (φ/2π) delta, velocity (delta/2π) φ̇
+        const double u = phi / (2 * pi);
+        for (int c = 0; c < 3; ++c) {
+          p[c] = shape.param[c] + u * shape.param[3 + c];
+          v[c] = (shape.param[3 + c] / (2 * pi)) * dphi;
+        }
         break;
       }
     }

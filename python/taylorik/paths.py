@@ -257,9 +257,9 @@ class Path:
             f"paths are immutable: cannot set {name!r} (placed(), oriented(), projected() return new paths)"
         )
 
-    def _set_builtin(self, kind: str, size: float, a0: float = 0.0, span: float = 0.0) -> "Path":
+    def _set_builtin(self, kind: str, *params: float) -> "Path":
         """Mark the path as the built-in shape ``kind`` (taylorik._core.sample_shape); return it."""
-        self._set(_builtin=(kind, size, a0, span))
+        self._set(_builtin=(kind, [float(x) for x in params]))
         return self
 
     def _copy(self, **values) -> "Path":
@@ -783,7 +783,7 @@ def line(start, end, duration: float = 10.0, *, timing: str = "min_jerk") -> Pat
         partial(_dline, delta=delta),
         _positive(duration, "duration", "s"),
         timing=timing,
-    )
+    )._set_builtin("line", *a, *delta)
 
 
 # ---- waypoints ---------------------------------------------------------------------------

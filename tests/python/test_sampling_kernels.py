@@ -11,10 +11,11 @@ from taylorik import _core, paths
 TIMES = np.concatenate([np.arange(10001) * 1e-3, [-1.0, 10.5, 0.0, 10.0, 5.0, 3.3, np.nan, 0.05, 9.95]])
 
 BUILT_IN = {
-    "tricuspid": (paths.tricuspid(0.3), (0.3, 0.0, 0.0)),
-    "astroid": (paths.astroid(0.15), (0.15, 0.0, 0.0)),
-    "circle": (paths.circle(0.1), (0.1, 0.0, 0.0)),
-    "arc": (paths.arc(0.2, -2.5, 0.4), (0.2, 0.4, -2.5)),
+    "tricuspid": (paths.tricuspid(0.3), [0.3]),
+    "astroid": (paths.astroid(0.15), [0.15]),
+    "circle": (paths.circle(0.1), [0.1]),
+    "arc": (paths.arc(0.2, -2.5, 0.4), [0.2, 0.4, -2.5]),
+    "line": (paths.line([0.3, -0.1, 0.45], [0.52, 0.13, 0.3]), [0.3, -0.1, 0.45, 0.22, 0.23, -0.15]),
 }
 
 
@@ -24,13 +25,18 @@ def test_built_in_shapes_in_one_pass_give_numpys_bits(kind, timing):
     # sample_shape does numpy's operations in numpy's order, and its sines are glibc's, as
     # numpy's are: the same bits as the shape's own numpy functions on Path.phase's phases
     # (the paper reproduction must not move)
-    # (the paper reproduction must not move); z is 0, also at a NaN time (numpy: 0 · NaN)
+    # (the paper reproduction must not move); a planar shape's z is 0, also at a NaN time
+    # (numpy: 0 · NaN)
     path = BUILT_IN[kind][0]._copy(timing=timing)
     phi, dphi = path.phase(TIMES)
     want_p, want_v = path.shape(phi), path.dshape(phi) * dphi[:, None]
-    want_v[:, 2] = 0.0
+    if kind != "line":
+        want_v[:, 2] = 0.0
     got = path.sample(TIMES)
-    p, v = _core.sample_shape(kind, *BUILT_IN[kind][1], timing, path.period, TIMES)
+    params = np.concatenate([[0.3, -0.1, 0.45], np.subtract([0.52, 0.13, 0.3], [0.3, -0.1, 0.45])])
+    p, v = _core.sample_shape(
+        kind, params if kind == "line" else BUILT_IN[kind][1], timing, path.period, TIMES
+    )
     for a, b in ((got.position, want_p), (got.velocity, want_v), (p, want_p), (v, want_v)):
         np.testing.assert_array_equal(a, b)
 
@@ -45,11 +51,13 @@ def test_times_must_be_a_sequence():
 def test_shape_kernel_refuses_what_it_does_not_know():
     t = np.arange(3.0)
     with pytest.raises(tk.InvalidInputError, match="kind = 'spiral'"):
-        _core.sample_shape("spiral", 0.1, 0.0, 0.0, "warp", 10.0, t)
+        _core.sample_shape("spiral", [0.1], "warp", 10.0, t)
+    with pytest.raises(tk.InvalidInputError, match="arc takes 3 parameters, not 1"):
+        _core.sample_shape("arc", [0.1], "warp", 10.0, t)
     with pytest.raises(tk.InvalidInputError, match="timing = 'linear'"):
-        _core.sample_shape("circle", 0.1, 0.0, 0.0, "linear", 10.0, t)
+        _core.sample_shape("circle", [0.1], "linear", 10.0, t)
     with pytest.raises(tk.InvalidInputError, match=r"t must have shape \(rows,\)"):
-        _core.sample_shape("circle", 0.1, 0.0, 0.0, "warp", 10.0, t.reshape(3, 1))
+        _core.sample_shape("circle", [0.1], "warp", 10.0, t.reshape(3, 1))
 
 
 def _waypoints():
