@@ -660,6 +660,9 @@ def _write_page(target: Path, title: str, body: str, figures: dict, data: dict, 
 const DATA = {js(json.dumps(data))};
 const FIGURES = {{{specs}}};
 const CONFIG = {json.dumps(CONFIG)};
+// WebGL at the screen's resolution: Plotly's default, twice it, draws four times an ordinary
+// screen's pixels for each frame of the 3-D plot (its antialiasing smooths the lines already)
+CONFIG.plotGlPixelRatio = Math.min(4, Math.max(1, window.devicePixelRatio || 1));
 {SYNC if "motion" in figures else ""}
 Promise.all(Object.entries(FIGURES).map(([id, f]) =>
   Plotly.newPlot(id, f.data, f.layout, CONFIG)
