@@ -30,7 +30,7 @@ def main(out: str = "docs/images/run-page.png") -> None:
             page = browser.new_context(offline=True, viewport={"width": 1100, "height": 1250}).new_page()
             page.goto(page_file.as_uri())
             page.wait_for_function('document.body.dataset.ready === "1"', timeout=60_000)
-            rail = page.locator("#motion .slider-rail-rect").bounding_box()
+            rail = page.locator("#frame").bounding_box()
             page.mouse.click(rail["x"] + 0.45 * rail["width"], rail["y"] + rail["height"] / 2)
             page.wait_for_function(
                 "document.body.dataset.frame !== '0' && "

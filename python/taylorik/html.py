@@ -149,15 +149,31 @@ def write_run_page(
         "error": _error(result, curve, stop),
         "joints": _joints(result, curve, stop),
     }
+    times = result.t[frames]
+    labels = [f"{t:.3g}" for t in times]
     data = {
         "frame_samples": frames.tolist(),
-        "frame_times": result.t[frames].tolist(),
+        "frame_times": times.tolist(),
+        "frame_labels": labels,
+        # real time, but at most one frame every MIN_FRAME_MS
+        "frame_ms": MIN_FRAME_MS if len(frames) < 2 else max(MIN_FRAME_MS, 1000 * float(times[1] - times[0])),
         "curve_samples": curve.tolist(),
     }
     body = _run_header(result, robot, title, frames, stop) + "".join(
-        f'<div id="{name}" class="plot"></div>\n' for name in figures
+        f'<div id="{name}" class="plot"></div>\n' + (_player(labels) if name == "motion" else "")
+        for name in figures
     )
     _write_page(target, title or _robot_name(robot), body, figures, data, shared_script)
+
+
+def _player(labels: list[str]) -> str:
+    """The motion's controls, plain HTML under its plot (see PLAYER); ``labels``, the frames' times."""
+    return (
+        '<div class="player"><button id="play" type="button">▶ Play</button>'
+        '<button id="pause" type="button">❚❚ Pause</button>'
+        f'<input id="frame" type="range" min="0" max="{len(labels) - 1}" value="0" aria-label="time">'
+        f'<output id="time" for="frame">t = {escape(labels[0])} s</output></div>\n'
+    )
 
 
 def _spheres(obstacles) -> list[tuple[np.ndarray, float]]:
@@ -263,17 +279,13 @@ def _motion(result, robot, frames, curve, spheres):
     mid = (hi + lo) / 2
     ranges = [[float(mid[i] - half[i]), float(mid[i] + half[i])] for i in range(3)]
     ratio = half / half.max()
-    times = result.t[frames]
-    step_ms = MIN_FRAME_MS if len(frames) < 2 else max(MIN_FRAME_MS, 1000 * float(times[1] - times[0]))
-    still = {"frame": {"duration": 0, "redraw": True}, "mode": "immediate", "transition": {"duration": 0}}
     layout = dict(
         title=dict(text="Arm motion", x=0.02),
         template="plotly_white",
-        height=620,
+        height=560,  # the player's controls below it, in the page (PLAYER)
         margin=dict(l=0, r=0, t=40, b=0),
         legend=dict(x=0.01, y=0.98),
         scene=dict(
-            domain=dict(y=[0.1, 1]),  # below it, the slider and the buttons
             xaxis=dict(title="x (m)", range=ranges[0]),
             yaxis=dict(title="y (m)", range=ranges[1]),
             zaxis=dict(title="z (m)", range=ranges[2]),
@@ -281,47 +293,6 @@ def _motion(result, robot, frames, curve, spheres):
             aspectratio=dict(x=ratio[0], y=ratio[1], z=ratio[2]),
             uirevision="keep",  # the user's camera stays while the frames play
         ),
-        updatemenus=[
-            dict(
-                type="buttons",
-                direction="left",
-                x=0.02,
-                y=0.02,
-                xanchor="left",
-                yanchor="bottom",
-                showactive=False,
-                buttons=[
-                    dict(
-                        label="▶ Play",
-                        method="animate",
-                        args=[
-                            None,
-                            {
-                                "frame": {"duration": step_ms, "redraw": True},
-                                "fromcurrent": True,
-                                "transition": {"duration": 0},
-                            },
-                        ],
-                    ),
-                    dict(label="❚❚ Pause", method="animate", args=[[None], still]),
-                ],
-            )
-        ],
-        sliders=[
-            dict(
-                active=0,
-                x=0.2,
-                len=0.78,
-                y=0.02,
-                yanchor="bottom",
-                currentvalue=dict(prefix="t = ", suffix=" s", font=dict(color="#222222")),
-                font=dict(color="rgba(0,0,0,0)"),  # a label per step would overlap: the time shows above
-                steps=[
-                    dict(label=f"{t:.3g}", method="animate", args=[[str(i)], still])
-                    for i, t in enumerate(times)
-                ],
-            )
-        ],
     )
     # the frames as Plotly's JSON, not graph objects: validating a trace per frame was most of
     # the page's Python time (benchmarks/README.md)
@@ -585,25 +556,75 @@ th, td { border: 1px solid #ddd; padding: 0.25em 0.6em; text-align: left; vertic
 table.header th { background: #f5f5f5; font-weight: 600; }
 tr.failure td, tr.failure th { color: #b00; font-weight: 600; }
 .plot { margin: 0.5em 0 1em; }
+.player { display: flex; align-items: center; gap: 0.6em; margin: -0.5em 0 1.5em; }
+.player button { padding: 0.3em 0.8em; } .player input { flex: 1; }
+.player output { min-width: 7em; font-variant-numeric: tabular-nums; }
 """
 
-#: Moves the time plots' cursors to the motion's frame while it plays or the slider moves.
-#: A relayout of many subplots is slow, slower still in a software-rendering browser: at most one
-#: runs every CURSOR_MS, always for the latest frame, so that the cursors do not hold the
-#: animation back and still end where it stops. ``body.dataset.frame`` says which frame the
-#: 3-D plot has drawn (set once Plotly has drawn it), ``body.dataset.cursor`` the cursors' time.
-SYNC = """
+#: The motion's player. Play, Pause and the slider are the page's own controls under the 3-D plot,
+#: not Plotly's: Plotly redraws its slider (a step per frame) and buttons with every change of the
+#: figure, which took more than half of a frame's script (45 against 19 ms a frame, the load's
+#: 3-D plot 0.1 s longer, in the tests' headless Chromium; planar5, 3001 samples). A frame is
+#: drawn with a restyle of the arm's trace, where Plotly's animate with redraw took twice the
+#: time. The player draws the latest frame asked for once the one under way is drawn, so that
+#: dragging the slider does not queue frames; while playing, each frame stays at least
+#: DATA.frame_ms. ``body.dataset.frame`` says which frame the 3-D plot has drawn;
+#: ``body.dataset.playing`` is set from Play until the player has stopped (Pause, the slider, or
+#: the last frame drawn).
+#:
+#: The time plots' cursors follow the frame drawn. A relayout of many subplots is slow, slower
+#: still in a software-rendering browser: at most one runs every CURSOR_MS, always for the latest
+#: frame, so that the cursors do not hold the motion back and still end where it stops;
+#: ``body.dataset.cursor`` says the cursors' time.
+PLAYER = """
+const ARM_FRAMES = FIGURES.motion.frames.map((f) => f.data[0]);
+let drawn = 0, asked = null, drawing = false, playing = false, timer = null, nextFrame = null;
+function show(i) {
+  asked = i;
+  if (!drawing) drawAsked();
+}
+function drawAsked() {
+  drawing = true;
+  const i = asked, arm = ARM_FRAMES[i], started = performance.now();
+  asked = null;
+  Plotly.restyle("motion", {x: [arm.x], y: [arm.y], z: [arm.z]}, [0]).then(() => {
+    drawn = i;
+    if (playing) document.getElementById("frame").value = String(i);  // else the user moved it there
+    document.getElementById("time").value = `t = ${DATA.frame_labels[i]} s`;
+    document.body.dataset.frame = String(i);
+    moveCursors(i);
+    drawing = false;
+    if (asked !== null) drawAsked();
+    else if (playing && i < ARM_FRAMES.length - 1) {
+      const wait = Math.max(0, DATA.frame_ms - (performance.now() - started));
+      // the next one at the browser's next frame: this one reaches the screen first
+      timer = setTimeout(() => { nextFrame = requestAnimationFrame(() => show(drawn + 1)); }, wait);
+    } else pause();
+  });
+}
+function play() {
+  if (playing) return;
+  playing = true;
+  document.body.dataset.playing = "1";
+  show(drawn < ARM_FRAMES.length - 1 ? drawn + 1 : 0);  // from the first frame again at the end
+}
+function pause() {
+  playing = false;
+  clearTimeout(timer);
+  cancelAnimationFrame(nextFrame);
+  if (!drawing) delete document.body.dataset.playing;  // else once the frame under way is drawn
+}
+
 const CURSOR_MS = 250;
-let pending = 0, wanted = null, busy = false;
+let cursorTime = null, cursorsBusy = false;
 function moveCursors(i) {
-  pending = i;
-  wanted = DATA.frame_times[i];
-  if (!busy) flushCursors();
+  cursorTime = DATA.frame_times[i];
+  if (!cursorsBusy) flushCursors();
 }
 function flushCursors() {
-  busy = true;
-  const t = wanted;
-  wanted = null;
+  cursorsBusy = true;
+  const t = cursorTime;
+  cursorTime = null;
   Promise.all(["error", "joints"].map((id) => {
     const gd = document.getElementById(id);
     const update = {};
@@ -613,13 +634,17 @@ function flushCursors() {
     return Plotly.relayout(gd, update);
   })).then(() => {
     document.body.dataset.cursor = String(t);
-    setTimeout(() => { busy = false; if (wanted !== null) flushCursors(); }, CURSOR_MS);
+    setTimeout(() => { cursorsBusy = false; if (cursorTime !== null) flushCursors(); }, CURSOR_MS);
   });
 }
-function hookCursors() {
-  const motion = document.getElementById("motion");
-  motion.on("plotly_animatingframe", (e) => moveCursors(Number(e.name)));
-  motion.on("plotly_afterplot", () => { document.body.dataset.frame = String(pending); });
+
+function hookPlayer() {
+  document.getElementById("play").addEventListener("click", play);
+  document.getElementById("pause").addEventListener("click", pause);
+  document.getElementById("frame").addEventListener("input", (e) => {
+    pause();
+    show(Number(e.target.value));
+  });
   document.body.dataset.cursor = String(DATA.frame_times[0]);  // drawn there (see _cursor)
   document.body.dataset.frame = "0";
 }
@@ -645,7 +670,7 @@ def _write_page(target: Path, title: str, body: str, figures: dict, data: dict, 
     specs = ",\n".join(
         f"{json.dumps(name)}: {js(pio.to_json(fig, validate=False))}" for name, fig in figures.items()
     )
-    hook = "hookCursors();" if "motion" in figures else ""
+    hook = "hookPlayer();" if "motion" in figures else ""
     page = f"""<!DOCTYPE html>
 <html lang="en">
 <head>
@@ -663,11 +688,9 @@ const CONFIG = {json.dumps(CONFIG)};
 // WebGL at the screen's resolution: Plotly's default, twice it, draws four times an ordinary
 // screen's pixels for each frame of the 3-D plot (its antialiasing smooths the lines already)
 CONFIG.plotGlPixelRatio = Math.min(4, Math.max(1, window.devicePixelRatio || 1));
-{SYNC if "motion" in figures else ""}
-Promise.all(Object.entries(FIGURES).map(([id, f]) =>
-  Plotly.newPlot(id, f.data, f.layout, CONFIG)
-    .then((gd) => (f.frames ? Plotly.addFrames(gd, f.frames) : gd))
-)).then(() => {{ {hook} document.body.dataset.ready = "1"; }});
+{PLAYER if "motion" in figures else ""}
+Promise.all(Object.entries(FIGURES).map(([id, f]) => Plotly.newPlot(id, f.data, f.layout, CONFIG)))
+  .then(() => {{ {hook} document.body.dataset.ready = "1"; }});
 </script>
 </body>
 </html>

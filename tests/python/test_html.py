@@ -130,13 +130,13 @@ def test_shared_script_is_written_once_beside_the_pages(run, planar5, tmp_path):
 def test_motion_has_as_many_frames_as_the_decimation_rule_says(page, run):
     frames = rule(len(run.t), tk.html.FRAMES)
     assert len(frames) <= tk.html.FRAMES
-    assert page.figure("motion", "gd._transitionData._frames.length") == len(frames)
-    assert page.figure("motion", "gd.layout.sliders[0].steps.length") == len(frames)
+    assert page.page.evaluate("ARM_FRAMES.length") == len(frames)  # the arm's poses the player draws
+    assert page.page.evaluate("Number(document.getElementById('frame').max) + 1") == len(frames)
 
 
 def test_moving_the_slider_draws_the_arm_at_the_matching_sample(page, run, planar5):
     frames = rule(len(run.t), tk.html.FRAMES)
-    rail = on_screen(page, "#motion .slider-rail-rect")
+    rail = on_screen(page, "#frame")
     page.page.mouse.click(rail["x"] + 0.6 * rail["width"], rail["y"] + rail["height"] / 2)
     page.page.wait_for_function("document.body.dataset.frame !== '0'")
     i = int(page.page.evaluate("document.body.dataset.frame"))
@@ -150,18 +150,13 @@ def test_moving_the_slider_draws_the_arm_at_the_matching_sample(page, run, plana
 def test_play_runs_the_arm_through_the_samples_and_pause_stops_it(page, run, planar5):
     frames = rule(len(run.t), tk.html.FRAMES)
     start = int(page.page.evaluate("document.body.dataset.frame"))
-    play, pause = (on_screen(page, "#motion .updatemenu-button", label) for label in ("Play", "Pause"))
+    play, pause = (on_screen(page, ".player button", label) for label in ("Play", "Pause"))
     # the mouse at the buttons: a locator's click would wait for the playing page to be still
     page.page.mouse.click(play["x"] + play["width"] / 2, play["y"] + play["height"] / 2)
     page.page.wait_for_function(f"Number(document.body.dataset.frame) > {start}")
     page.page.mouse.click(pause["x"] + pause["width"] / 2, pause["y"] + pause["height"] / 2)
-    # the frame under way when Pause was pressed is drawn to the end, then Plotly's animation
-    # loop stops (its requestAnimationFrame handle cleared): wait for both, the frame drawn
-    # being the last one the animation started (the page's `pending`)
-    page.page.wait_for_function(
-        "!document.getElementById('motion')._transitionData._animationRaf"
-        " && document.body.dataset.frame === String(pending)"
-    )
+    # the frame under way when Pause was pressed is drawn to the end, then the player stops
+    page.page.wait_for_function("document.body.dataset.playing === undefined")
     i = int(page.page.evaluate("document.body.dataset.frame"))
     assert i > start
     np.testing.assert_array_equal(arm_drawn(page), planar5.link_positions(run.q[frames[i]]))
