@@ -18,6 +18,7 @@ its peak is never decimated away.
 from __future__ import annotations
 
 import base64
+import functools
 import json
 import math
 import os
@@ -306,10 +307,7 @@ def _motion(result, robot, frames, curve, spheres):
 
 def _xyz(points: np.ndarray) -> dict:
     """x, y and z of (n, 3) points as Plotly's typed arrays (float64, base64): the same bits."""
-    return {
-        axis: {"dtype": "f8", "bdata": base64.b64encode(np.ascontiguousarray(points[:, k], "<f8")).decode()}
-        for k, axis in enumerate("xyz")
-    }
+    return {axis: _typed(points[:, k]) for k, axis in enumerate("xyz")}
 
 
 def _cursor(xref: str, yref: str, t0: float) -> dict:
@@ -336,20 +334,20 @@ def _stop_mark(stop, xref: str, yref: str, label: bool) -> list[dict]:
     if stop is None:
         return []
     when, _ = stop
-    return [
-        dict(
-            type="line",
-            name="failure",
-            xref=xref,
-            yref=f"{yref} domain",
-            x0=when,
-            x1=when,
-            y0=0,
-            y1=1,
-            line=dict(color="#d62728", width=3),
-            label=dict(text="run stopped", textposition="end", font=dict(color="#d62728")) if label else None,
-        )
-    ]
+    mark = dict(
+        type="line",
+        name="failure",
+        xref=xref,
+        yref=f"{yref} domain",
+        x0=when,
+        x1=when,
+        y0=0,
+        y1=1,
+        line=dict(color="#d62728", width=3),
+    )
+    if label:
+        mark["label"] = dict(text="run stopped", textposition="end", font=dict(color="#d62728"))
+    return [mark]
 
 
 def _error(result, curve, stop):
@@ -408,22 +406,27 @@ def _error(result, curve, stop):
 
 
 def _joints(result, curve, stop):
-    import plotly.graph_objects as go
+    """The joints' figure as Plotly's JSON.
+
+    make_subplots lays out the panels; the traces, shapes and axis titles are written as dicts,
+    the JSON that graph objects gave (validating them was 0.1 s of a 3001-sample page's 0.19 s).
+    """
     from plotly.subplots import make_subplots
 
     dof = result.q.shape[1]
     names, units = result._names(), result._units()
     cols = 2 if result.qdot is not None else 1
-    fig = make_subplots(
+    layout = make_subplots(
         rows=dof,
         cols=cols,
         shared_xaxes=True,
         vertical_spacing=min(0.04, 0.3 / dof),
         horizontal_spacing=0.08,
         column_titles=["joint positions q", "joint velocities q̇"][:cols],
-    )
-    t = result.t[curve]
+    ).layout.to_plotly_json()
+    t = _typed(result.t[curve])
     span = [float(result.t[0]), float(result.t[-1])]
+    data, shapes = [], []
     for j in range(dof):
         series = [
             (
@@ -438,54 +441,66 @@ def _joints(result, curve, stop):
             series.append((2, result.qdot[curve, j], f"qdot{j}", [-vmax, vmax]))
         for col, y, uid, limits in series:
             unit = units[j] + ("/s" if col == 2 else "")
-            fig.add_trace(
-                go.Scatter(
-                    x=t,
-                    y=y,
-                    mode="lines",
-                    meta=uid,
-                    name=f"{names[j]} {'q̇' if col == 2 else 'q'}",
-                    showlegend=False,
-                    line=dict(color="#1f77b4" if col == 1 else "#2ca02c", width=1.3),
-                    hovertemplate=f"t = %{{x:.4g}} s<br>%{{y:.6g}} {unit}<extra>{escape(names[j])}</extra>",
-                ),
-                row=j + 1,
-                col=col,
+            hover = f"t = %{{x:.4g}} s<br>%{{y:.6g}} {unit}<extra>{escape(names[j])}</extra>"
+            n = j * cols + col  # make_subplots numbers the panels row by row
+            xref, yref = ("x", "y") if n == 1 else (f"x{n}", f"y{n}")
+            axes = {"xaxis": xref, "yaxis": yref}
+            data.append(
+                {
+                    "hovertemplate": hover,
+                    "line": {"color": "#1f77b4" if col == 1 else "#2ca02c", "width": 1.3},
+                    "meta": uid,
+                    "mode": "lines",
+                    "name": f"{names[j]} {'q̇' if col == 2 else 'q'}",
+                    "showlegend": False,
+                    "x": t,
+                    "y": _typed(y),
+                    "type": "scatter",
+                    **axes,
+                }
             )
-            for v in (v for v in limits if np.isfinite(v)):
-                fig.add_trace(
-                    go.Scatter(
-                        x=span,
-                        y=[float(v)] * 2,
-                        mode="lines",
-                        line=LIMIT,
-                        name="URDF limit",
-                        showlegend=False,
-                        hovertemplate=f"limit {float(v):.6g} {unit}<extra></extra>",
-                    ),
-                    row=j + 1,
-                    col=col,
+            for v in (float(v) for v in limits if np.isfinite(v)):
+                data.append(
+                    {
+                        "hovertemplate": f"limit {v:.6g} {unit}<extra></extra>",
+                        "line": LIMIT,
+                        "mode": "lines",
+                        "name": "URDF limit",
+                        "showlegend": False,
+                        "x": span,
+                        "y": [v, v],
+                        "type": "scatter",
+                        **axes,
+                    }
                 )
-            axis = fig.get_subplot(j + 1, col)
-            xref, yref = (
-                axis.xaxis.plotly_name.replace("axis", ""),
-                axis.yaxis.plotly_name.replace("axis", ""),
-            )
-            fig.add_shape(_cursor(xref, yref, span[0]))
-            for shape in _stop_mark(stop, xref, yref, j == 0):
-                fig.add_shape(shape)
-            fig.update_yaxes(title_text=f"{names[j]}<br>({unit})", row=j + 1, col=col, title_font_size=11)
-    fig.update_xaxes(range=span if len(result.t) > 1 else None)
-    fig.update_xaxes(title_text="t (s)", row=dof, col=1)
-    if cols == 2:
-        fig.update_xaxes(title_text="t (s)", row=dof, col=2)
-    fig.update_layout(
+            shapes += [_cursor(xref, yref, span[0]), *_stop_mark(stop, xref, yref, j == 0)]
+            xaxis, yaxis = layout["xaxis" + xref[1:]], layout["yaxis" + yref[1:]]
+            if len(result.t) > 1:
+                xaxis["range"] = span
+            if j == dof - 1:
+                xaxis["title"] = {"text": "t (s)"}
+            yaxis["title"] = {"font": {"size": 11}, "text": f"{names[j]}<br>({unit})"}
+    layout.update(
+        template=_template(),
+        shapes=shapes,
         title=dict(text="Joints against time, URDF limits dashed red", x=0.02),
-        template="plotly_white",
         height=140 * dof + 120,
         margin=dict(TIME_MARGIN, l=90, t=70),
     )
-    return fig
+    return {"data": data, "layout": layout}
+
+
+def _typed(values) -> dict:
+    """An array as Plotly's typed array (float64, base64): the same bits."""
+    return {"dtype": "f8", "bdata": base64.b64encode(np.ascontiguousarray(values, "<f8")).decode()}
+
+
+@functools.cache
+def _template() -> dict:
+    """Plotly's "plotly_white" template, as the figures' JSON holds it."""
+    import plotly.io as pio
+
+    return pio.templates["plotly_white"].to_plotly_json()
 
 
 def _run_header(result, robot, title, frames, stop) -> str:
