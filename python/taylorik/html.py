@@ -229,38 +229,35 @@ def _link_points(robot, q: np.ndarray) -> np.ndarray:
 
 
 def _motion(result, robot, frames, curve, spheres):
-    import plotly.graph_objects as go
-
+    """The motion's figure as Plotly's JSON (see _joints)."""
     arms = [_link_points(robot, result.q[k]) for k in frames]
     tips = np.array([_link_points(robot, result.q[k])[-1] for k in curve])
     desired = tips.copy()  # the task's axes from the path; free axes (none in the task) the tip's
     desired[:, list(result.axes)] = result.desired[curve]
 
     traces = [
-        go.Scatter3d(
-            x=arms[0][:, 0],
-            y=arms[0][:, 1],
-            z=arms[0][:, 2],
+        dict(
+            type="scatter3d",
+            **_xyz(arms[0]),
             mode="lines+markers",
             line=dict(color="#333333", width=7),
             marker=dict(size=4, color="#333333"),
             name="arm (joint origins)",
             meta="arm",
         ),
-        go.Scatter3d(
-            x=desired[:, 0], y=desired[:, 1], z=desired[:, 2], mode="lines", line=DESIRED, name="desired path"
-        ),
-        go.Scatter3d(x=tips[:, 0], y=tips[:, 1], z=tips[:, 2], mode="lines", line=ACTUAL, name="actual path"),
+        dict(type="scatter3d", **_xyz(desired), mode="lines", line=DESIRED, name="desired path"),
+        dict(type="scatter3d", **_xyz(tips), mode="lines", line=ACTUAL, name="actual path"),
     ]
     u, v = np.meshgrid(np.linspace(0, 2 * np.pi, 25), np.linspace(0, np.pi, 13))
     ball = np.stack([np.cos(u) * np.sin(v), np.sin(u) * np.sin(v), np.cos(v)])
     for i, (c, r) in enumerate(spheres):
         x, y, z = (c[:, None, None] + r * ball)[[0, 1, 2]]
         traces.append(
-            go.Surface(
-                x=x,
-                y=y,
-                z=z,
+            dict(
+                type="surface",
+                x=_typed(x),
+                y=_typed(y),
+                z=_typed(z),
                 opacity=0.35,
                 showscale=False,
                 colorscale=[[0, "#ff7f0e"], [1, "#ff7f0e"]],
@@ -282,27 +279,26 @@ def _motion(result, robot, frames, curve, spheres):
     ratio = half / half.max()
     layout = dict(
         title=dict(text="Arm motion", x=0.02),
-        template="plotly_white",
+        template=_template(),
         height=560,  # the player's controls below it, in the page (PLAYER)
         margin=dict(l=0, r=0, t=40, b=0),
         legend=dict(x=0.01, y=0.98),
         scene=dict(
-            xaxis=dict(title="x (m)", range=ranges[0]),
-            yaxis=dict(title="y (m)", range=ranges[1]),
-            zaxis=dict(title="z (m)", range=ranges[2]),
+            xaxis=dict(title=dict(text="x (m)"), range=ranges[0]),
+            yaxis=dict(title=dict(text="y (m)"), range=ranges[1]),
+            zaxis=dict(title=dict(text="z (m)"), range=ranges[2]),
             aspectmode="manual",
-            aspectratio=dict(x=ratio[0], y=ratio[1], z=ratio[2]),
+            aspectratio=dict(x=float(ratio[0]), y=float(ratio[1]), z=float(ratio[2])),
             uirevision="keep",  # the user's camera stays while the frames play
         ),
     )
-    # the frames as Plotly's JSON, not graph objects: validating a trace per frame was most of
-    # the page's Python time (benchmarks/README.md)
-    spec = go.Figure(traces, layout).to_dict()
-    spec["frames"] = [
+    # the frames as Plotly's JSON too: validating a trace per frame was most of the page's
+    # Python time (benchmarks/README.md)
+    frames = [
         {"name": str(i), "data": [{"type": "scatter3d", **_xyz(arm)}], "traces": [0]}
         for i, arm in enumerate(arms)
     ]
-    return spec
+    return {"data": traces, "layout": layout, "frames": frames}
 
 
 def _xyz(points: np.ndarray) -> dict:
@@ -351,23 +347,24 @@ def _stop_mark(stop, xref: str, yref: str, label: bool) -> list[dict]:
 
 
 def _error(result, curve, stop):
-    import plotly.graph_objects as go
-
+    """The error's figure as Plotly's JSON (see _joints)."""
     peak = int(np.nanargmax(result.error_norm)) if np.isfinite(result.error_norm).any() else 0
     kept = np.union1d(curve, [peak])
     traces = [
-        go.Scatter(
-            x=result.t[kept],
-            y=result.error_norm[kept],
+        dict(
+            type="scatter",
+            x=_typed(result.t[kept]),
+            y=_typed(result.error_norm[kept]),
             mode="lines",
             name="‖e‖ position (m)",
             meta="error_norm",
             line=dict(color="#111111", width=1.5),
             hovertemplate="t = %{x:.4g} s<br>‖e‖ = %{y:.4e} m<extra></extra>",
         ),
-        go.Scatter(
-            x=[result.t[peak]],
-            y=[result.error_norm[peak]],
+        dict(
+            type="scatter",
+            x=[float(result.t[peak])],
+            y=[float(result.error_norm[peak])],
             mode="markers",
             marker=dict(color="#d62728", size=9, symbol="x"),
             name=f"max {result.max_error:.4e} m at t = {result.t[peak]:.4g} s",
@@ -381,9 +378,10 @@ def _error(result, curve, stop):
         if result.orientation_rows == 2:  # the sine of the tool axis's tilt
             angle = np.arcsin(np.minimum(angle, 1.0))
         traces.append(
-            go.Scatter(
-                x=result.t[kept],
-                y=angle,
+            dict(
+                type="scatter",
+                x=_typed(result.t[kept]),
+                y=_typed(angle),
                 mode="lines",
                 name="orientation error (rad)",
                 meta="orientation_error",
@@ -392,17 +390,17 @@ def _error(result, curve, stop):
         )
     layout = dict(
         title=dict(text="Tip error ‖e‖ = ‖f(q) − p‖ (log scale; a zero error is not drawn)", x=0.02),
-        template="plotly_white",
+        template=_template(),
         height=330,
         margin=TIME_MARGIN,
-        xaxis=dict(
-            title="t (s)", range=[float(result.t[0]), float(result.t[-1])] if len(result.t) > 1 else None
-        ),
-        yaxis=dict(title="‖e‖ (m)", type="log", exponentformat="power"),
+        xaxis=dict(title=dict(text="t (s)")),
+        yaxis=dict(title=dict(text="‖e‖ (m)"), type="log", exponentformat="power"),
         shapes=[_cursor("x", "y", float(result.t[0])), *_stop_mark(stop, "x", "y", True)],
         legend=dict(orientation="h", y=1.0, yanchor="bottom", x=1, xanchor="right"),
     )
-    return go.Figure(traces, layout)
+    if len(result.t) > 1:
+        layout["xaxis"]["range"] = [float(result.t[0]), float(result.t[-1])]
+    return {"data": traces, "layout": layout}
 
 
 def _joints(result, curve, stop):
@@ -492,7 +490,11 @@ def _joints(result, curve, stop):
 
 def _typed(values) -> dict:
     """An array as Plotly's typed array (float64, base64): the same bits."""
-    return {"dtype": "f8", "bdata": base64.b64encode(np.ascontiguousarray(values, "<f8")).decode()}
+    values = np.ascontiguousarray(values, "<f8")
+    typed = {"dtype": "f8", "bdata": base64.b64encode(values).decode()}
+    if values.ndim > 1:
+        typed["shape"] = ", ".join(map(str, values.shape))
+    return typed
 
 
 @functools.cache
