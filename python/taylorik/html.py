@@ -590,9 +590,9 @@ tr.failure td, tr.failure th { color: #b00; font-weight: 600; }
 #: the last frame drawn).
 #:
 #: The time plots' cursors follow the frame drawn. A relayout of many subplots is slow, slower
-#: still in a software-rendering browser: at most one runs every CURSOR_MS, always for the latest
-#: frame, so that the cursors do not hold the motion back and still end where it stops;
-#: ``body.dataset.cursor`` says the cursors' time.
+#: still in a software-rendering browser: while the motion moves, at most one runs every
+#: CURSOR_MS, always for the latest frame, so that the cursors do not hold the motion back; once
+#: it stops, the cursors move there at once. ``body.dataset.cursor`` says the cursors' time.
 PLAYER = """
 const ARM_FRAMES = FIGURES.motion.frames.map((f) => f.data[0]);
 let drawn = 0, asked = null, drawing = false, playing = false, timer = null, nextFrame = null;
@@ -609,14 +609,19 @@ function drawAsked() {
     if (playing) document.getElementById("frame").value = String(i);  // else the user moved it there
     document.getElementById("time").value = `t = ${DATA.frame_labels[i]} s`;
     document.body.dataset.frame = String(i);
-    moveCursors(i);
     drawing = false;
-    if (asked !== null) drawAsked();
-    else if (playing && i < ARM_FRAMES.length - 1) {
+    if (asked !== null) {
+      moveCursors(i);
+      drawAsked();
+    } else if (playing && i < ARM_FRAMES.length - 1) {
+      moveCursors(i);
       const wait = Math.max(0, DATA.frame_ms - (performance.now() - started));
       // the next one at the browser's next frame: this one reaches the screen first
       timer = setTimeout(() => { nextFrame = requestAnimationFrame(() => show(drawn + 1)); }, wait);
-    } else pause();
+    } else {
+      halt();
+      settle();
+    }
   });
 }
 function play() {
@@ -625,23 +630,36 @@ function play() {
   document.body.dataset.playing = "1";
   show(drawn < ARM_FRAMES.length - 1 ? drawn + 1 : 0);  // from the first frame again at the end
 }
-function pause() {
+function halt() {
   playing = false;
   clearTimeout(timer);
   cancelAnimationFrame(nextFrame);
-  if (!drawing) delete document.body.dataset.playing;  // else once the frame under way is drawn
+}
+function pause() {
+  halt();
+  if (!drawing) settle();  // else once the frame under way is drawn
+}
+function settle() {  // nothing more to draw: the cursors follow now, without waiting out CURSOR_MS
+  delete document.body.dataset.playing;
+  moveCursors(drawn);
 }
 
 const CURSOR_MS = 250;
-let cursorTime = null, cursorsBusy = false;
+let cursorTime = null, cursorShown = DATA.frame_times[0], cursorsBusy = false, cooldown = null;
 function moveCursors(i) {
   cursorTime = DATA.frame_times[i];
+  if (cooldown !== null && !playing && !drawing && asked === null) {
+    clearTimeout(cooldown);
+    cooldown = null;
+    cursorsBusy = false;
+  }
   if (!cursorsBusy) flushCursors();
 }
 function flushCursors() {
-  cursorsBusy = true;
   const t = cursorTime;
   cursorTime = null;
+  if (t === cursorShown) return;
+  cursorsBusy = true;
   Promise.all(["error", "joints"].map((id) => {
     const gd = document.getElementById(id);
     const update = {};
@@ -650,8 +668,13 @@ function flushCursors() {
     });
     return Plotly.relayout(gd, update);
   })).then(() => {
+    cursorShown = t;
     document.body.dataset.cursor = String(t);
-    setTimeout(() => { cursorsBusy = false; if (cursorTime !== null) flushCursors(); }, CURSOR_MS);
+    cooldown = setTimeout(() => {
+      cooldown = null;
+      cursorsBusy = false;
+      if (cursorTime !== null) flushCursors();
+    }, CURSOR_MS);
   });
 }
 
@@ -659,7 +682,7 @@ function hookPlayer() {
   document.getElementById("play").addEventListener("click", play);
   document.getElementById("pause").addEventListener("click", pause);
   document.getElementById("frame").addEventListener("input", (e) => {
-    pause();
+    halt();
     show(Number(e.target.value));
   });
   document.body.dataset.cursor = String(DATA.frame_times[0]);  // drawn there (see _cursor)
