@@ -39,13 +39,18 @@ def rng():
 #: Source positions with the bytecode: Playwright's inspector session makes V8 record a detailed
 #: stack trace for every Error created, and Plotly creates dozens while its script runs; with lazy
 #: source positions each one re-parsed the bundle's huge top-level function (58 re-parses, 0.6 s
-#: of a cold plotly.min.js's 1.2 s in a trace).
+#: of a cold plotly.min.js's 1.2 s in a trace). No pipelines built when a WebGL program is linked
+#: (ANGLE's warm-up): Plotly links programs, for picking, that a page's load never draws with;
+#: the warm-up's threads in the GPU process took 0.22 CPU-s of a 3-D page's load (a trace), on
+#: a 2-core machine beside the renderer's work. The browser tests' summed durations 5.27 -> 4.92 s
+#: (medians of 5 alternated pairs, load average 1.2), most of it the first page's (2.52 -> 2.26 s).
 CHROMIUM_ARGS = [
     "--use-angle=swiftshader",
     "--enable-unsafe-swiftshader",
     "--disable-gpu-compositing",
     "--process-per-site",
     "--js-flags=--no-enable-lazy-source-positions",
+    "--disable-angle-features=warmUpPipelineCacheAtLink",
 ]
 
 #: The browser preferred: Debian's build of Chromium's headless shell (package
