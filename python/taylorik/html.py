@@ -18,6 +18,7 @@ its peak is never decimated away.
 from __future__ import annotations
 
 import base64
+import functools
 import json
 import math
 import os
@@ -149,15 +150,31 @@ def write_run_page(
         "error": _error(result, curve, stop),
         "joints": _joints(result, curve, stop),
     }
+    times = result.t[frames]
+    labels = [f"{t:.3g}" for t in times]
     data = {
         "frame_samples": frames.tolist(),
-        "frame_times": result.t[frames].tolist(),
+        "frame_times": times.tolist(),
+        "frame_labels": labels,
+        # real time, but at most one frame every MIN_FRAME_MS
+        "frame_ms": MIN_FRAME_MS if len(frames) < 2 else max(MIN_FRAME_MS, 1000 * float(times[1] - times[0])),
         "curve_samples": curve.tolist(),
     }
     body = _run_header(result, robot, title, frames, stop) + "".join(
-        f'<div id="{name}" class="plot"></div>\n' for name in figures
+        f'<div id="{name}" class="plot"></div>\n' + (_player(labels) if name == "motion" else "")
+        for name in figures
     )
     _write_page(target, title or _robot_name(robot), body, figures, data, shared_script)
+
+
+def _player(labels: list[str]) -> str:
+    """The motion's controls, plain HTML under its plot (see PLAYER); ``labels``, the frames' times."""
+    return (
+        '<div class="player"><button id="play" type="button">▶ Play</button>'
+        '<button id="pause" type="button">❚❚ Pause</button>'
+        f'<input id="frame" type="range" min="0" max="{len(labels) - 1}" value="0" aria-label="time">'
+        f'<output id="time" for="frame">t = {escape(labels[0])} s</output></div>\n'
+    )
 
 
 def _spheres(obstacles) -> list[tuple[np.ndarray, float]]:
@@ -212,38 +229,35 @@ def _link_points(robot, q: np.ndarray) -> np.ndarray:
 
 
 def _motion(result, robot, frames, curve, spheres):
-    import plotly.graph_objects as go
-
+    """The motion's figure as Plotly's JSON (see _joints)."""
     arms = [_link_points(robot, result.q[k]) for k in frames]
     tips = np.array([_link_points(robot, result.q[k])[-1] for k in curve])
     desired = tips.copy()  # the task's axes from the path; free axes (none in the task) the tip's
     desired[:, list(result.axes)] = result.desired[curve]
 
     traces = [
-        go.Scatter3d(
-            x=arms[0][:, 0],
-            y=arms[0][:, 1],
-            z=arms[0][:, 2],
+        dict(
+            type="scatter3d",
+            **_xyz(arms[0]),
             mode="lines+markers",
             line=dict(color="#333333", width=7),
             marker=dict(size=4, color="#333333"),
             name="arm (joint origins)",
             meta="arm",
         ),
-        go.Scatter3d(
-            x=desired[:, 0], y=desired[:, 1], z=desired[:, 2], mode="lines", line=DESIRED, name="desired path"
-        ),
-        go.Scatter3d(x=tips[:, 0], y=tips[:, 1], z=tips[:, 2], mode="lines", line=ACTUAL, name="actual path"),
+        dict(type="scatter3d", **_xyz(desired), mode="lines", line=DESIRED, name="desired path"),
+        dict(type="scatter3d", **_xyz(tips), mode="lines", line=ACTUAL, name="actual path"),
     ]
     u, v = np.meshgrid(np.linspace(0, 2 * np.pi, 25), np.linspace(0, np.pi, 13))
     ball = np.stack([np.cos(u) * np.sin(v), np.sin(u) * np.sin(v), np.cos(v)])
     for i, (c, r) in enumerate(spheres):
         x, y, z = (c[:, None, None] + r * ball)[[0, 1, 2]]
         traces.append(
-            go.Surface(
-                x=x,
-                y=y,
-                z=z,
+            dict(
+                type="surface",
+                x=_typed(x),
+                y=_typed(y),
+                z=_typed(z),
                 opacity=0.35,
                 showscale=False,
                 colorscale=[[0, "#ff7f0e"], [1, "#ff7f0e"]],
@@ -263,82 +277,33 @@ def _motion(result, robot, frames, curve, spheres):
     mid = (hi + lo) / 2
     ranges = [[float(mid[i] - half[i]), float(mid[i] + half[i])] for i in range(3)]
     ratio = half / half.max()
-    times = result.t[frames]
-    step_ms = MIN_FRAME_MS if len(frames) < 2 else max(MIN_FRAME_MS, 1000 * float(times[1] - times[0]))
-    still = {"frame": {"duration": 0, "redraw": True}, "mode": "immediate", "transition": {"duration": 0}}
     layout = dict(
         title=dict(text="Arm motion", x=0.02),
-        template="plotly_white",
-        height=620,
+        template=_template(),
+        height=560,  # the player's controls below it, in the page (PLAYER)
         margin=dict(l=0, r=0, t=40, b=0),
         legend=dict(x=0.01, y=0.98),
         scene=dict(
-            domain=dict(y=[0.1, 1]),  # below it, the slider and the buttons
-            xaxis=dict(title="x (m)", range=ranges[0]),
-            yaxis=dict(title="y (m)", range=ranges[1]),
-            zaxis=dict(title="z (m)", range=ranges[2]),
+            xaxis=dict(title=dict(text="x (m)"), range=ranges[0]),
+            yaxis=dict(title=dict(text="y (m)"), range=ranges[1]),
+            zaxis=dict(title=dict(text="z (m)"), range=ranges[2]),
             aspectmode="manual",
-            aspectratio=dict(x=ratio[0], y=ratio[1], z=ratio[2]),
+            aspectratio=dict(x=float(ratio[0]), y=float(ratio[1]), z=float(ratio[2])),
             uirevision="keep",  # the user's camera stays while the frames play
         ),
-        updatemenus=[
-            dict(
-                type="buttons",
-                direction="left",
-                x=0.02,
-                y=0.02,
-                xanchor="left",
-                yanchor="bottom",
-                showactive=False,
-                buttons=[
-                    dict(
-                        label="▶ Play",
-                        method="animate",
-                        args=[
-                            None,
-                            {
-                                "frame": {"duration": step_ms, "redraw": True},
-                                "fromcurrent": True,
-                                "transition": {"duration": 0},
-                            },
-                        ],
-                    ),
-                    dict(label="❚❚ Pause", method="animate", args=[[None], still]),
-                ],
-            )
-        ],
-        sliders=[
-            dict(
-                active=0,
-                x=0.2,
-                len=0.78,
-                y=0.02,
-                yanchor="bottom",
-                currentvalue=dict(prefix="t = ", suffix=" s", font=dict(color="#222222")),
-                font=dict(color="rgba(0,0,0,0)"),  # a label per step would overlap: the time shows above
-                steps=[
-                    dict(label=f"{t:.3g}", method="animate", args=[[str(i)], still])
-                    for i, t in enumerate(times)
-                ],
-            )
-        ],
     )
-    # the frames as Plotly's JSON, not graph objects: validating a trace per frame was most of
-    # the page's Python time (benchmarks/README.md)
-    spec = go.Figure(traces, layout).to_dict()
-    spec["frames"] = [
+    # the frames as Plotly's JSON too: validating a trace per frame was most of the page's
+    # Python time (benchmarks/README.md)
+    frames = [
         {"name": str(i), "data": [{"type": "scatter3d", **_xyz(arm)}], "traces": [0]}
         for i, arm in enumerate(arms)
     ]
-    return spec
+    return {"data": traces, "layout": layout, "frames": frames}
 
 
 def _xyz(points: np.ndarray) -> dict:
     """x, y and z of (n, 3) points as Plotly's typed arrays (float64, base64): the same bits."""
-    return {
-        axis: {"dtype": "f8", "bdata": base64.b64encode(np.ascontiguousarray(points[:, k], "<f8")).decode()}
-        for k, axis in enumerate("xyz")
-    }
+    return {axis: _typed(points[:, k]) for k, axis in enumerate("xyz")}
 
 
 def _cursor(xref: str, yref: str, t0: float) -> dict:
@@ -365,40 +330,41 @@ def _stop_mark(stop, xref: str, yref: str, label: bool) -> list[dict]:
     if stop is None:
         return []
     when, _ = stop
-    return [
-        dict(
-            type="line",
-            name="failure",
-            xref=xref,
-            yref=f"{yref} domain",
-            x0=when,
-            x1=when,
-            y0=0,
-            y1=1,
-            line=dict(color="#d62728", width=3),
-            label=dict(text="run stopped", textposition="end", font=dict(color="#d62728")) if label else None,
-        )
-    ]
+    mark = dict(
+        type="line",
+        name="failure",
+        xref=xref,
+        yref=f"{yref} domain",
+        x0=when,
+        x1=when,
+        y0=0,
+        y1=1,
+        line=dict(color="#d62728", width=3),
+    )
+    if label:
+        mark["label"] = dict(text="run stopped", textposition="end", font=dict(color="#d62728"))
+    return [mark]
 
 
 def _error(result, curve, stop):
-    import plotly.graph_objects as go
-
+    """The error's figure as Plotly's JSON (see _joints)."""
     peak = int(np.nanargmax(result.error_norm)) if np.isfinite(result.error_norm).any() else 0
     kept = np.union1d(curve, [peak])
     traces = [
-        go.Scatter(
-            x=result.t[kept],
-            y=result.error_norm[kept],
+        dict(
+            type="scatter",
+            x=_typed(result.t[kept]),
+            y=_typed(result.error_norm[kept]),
             mode="lines",
             name="‖e‖ position (m)",
             meta="error_norm",
             line=dict(color="#111111", width=1.5),
             hovertemplate="t = %{x:.4g} s<br>‖e‖ = %{y:.4e} m<extra></extra>",
         ),
-        go.Scatter(
-            x=[result.t[peak]],
-            y=[result.error_norm[peak]],
+        dict(
+            type="scatter",
+            x=[float(result.t[peak])],
+            y=[float(result.error_norm[peak])],
             mode="markers",
             marker=dict(color="#d62728", size=9, symbol="x"),
             name=f"max {result.max_error:.4e} m at t = {result.t[peak]:.4g} s",
@@ -412,9 +378,10 @@ def _error(result, curve, stop):
         if result.orientation_rows == 2:  # the sine of the tool axis's tilt
             angle = np.arcsin(np.minimum(angle, 1.0))
         traces.append(
-            go.Scatter(
-                x=result.t[kept],
-                y=angle,
+            dict(
+                type="scatter",
+                x=_typed(result.t[kept]),
+                y=_typed(angle),
                 mode="lines",
                 name="orientation error (rad)",
                 meta="orientation_error",
@@ -423,36 +390,41 @@ def _error(result, curve, stop):
         )
     layout = dict(
         title=dict(text="Tip error ‖e‖ = ‖f(q) − p‖ (log scale; a zero error is not drawn)", x=0.02),
-        template="plotly_white",
+        template=_template(),
         height=330,
         margin=TIME_MARGIN,
-        xaxis=dict(
-            title="t (s)", range=[float(result.t[0]), float(result.t[-1])] if len(result.t) > 1 else None
-        ),
-        yaxis=dict(title="‖e‖ (m)", type="log", exponentformat="power"),
+        xaxis=dict(title=dict(text="t (s)")),
+        yaxis=dict(title=dict(text="‖e‖ (m)"), type="log", exponentformat="power"),
         shapes=[_cursor("x", "y", float(result.t[0])), *_stop_mark(stop, "x", "y", True)],
         legend=dict(orientation="h", y=1.0, yanchor="bottom", x=1, xanchor="right"),
     )
-    return go.Figure(traces, layout)
+    if len(result.t) > 1:
+        layout["xaxis"]["range"] = [float(result.t[0]), float(result.t[-1])]
+    return {"data": traces, "layout": layout}
 
 
 def _joints(result, curve, stop):
-    import plotly.graph_objects as go
+    """The joints' figure as Plotly's JSON.
+
+    make_subplots lays out the panels; the traces, shapes and axis titles are written as dicts,
+    the JSON that graph objects gave (validating them was 0.1 s of a 3001-sample page's 0.19 s).
+    """
     from plotly.subplots import make_subplots
 
     dof = result.q.shape[1]
     names, units = result._names(), result._units()
     cols = 2 if result.qdot is not None else 1
-    fig = make_subplots(
+    layout = make_subplots(
         rows=dof,
         cols=cols,
         shared_xaxes=True,
         vertical_spacing=min(0.04, 0.3 / dof),
         horizontal_spacing=0.08,
         column_titles=["joint positions q", "joint velocities q̇"][:cols],
-    )
-    t = result.t[curve]
+    ).layout.to_plotly_json()
+    t = _typed(result.t[curve])
     span = [float(result.t[0]), float(result.t[-1])]
+    data, shapes = [], []
     for j in range(dof):
         series = [
             (
@@ -467,54 +439,70 @@ def _joints(result, curve, stop):
             series.append((2, result.qdot[curve, j], f"qdot{j}", [-vmax, vmax]))
         for col, y, uid, limits in series:
             unit = units[j] + ("/s" if col == 2 else "")
-            fig.add_trace(
-                go.Scatter(
-                    x=t,
-                    y=y,
-                    mode="lines",
-                    meta=uid,
-                    name=f"{names[j]} {'q̇' if col == 2 else 'q'}",
-                    showlegend=False,
-                    line=dict(color="#1f77b4" if col == 1 else "#2ca02c", width=1.3),
-                    hovertemplate=f"t = %{{x:.4g}} s<br>%{{y:.6g}} {unit}<extra>{escape(names[j])}</extra>",
-                ),
-                row=j + 1,
-                col=col,
+            hover = f"t = %{{x:.4g}} s<br>%{{y:.6g}} {unit}<extra>{escape(names[j])}</extra>"
+            n = j * cols + col  # make_subplots numbers the panels row by row
+            xref, yref = ("x", "y") if n == 1 else (f"x{n}", f"y{n}")
+            axes = {"xaxis": xref, "yaxis": yref}
+            data.append(
+                {
+                    "hovertemplate": hover,
+                    "line": {"color": "#1f77b4" if col == 1 else "#2ca02c", "width": 1.3},
+                    "meta": uid,
+                    "mode": "lines",
+                    "name": f"{names[j]} {'q̇' if col == 2 else 'q'}",
+                    "showlegend": False,
+                    "x": t,
+                    "y": _typed(y),
+                    "type": "scatter",
+                    **axes,
+                }
             )
-            for v in (v for v in limits if np.isfinite(v)):
-                fig.add_trace(
-                    go.Scatter(
-                        x=span,
-                        y=[float(v)] * 2,
-                        mode="lines",
-                        line=LIMIT,
-                        name="URDF limit",
-                        showlegend=False,
-                        hovertemplate=f"limit {float(v):.6g} {unit}<extra></extra>",
-                    ),
-                    row=j + 1,
-                    col=col,
+            for v in (float(v) for v in limits if np.isfinite(v)):
+                data.append(
+                    {
+                        "hovertemplate": f"limit {v:.6g} {unit}<extra></extra>",
+                        "line": LIMIT,
+                        "mode": "lines",
+                        "name": "URDF limit",
+                        "showlegend": False,
+                        "x": span,
+                        "y": [v, v],
+                        "type": "scatter",
+                        **axes,
+                    }
                 )
-            axis = fig.get_subplot(j + 1, col)
-            xref, yref = (
-                axis.xaxis.plotly_name.replace("axis", ""),
-                axis.yaxis.plotly_name.replace("axis", ""),
-            )
-            fig.add_shape(_cursor(xref, yref, span[0]))
-            for shape in _stop_mark(stop, xref, yref, j == 0):
-                fig.add_shape(shape)
-            fig.update_yaxes(title_text=f"{names[j]}<br>({unit})", row=j + 1, col=col, title_font_size=11)
-    fig.update_xaxes(range=span if len(result.t) > 1 else None)
-    fig.update_xaxes(title_text="t (s)", row=dof, col=1)
-    if cols == 2:
-        fig.update_xaxes(title_text="t (s)", row=dof, col=2)
-    fig.update_layout(
+            shapes += [_cursor(xref, yref, span[0]), *_stop_mark(stop, xref, yref, j == 0)]
+            xaxis, yaxis = layout["xaxis" + xref[1:]], layout["yaxis" + yref[1:]]
+            if len(result.t) > 1:
+                xaxis["range"] = span
+            if j == dof - 1:
+                xaxis["title"] = {"text": "t (s)"}
+            yaxis["title"] = {"font": {"size": 11}, "text": f"{names[j]}<br>({unit})"}
+    layout.update(
+        template=_template(),
+        shapes=shapes,
         title=dict(text="Joints against time, URDF limits dashed red", x=0.02),
-        template="plotly_white",
         height=140 * dof + 120,
         margin=dict(TIME_MARGIN, l=90, t=70),
     )
-    return fig
+    return {"data": data, "layout": layout}
+
+
+def _typed(values) -> dict:
+    """An array as Plotly's typed array (float64, base64): the same bits."""
+    values = np.ascontiguousarray(values, "<f8")
+    typed = {"dtype": "f8", "bdata": base64.b64encode(values).decode()}
+    if values.ndim > 1:
+        typed["shape"] = ", ".join(map(str, values.shape))
+    return typed
+
+
+@functools.cache
+def _template() -> dict:
+    """Plotly's "plotly_white" template, as the figures' JSON holds it."""
+    import plotly.io as pio
+
+    return pio.templates["plotly_white"].to_plotly_json()
 
 
 def _run_header(result, robot, title, frames, stop) -> str:
@@ -585,25 +573,93 @@ th, td { border: 1px solid #ddd; padding: 0.25em 0.6em; text-align: left; vertic
 table.header th { background: #f5f5f5; font-weight: 600; }
 tr.failure td, tr.failure th { color: #b00; font-weight: 600; }
 .plot { margin: 0.5em 0 1em; }
+.player { display: flex; align-items: center; gap: 0.6em; margin: -0.5em 0 1.5em; }
+.player button { padding: 0.3em 0.8em; } .player input { flex: 1; }
+.player output { min-width: 7em; font-variant-numeric: tabular-nums; }
 """
 
-#: Moves the time plots' cursors to the motion's frame while it plays or the slider moves.
-#: A relayout of many subplots is slow, slower still in a software-rendering browser: at most one
-#: runs every CURSOR_MS, always for the latest frame, so that the cursors do not hold the
-#: animation back and still end where it stops. ``body.dataset.frame`` says which frame the
-#: 3-D plot has drawn (set once Plotly has drawn it), ``body.dataset.cursor`` the cursors' time.
-SYNC = """
+#: The motion's player. Play, Pause and the slider are the page's own controls under the 3-D plot,
+#: not Plotly's: Plotly redraws its slider (a step per frame) and buttons with every change of the
+#: figure, which took more than half of a frame's script (45 against 19 ms a frame, the load's
+#: 3-D plot 0.1 s longer, in the tests' headless Chromium; planar5, 3001 samples). A frame is
+#: drawn with a restyle of the arm's trace, where Plotly's animate with redraw took twice the
+#: time. The player draws the latest frame asked for once the one under way is drawn, so that
+#: dragging the slider does not queue frames; while playing, each frame stays at least
+#: DATA.frame_ms. ``body.dataset.frame`` says which frame the 3-D plot has drawn;
+#: ``body.dataset.playing`` is set from Play until the player has stopped (Pause, the slider, or
+#: the last frame drawn).
+#:
+#: The time plots' cursors follow the frame drawn. A relayout of many subplots is slow, slower
+#: still in a software-rendering browser: while the motion moves, at most one runs every
+#: CURSOR_MS, always for the latest frame, so that the cursors do not hold the motion back; once
+#: it stops, the cursors move there at once. ``body.dataset.cursor`` says the cursors' time.
+PLAYER = """
+const ARM_FRAMES = FIGURES.motion.frames.map((f) => f.data[0]);
+let drawn = 0, asked = null, drawing = false, playing = false, timer = null, nextFrame = null;
+function show(i) {
+  asked = i;
+  if (!drawing) drawAsked();
+}
+function drawAsked() {
+  drawing = true;
+  const i = asked, arm = ARM_FRAMES[i], started = performance.now();
+  asked = null;
+  Plotly.restyle("motion", {x: [arm.x], y: [arm.y], z: [arm.z]}, [0]).then(() => {
+    drawn = i;
+    if (playing) document.getElementById("frame").value = String(i);  // else the user moved it there
+    document.getElementById("time").value = `t = ${DATA.frame_labels[i]} s`;
+    document.body.dataset.frame = String(i);
+    drawing = false;
+    if (asked !== null) {
+      moveCursors(i);
+      drawAsked();
+    } else if (playing && i < ARM_FRAMES.length - 1) {
+      moveCursors(i);
+      const wait = Math.max(0, DATA.frame_ms - (performance.now() - started));
+      // the next one at the browser's next frame: this one reaches the screen first
+      timer = setTimeout(() => { nextFrame = requestAnimationFrame(() => show(drawn + 1)); }, wait);
+    } else {
+      halt();
+      settle();
+    }
+  });
+}
+function play() {
+  if (playing) return;
+  playing = true;
+  document.body.dataset.playing = "1";
+  show(drawn < ARM_FRAMES.length - 1 ? drawn + 1 : 0);  // from the first frame again at the end
+}
+function halt() {
+  playing = false;
+  clearTimeout(timer);
+  cancelAnimationFrame(nextFrame);
+}
+function pause() {
+  halt();
+  if (!drawing) settle();  // else once the frame under way is drawn
+}
+function settle() {  // nothing more to draw: the cursors follow now, without waiting out CURSOR_MS
+  delete document.body.dataset.playing;
+  moveCursors(drawn);
+}
+
 const CURSOR_MS = 250;
-let pending = 0, wanted = null, busy = false;
+let cursorTime = null, cursorShown = DATA.frame_times[0], cursorsBusy = false, cooldown = null;
 function moveCursors(i) {
-  pending = i;
-  wanted = DATA.frame_times[i];
-  if (!busy) flushCursors();
+  cursorTime = DATA.frame_times[i];
+  if (cooldown !== null && !playing && !drawing && asked === null) {
+    clearTimeout(cooldown);
+    cooldown = null;
+    cursorsBusy = false;
+  }
+  if (!cursorsBusy) flushCursors();
 }
 function flushCursors() {
-  busy = true;
-  const t = wanted;
-  wanted = null;
+  const t = cursorTime;
+  cursorTime = null;
+  if (t === cursorShown) return;
+  cursorsBusy = true;
   Promise.all(["error", "joints"].map((id) => {
     const gd = document.getElementById(id);
     const update = {};
@@ -612,14 +668,23 @@ function flushCursors() {
     });
     return Plotly.relayout(gd, update);
   })).then(() => {
+    cursorShown = t;
     document.body.dataset.cursor = String(t);
-    setTimeout(() => { busy = false; if (wanted !== null) flushCursors(); }, CURSOR_MS);
+    cooldown = setTimeout(() => {
+      cooldown = null;
+      cursorsBusy = false;
+      if (cursorTime !== null) flushCursors();
+    }, CURSOR_MS);
   });
 }
-function hookCursors() {
-  const motion = document.getElementById("motion");
-  motion.on("plotly_animatingframe", (e) => moveCursors(Number(e.name)));
-  motion.on("plotly_afterplot", () => { document.body.dataset.frame = String(pending); });
+
+function hookPlayer() {
+  document.getElementById("play").addEventListener("click", play);
+  document.getElementById("pause").addEventListener("click", pause);
+  document.getElementById("frame").addEventListener("input", (e) => {
+    halt();
+    show(Number(e.target.value));
+  });
   document.body.dataset.cursor = String(DATA.frame_times[0]);  // drawn there (see _cursor)
   document.body.dataset.frame = "0";
 }
@@ -645,7 +710,7 @@ def _write_page(target: Path, title: str, body: str, figures: dict, data: dict, 
     specs = ",\n".join(
         f"{json.dumps(name)}: {js(pio.to_json(fig, validate=False))}" for name, fig in figures.items()
     )
-    hook = "hookCursors();" if "motion" in figures else ""
+    hook = "hookPlayer();" if "motion" in figures else ""
     page = f"""<!DOCTYPE html>
 <html lang="en">
 <head>
@@ -660,11 +725,12 @@ def _write_page(target: Path, title: str, body: str, figures: dict, data: dict, 
 const DATA = {js(json.dumps(data))};
 const FIGURES = {{{specs}}};
 const CONFIG = {json.dumps(CONFIG)};
-{SYNC if "motion" in figures else ""}
-Promise.all(Object.entries(FIGURES).map(([id, f]) =>
-  Plotly.newPlot(id, f.data, f.layout, CONFIG)
-    .then((gd) => (f.frames ? Plotly.addFrames(gd, f.frames) : gd))
-)).then(() => {{ {hook} document.body.dataset.ready = "1"; }});
+// WebGL at the screen's resolution: Plotly's default, twice it, draws four times an ordinary
+// screen's pixels for each frame of the 3-D plot (its antialiasing smooths the lines already)
+CONFIG.plotGlPixelRatio = Math.min(4, Math.max(1, window.devicePixelRatio || 1));
+{PLAYER if "motion" in figures else ""}
+Promise.all(Object.entries(FIGURES).map(([id, f]) => Plotly.newPlot(id, f.data, f.layout, CONFIG)))
+  .then(() => {{ {hook} document.body.dataset.ready = "1"; }});
 </script>
 </body>
 </html>
