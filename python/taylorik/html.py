@@ -306,41 +306,35 @@ def _xyz(points: np.ndarray) -> dict:
     return {axis: _typed(points[:, k]) for k, axis in enumerate("xyz")}
 
 
+def _vline(name: str, xref: str, yref: str, x: float, color: str, width: float) -> dict:
+    """A vertical line across a time plot at time ``x`` (s), as a Plotly shape."""
+    return dict(
+        type="line",
+        name=name,
+        xref=xref,
+        yref=f"{yref} domain",
+        x0=x,
+        x1=x,
+        y0=0,
+        y1=1,
+        line=dict(color=color, width=width),
+    )
+
+
 def _cursor(xref: str, yref: str, t0: float) -> dict:
     """A time plot's cursor, drawn at ``t0``, the first frame's time.
 
     The page moves it only when the frame changes (a relayout at load would draw the
     time plots twice).
     """
-    return dict(
-        type="line",
-        name="cursor",
-        xref=xref,
-        yref=f"{yref} domain",
-        x0=t0,
-        x1=t0,
-        y0=0,
-        y1=1,
-        line=dict(color="#555555", width=1.5),
-    )
+    return _vline("cursor", xref, yref, t0, "#555555", 1.5)
 
 
 def _stop_mark(stop, xref: str, yref: str, label: bool) -> list[dict]:
-    """The failure on the time axis: a red band from the failing time to the end of the axis."""
+    """The failure on the time axis: a red line at the failing time, labelled on one plot."""
     if stop is None:
         return []
-    when, _ = stop
-    mark = dict(
-        type="line",
-        name="failure",
-        xref=xref,
-        yref=f"{yref} domain",
-        x0=when,
-        x1=when,
-        y0=0,
-        y1=1,
-        line=dict(color="#d62728", width=3),
-    )
+    mark = _vline("failure", xref, yref, stop[0], "#d62728", 3)
     if label:
         mark["label"] = dict(text="run stopped", textposition="end", font=dict(color="#d62728"))
     return [mark]
