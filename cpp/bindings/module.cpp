@@ -753,8 +753,10 @@ PYBIND11_MODULE(_core, m) {
         if (x.ndim() != 1 || x.shape(0) < 2)
           throw InvalidArgument("piecewise_rows: x must have shape (n,), n >= 2");
         const Eigen::Index n = x.shape(0);
-        if (c.ndim() != 3 || c.shape(0) < 2 || c.shape(1) != n - 1 || c.shape(2) < 1) {
-          throw InvalidArgument("piecewise_rows: c must have shape (k, n - 1, cols) with k >= 2");
+        if (c.ndim() != 3 || c.shape(0) < 2 || c.shape(0) > bindings::kMaxPieceOrder || c.shape(1) != n - 1 ||
+            c.shape(2) < 1) {
+          throw InvalidArgument("piecewise_rows: c must have shape (k, n - 1, cols) with 2 <= k <= " +
+                                std::to_string(bindings::kMaxPieceOrder));
         }
         const Eigen::Index k = c.shape(0), cols = c.shape(2);
         if (dc.ndim() != 3 || dc.shape(0) != k - 1 || dc.shape(1) != n - 1 || dc.shape(2) != cols) {

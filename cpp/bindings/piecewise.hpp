@@ -15,6 +15,9 @@
 
 namespace taylorik::bindings {
 
+/// The most coefficients a piece may have (degree 15): the powers of s are kept on the stack.
+constexpr std::ptrdiff_t kMaxPieceOrder = 16;
+
 // The interval i of the breakpoints x[0..n) (ascending, n ≥ 2) with
 // x[i] ≤ v < x[i+1], or n − 2 for v = x[n−1]; −1 for v outside [x[0], x[n−1]]
 // or NaN. As scipy's find_interval_ascending without extrapolation, whose answer
@@ -34,10 +37,9 @@ inline std::ptrdiff_t find_interval(const double* x, std::ptrdiff_t n, double v,
 template <int K, int C>
 inline void row_sums(const double* a, std::ptrdiff_t k, std::ptrdiff_t cols, double s, bool outside,
                      double* out, double* dout) {
-  constexpr int kMax = 16;
   if (K) k = K;
   if (C) cols = C;
-  double powers[kMax];
+  double powers[kMaxPieceOrder];
   double z = 1.0;
   for (std::ptrdiff_t j = 0; j < k; ++j) {
     powers[j] = z;
@@ -58,7 +60,7 @@ inline void row_sums(const double* a, std::ptrdiff_t k, std::ptrdiff_t cols, dou
 // time was outside it (the path holds its ends).
 //
 // c: k × m × cols (C order) coefficients, highest power first, on intervals
-// [x[i], x[i+1]), m = n − 1, 2 ≤ k ≤ 16; dc: (k − 1) × m × cols, those of its
+// [x[i], x[i+1]), m = n − 1, 2 ≤ k ≤ kMaxPieceOrder; dc: (k − 1) × m × cols, those of its
 // derivative (PPoly.derivative()). value, rate: rows × cols (C order). A row whose
 // clipped time is NaN is NaN. Each sum is Σ_j c[k−1−j] s^j in increasing j with s^j
 // by repeated products, s = t − x[i]: scipy's evaluate_poly1.

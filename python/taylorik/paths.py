@@ -225,6 +225,11 @@ class Path:
         ``shapes(φ, φ̇)`` giving (s(φ), s'(φ) φ̇) in one pass (one evaluation of the trigonometry for both).
     """
 
+    #: a built-in shape's (kind, parameters) for taylorik._core.sample_shape, else None
+    _builtin = None
+    #: a caller's one-pass shapes(φ, φ̇), else None
+    _shapes = None
+
     def __init__(
         self,
         name: str,

@@ -499,8 +499,13 @@ def _run(
     problems: list[dict] = []
     if isinstance(objectives, (Custom, _core.Objective)):
         objectives = [objectives]
-    if isinstance(objectives, (list, tuple)):
-        objectives = [x._bind(robot.dof, problems) if isinstance(x, Custom) else x for x in objectives]
+    try:
+        objectives = [] if objectives is None else list(objectives)  # a tuple, a list, an array…
+    except TypeError:
+        raise InvalidInputError(
+            f"objectives = {objectives!r}: give a taylorik.objectives objective or a sequence of them"
+        ) from None
+    objectives = [x._bind(robot.dof, problems) if isinstance(x, Custom) else x for x in objectives]
     settings = (
         sigma,
         h,
@@ -858,7 +863,7 @@ def plan(
                 f"{getattr(a, 'shape', type(a).__name__)}, expected ({t.size}, 3)"
             )
     if not (position.dtype == np.float64 and position.flags.c_contiguous and position.flags.writeable):
-        position = np.array(position, dtype=np.float64)  # a caller's path's own kind of array
+        position = np.array(position, dtype=np.float64, order="C")  # a caller's path's own kind of array
     cols = list(_task_axes(task))
     # the anchoring shift (row 0, the path's start, onto the tip at q0), each coordinate's range
     # and the farthest distance, in one pass

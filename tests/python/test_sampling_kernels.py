@@ -154,3 +154,52 @@ def test_shift_and_bound_writes_into_the_callers_array_or_refuses():
     frozen.flags.writeable = False
     with pytest.raises(tk.InvalidInputError, match="writeable C-ordered"):
         tk._core.shift_and_bound(frozen, None, [0, 1, 2])
+
+
+def test_shift_and_bound_leaves_out_the_columns_it_is_not_given_and_overflowing_rows():
+    # an axis the task leaves out adds nothing, however large (0 · v² would be NaN at 1e200);
+    # a row whose distance overflows is left out, as plan()'s numpy check had it (the core
+    # then stops the run on it)
+    assert _core.shift_and_bound(np.array([[3.0, 0.0, 1e200], [3.0, 0.0, 1e200]]), None, [0, 1])[2] == 3.0
+    assert _core.shift_and_bound(np.array([[3.0, 0.0, 1.0], [1e200, 0.0, 1.0]]), None, [0, 1])[2] == 3.0
+
+
+def test_plan_takes_a_callers_path_in_any_memory_order(planar5):
+    # a user's position function stacking x, y, z and transposing gives Fortran order: plan()
+    # copies it into C order for its one pass, with the same numbers
+    def p(t):
+        return np.array([0.1 * np.cos(t), 0.1 * np.sin(t), 0 * t]).T
+
+    def v(t):
+        return np.array([-0.1 * np.sin(t), 0.1 * np.cos(t), 0 * t]).T
+
+    def p_c(t):
+        return np.ascontiguousarray(p(t))
+
+    def v_c(t):
+        return np.ascontiguousarray(v(t))
+
+    q0 = np.full(5, np.pi / 18)
+    assert not p(np.arange(3.0)).flags.c_contiguous
+    for anchor in (True, False):
+        fortran = tk.plan(planar5, paths.from_functions(p, v, 2.0), q0, sigma=0.01, anchor=anchor)
+        ordered = tk.plan(planar5, paths.from_functions(p_c, v_c, 2.0), q0, sigma=0.01, anchor=anchor)
+        np.testing.assert_array_equal(fortran.q, ordered.q)
+
+
+def test_objectives_in_any_sequence_or_a_clear_error(planar5):
+    q0 = np.full(5, np.pi / 18)
+    path = paths.tricuspid(0.5)
+    listed = tk.plan(planar5, path, q0, duration=1.0, objectives=[tk.objectives.JointLimits()])
+    as_array = tk.plan(planar5, path, q0, duration=1.0, objectives=np.array([tk.objectives.JointLimits()]))
+    np.testing.assert_array_equal(listed.q, as_array.q)
+    none = tk.plan(planar5, path, q0, duration=1.0, objectives=np.array([], dtype=object))
+    np.testing.assert_array_equal(none.q, tk.plan(planar5, path, q0, duration=1.0).q)
+    with pytest.raises(tk.InvalidInputError, match="objectives = 5: give a taylorik.objectives objective"):
+        tk.plan(planar5, path, q0, duration=1.0, objectives=5)
+
+
+def test_piecewise_rows_refuses_pieces_of_more_than_sixteen_coefficients():
+    x = np.array([0.0, 1.0])
+    with pytest.raises(tk.InvalidInputError, match="2 <= k <= 16"):
+        _core.piecewise_rows(x, np.ones((17, 1, 1)), np.ones((16, 1, 1)), np.zeros(2), 1.0)
