@@ -245,7 +245,7 @@ class Path:
         if not (np.isfinite(period) and period > 0):
             raise InvalidInputError(f"period = {period} s: must be finite and > 0")
         self._init(name, float(period))
-        self._set(shape=shape, dshape=dshape, timing=_timing(timing), _shapes=shapes, _builtin=None)
+        self._set(shape=shape, dshape=dshape, timing=_timing(timing), _shapes=shapes)
 
     # -- common state: a placement (p ↦ origin + R p), a constant orientation, held axes --
     def _init(self, name: str, duration: float) -> None:
@@ -565,10 +565,10 @@ def _shift_rows(a: np.ndarray, offset) -> None:
         a[:, c] += offset[c]
 
 
-# The built-in shapes: s(φ) and s'(φ) as numpy functions (Path.shape, Path.dshape; also for
-# times of more than one dimension). Path.sample evaluates them with their time scaling in
-# one pass in C++ (taylorik._core.sample_shape, cpp/bindings/shapes.hpp), with the same
-# operations in the same order, so the same bits.
+# The built-in shapes: s(φ) and s'(φ) as numpy functions (Path.shape, Path.dshape), the
+# reference for Path.sample, which evaluates them with their time scaling in one pass in C++
+# (taylorik._core.sample_shape, cpp/bindings/shapes.hpp) with the same operations in the same
+# order, so the same bits (tests/python/test_sampling_kernels.py).
 
 
 def _tricuspid(p, a):
@@ -580,6 +580,8 @@ def _dtricuspid(p, a):
 
 
 def _astroid(p, a):
+    # c³ as c·c·c, not c**3: numpy's power calls pow() per element, 60 times slower (Table 1
+    # moves in its seventh digit)
     c, s = np.cos(p), np.sin(p)
     return _planar(a * (c * c * c), a * (s * s * s))
 

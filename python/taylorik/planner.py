@@ -481,19 +481,15 @@ def _run(
     angular_velocity,
     t: np.ndarray | None,
     *,
-    damping,
-    singular_threshold,
-    check_h,
-    max_error_growth,
-    max_joint_step,
-    backend,
-    startup,
     objectives,
     start_up,
+    **settings,
 ) -> Result:
     """plan_samples() after its checks of robot, task and q0 (plan() has made those already).
 
-    ``t``: the sample times, or None to make them (rows · σ).
+    ``t``: the sample times, or None to make them (rows · σ); ``settings``: make_options'
+    keywords (damping, singular_threshold, check_h, max_error_growth, max_joint_step,
+    backend, startup).
     """
     # this run's own record of what each Custom's fn did wrong: concurrent runs may share one
     problems: list[dict] = []
@@ -506,18 +502,7 @@ def _run(
             f"objectives = {objectives!r}: give a taylorik.objectives objective or a sequence of them"
         ) from None
     objectives = [x._bind(robot.dof, problems) if isinstance(x, Custom) else x for x in objectives]
-    settings = (
-        sigma,
-        h,
-        scheme,
-        task,
-        damping,
-        singular_threshold,
-        check_h,
-        max_error_growth,
-        max_joint_step,
-    )
-    o = _options(robot, settings, backend, startup, objectives)
+    o = _options(robot, objectives, sigma=sigma, h=h, scheme=scheme, task=task, **settings)
     p = task.position_rows
     desired = _samples(desired, "desired", None, p)
     velocity = _samples(velocity, "velocity", desired.shape[0], p)
@@ -615,39 +600,25 @@ def _run(
 _OPTIONS: dict = {}
 
 
-def _options(robot: Robot, settings: tuple, backend, startup, objectives) -> _core.PlanOptions:
-    """make_options() for a run, validated once per robot and settings when there are no objectives.
+def _options(robot: Robot, objectives: list, **settings) -> _core.PlanOptions:
+    """make_options(robot, objectives=objectives, **settings), validated once per robot and settings.
 
-    A run only reads its options, so runs with the same settings share one (plan() in a sweep
-    or a benchmark loop makes a dozen calls into the bindings less); a run with objectives
-    (whose Custom functions are bound per run) gets its own.
+    A run only reads its options, so runs without objectives and with the same settings share
+    one (plan() in a sweep or a benchmark loop makes a dozen calls into the bindings less); a run
+    with objectives (whose Custom functions are bound per run) gets its own.
     """
-    sigma, h, scheme, task, damping, singular_threshold, check_h, max_error_growth, max_joint_step = settings
     key = None
     if not objectives:
+        values = tuple(sorted(settings.items(), key=lambda item: item[0]))  # plan()'s order or plan_samples'
         # with the settings' types: False == 0.0, but make_options refuses a bool where a number goes
-        key = (robot._xml, robot.base, robot.tip, backend, startup, settings, tuple(map(type, settings)))
+        key = (robot._xml, robot.base, robot.tip, values, tuple(type(v) for _, v in values))
         try:
             o = _OPTIONS.get(key)
         except TypeError:  # an unhashable setting (an array): no sharing
             o, key = None, None
         if o is not None:
             return o
-    o = make_options(
-        robot,
-        sigma,
-        h,
-        scheme,
-        task,
-        damping=damping,
-        singular_threshold=singular_threshold,
-        check_h=check_h,
-        max_error_growth=max_error_growth,
-        max_joint_step=max_joint_step,
-        backend=backend,
-        startup=startup,
-        objectives=objectives,
-    )
+    o = make_options(robot, objectives=objectives, **settings)
     if key is not None:
         if len(_OPTIONS) >= 32:
             _OPTIONS.clear()
@@ -1041,8 +1012,8 @@ def _check_axes(path: Path, lo, hi, cols: list[int]) -> None:
     ``lo``, ``hi``: each coordinate's smallest and largest finite value (m; non-finite rows
     are the core's to name).
     """
-    for a in (a for a in range(3) if a not in cols) if len(cols) < 3 else ():
-        if hi[a] - lo[a] > AXIS_MOTION_TOL:
+    for a in range(3):
+        if a not in cols and hi[a] - lo[a] > AXIS_MOTION_TOL:
             letters, name = "".join("xyz"[c] for c in cols), "xyz"[a]
             raise InvalidInputError(
                 f"axes = {letters!r} leaves out {name}, in which path {path.name!r} moves by "

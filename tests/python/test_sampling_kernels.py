@@ -1,5 +1,7 @@
 """The C++ passes behind Path.sample and plan(): the same bits as the numpy and SciPy they replace."""
 
+import math
+
 import numpy as np
 import pytest
 from scipy.interpolate import CubicSpline
@@ -135,18 +137,15 @@ def test_shift_and_bound_is_numpys_shift_and_the_finite_ranges(cols, bad):
         np.testing.assert_array_equal(got, want)  # −0.0 stays −0.0 without a tip, too
         assert np.signbit(got[5, 2]) == np.signbit(want[5, 2])
         assert glo == tuple(lo) and ghi == tuple(hi)
-        # the same squares, summed in another order: within 2 ulps of the largest (sqrt halves it)
-        assert gfar == pytest.approx(far, rel=2 * np.finfo(float).eps)
+        # the same squares summed left to right as numpy sums a row of three: the same bits
+        assert gfar == far or (np.isnan(gfar) and np.isnan(far))
 
 
 def test_shift_and_bound_writes_into_the_callers_array_or_refuses():
     p = np.zeros((4, 3))
     tk._core.shift_and_bound(p, np.array([1.0, 2.0, 3.0]), [0, 1, 2])
     np.testing.assert_array_equal(p, np.tile([1.0, 2.0, 3.0], (4, 1)))
-    assert (
-        tk._core.shift_and_bound(np.zeros((0, 3)), None, [0])[2]
-        != tk._core.shift_and_bound(np.zeros((0, 3)), None, [0])[2]
-    )  # NaN: no row
+    assert math.isnan(tk._core.shift_and_bound(np.zeros((0, 3)), None, [0])[2])  # no row
     for bad in (np.zeros((4, 3), dtype=np.float32), np.zeros((3, 4)).T, np.zeros((4, 2))):
         with pytest.raises(tk.InvalidInputError, match="writeable C-ordered"):
             tk._core.shift_and_bound(bad, None, [0, 1, 2])
